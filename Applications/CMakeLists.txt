@@ -1,0 +1,3 @@
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tubevote/CMakeLists.txt)
+  add_subdirectory(tubevote)
+endif()

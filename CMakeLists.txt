@@ -1,0 +1,78 @@
+# TubeVote: centerline, radius and branching graph of tubular shapes by
+# confidence vote in a normal-accumulation map (Kerautret et al., ICPR 2016).
+#
+# Two ways to build:
+#  * standalone (the usual way): find_package(ITK) against an installed ITK
+#    such as Debian's libinsighttoolkit5-dev;
+#  * as a remote module inside an ITK source tree, where itk-module.cmake and
+#    itk_module_impl() take over (ITK_SOURCE_DIR is defined there).
+cmake_minimum_required(VERSION 3.16)
+
+# ITK's HDF5 configuration needs the C language enabled.
+project(TubeVote VERSION 0.1.0 LANGUAGES C CXX)
+
+set(TubeVote_MODULE_DIRS Core Sources Graph IO)
+
+if(ITK_SOURCE_DIR)
+  # Inside an ITK source tree: the ITK-only template modules form one ITK
+  # module, TubeVote. The VTK-based IO, the application and the benchmarks
+  # are only built standalone.
+  set(TubeVote_INCLUDE_DIRS
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Core/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Sources/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/include)
+  set(TubeVote_LIBRARIES TubeVoteGraph)
+  itk_module_impl()
+  return()
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(TubeVote_BUILD_TESTING "Build the GoogleTest suite" ON)
+option(TubeVote_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(TubeVote_BUILD_APPLICATIONS "Build the tubevote command line (needs VTK)" ON)
+option(TubeVote_USE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(TubeVote_USE_SANITIZERS)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(ITK 5.2 REQUIRED COMPONENTS
+  ITKCommon ITKImageGrid ITKImageIntensity ITKImageFilterBase ITKThresholding
+  ITKImageGradient ITKSmoothing ITKFastMarching ITKConnectedComponents
+  ITKDistanceMap ITKBinaryMathematicalMorphology ITKLabelMap ITKImageLabel
+  ITKMesh ITKIOImageBase ITKIONRRD ITKIOMeta ITKIONIFTI ITKIOMeshBase ITKIOMeshOFF)
+include(${ITK_USE_FILE})
+
+include(CMake/TubeVoteTesting.cmake)
+if(TubeVote_BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(Modules/Core)
+add_subdirectory(Modules/Sources)
+add_subdirectory(Modules/Graph)
+add_subdirectory(Testing)
+
+if(TubeVote_BUILD_APPLICATIONS)
+  find_package(VTK 9 REQUIRED COMPONENTS
+    CommonCore CommonDataModel IOXML IOLegacy IOPLY IOGeometry FiltersCore)
+  add_subdirectory(Modules/IO)
+  add_subdirectory(Applications)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Examples/CMakeLists.txt)
+  add_subdirectory(Examples)
+endif()

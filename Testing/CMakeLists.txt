@@ -1,0 +1,10 @@
+# Test support: analytic phantoms (canal surfaces with a known centerline and
+# radius) and graph metrics, shared by tests, benchmarks and examples.
+file(GLOB testing_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/Phantoms/src/*.cxx)
+add_library(TubeVoteTesting STATIC ${testing_sources})
+target_include_directories(TubeVoteTesting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Phantoms/include)
+target_link_libraries(TubeVoteTesting PUBLIC TubeVoteGraph TubeVoteCore ${ITK_LIBRARIES})
+
+if(TubeVote_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/CMakeLists.txt)
+  add_subdirectory(Benchmarks)
+endif()

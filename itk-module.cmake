@@ -1,0 +1,26 @@
+# ITK module description, used only when TubeVote is built inside an ITK
+# source tree (as a remote module). A standalone build ignores this file.
+get_filename_component(MY_CURRENT_DIR "${CMAKE_CURRENT_LIST_FILE}" PATH)
+file(READ "${MY_CURRENT_DIR}/README.md" DOCUMENTATION)
+
+itk_module(TubeVote
+  DEPENDS
+    ITKCommon
+    ITKImageGrid
+    ITKImageIntensity
+    ITKImageFilterBase
+    ITKThresholding
+    ITKImageGradient
+    ITKSmoothing
+    ITKFastMarching
+    ITKConnectedComponents
+    ITKDistanceMap
+    ITKBinaryMathematicalMorphology
+    ITKMesh
+  TEST_DEPENDS
+    ITKTestKernel
+    ITKGoogleTest
+  DESCRIPTION
+    "${DOCUMENTATION}"
+  EXCLUDE_FROM_DEFAULT
+)
