@@ -25,6 +25,17 @@ struct RayMaximum
   float Distance{ -1.0f };
   /** Accumulation value of that voxel. */
   uint32_t Accumulation{ 0 };
+
+  bool
+  operator==(const RayMaximum & other) const
+  {
+    return Offset == other.Offset && Distance == other.Distance && Accumulation == other.Accumulation;
+  }
+  bool
+  operator!=(const RayMaximum & other) const
+  {
+    return !(*this == other);
+  }
 };
 
 /** \class AccumulationConfidenceImageFilter

@@ -96,6 +96,10 @@ void
 AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputImage>::VerifyPreconditions()
   ITKv5_CONST
 {
+  if (this->GetPointSet() == nullptr)
+  {
+    itkExceptionMacro("No oriented point set: call SetPointSet() with the points that made the accumulation");
+  }
   Superclass::VerifyPreconditions();
   const double d = this->GetEffectiveAccumulationDistance();
   if (!std::isfinite(m_MaximumRadius) || m_MaximumRadius < 0.0 || !std::isfinite(m_AccumulationDistance) ||
@@ -103,10 +107,6 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
   {
     itkExceptionMacro("The accumulation distance must be positive and finite: MaximumRadius = "
                       << m_MaximumRadius << " mm, AccumulationDistance = " << m_AccumulationDistance << " mm");
-  }
-  if (this->GetPointSet() == nullptr)
-  {
-    itkExceptionMacro("No oriented point set: call SetPointSet() with the points that made the accumulation");
   }
 }
 
