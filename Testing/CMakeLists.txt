@@ -4,6 +4,7 @@ file(GLOB testing_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/Phantoms
 add_library(TubeVoteTesting STATIC ${testing_sources})
 target_include_directories(TubeVoteTesting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Phantoms/include)
 target_link_libraries(TubeVoteTesting PUBLIC TubeVoteGraph TubeVoteCore ${ITK_LIBRARIES})
+add_subdirectory(Phantoms/test)
 
 if(TubeVote_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/CMakeLists.txt)
   add_subdirectory(Benchmarks)

@@ -9,6 +9,8 @@
 #include "itkObjectFactory.h"
 #include "itkPoint.h"
 
+#include <cstdint>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -27,7 +29,12 @@ namespace itk
  *
  * Topology queries (degree, neighbours, connected components, branches) are
  * computed from the vertex and edge lists when asked; nothing derived is
- * cached, so the graph is always consistent after an edit.
+ * cached, so the graph is always consistent after an edit. The only extra
+ * state is an edge index (edge -> position in the edge list) kept in step with
+ * the edge list, so that AddEdge, HasEdge and RemoveEdge take O(1) expected
+ * time. RemoveEdge moves the last edge into the freed slot, so the edge order
+ * may change; nothing here depends on it. GetDegree scans the edges: use
+ * GetAdjacency() when you need the degree of many vertices.
  *
  * A *node* is a vertex whose degree is not 2 (endpoint: 1, junction: >= 3,
  * isolated: 0). A *branch* is a maximal chain of edges between two nodes; a
@@ -153,9 +160,19 @@ public:
   GetNumberOfCycles() const;
 
   /** Branches: maximal chains between nodes (see class comment), each as the
-   * ordered list of its vertex ids. Deterministic order. */
+   * ordered list of its vertex ids. Deterministic order: nodes are visited in
+   * increasing id and each of their unvisited edges, in increasing neighbour
+   * id, starts a branch that begins at that node; then every remaining cycle
+   * (no node on it) becomes one closed branch starting and ending at its
+   * lowest vertex id, walked towards the lower of its two neighbours. Every
+   * edge belongs to exactly one branch. Isolated vertices have no branch. */
   std::vector<VertexIdList>
   GetBranches() const;
+
+  /** Sum of the edge lengths along a vertex path such as a branch (consecutive
+   * vertices need not be joined by an edge; ids are checked). */
+  double
+  GetPathLength(const VertexIdList & path) const;
 
   /** Euclidean length of one edge, and the sum over all edges. */
   double
@@ -172,9 +189,24 @@ protected:
 private:
   void
   CheckId(VertexIdType id) const;
+  void
+  RebuildEdgeIndex();
 
-  VertexContainer m_Vertices;
-  EdgeContainer   m_Edges;
+  /** Hash of an edge (a < b) for the edge index. */
+  struct EdgeHash
+  {
+    std::size_t
+    operator()(const EdgeType & e) const noexcept
+    {
+      const auto a = static_cast<std::uint64_t>(e.first);
+      const auto b = static_cast<std::uint64_t>(e.second);
+      return static_cast<std::size_t>((a * 0x9E3779B97F4A7C15ULL) ^ (b + 0x7F4A7C159E3779B9ULL + (a << 6) + (a >> 2)));
+    }
+  };
+
+  VertexContainer                                   m_Vertices;
+  EdgeContainer                                     m_Edges;
+  std::unordered_map<EdgeType, std::size_t, EdgeHash> m_EdgeIndex;
 };
 } // namespace itk
 

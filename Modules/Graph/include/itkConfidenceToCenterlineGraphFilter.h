@@ -1,0 +1,207 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkConfidenceToCenterlineGraphFilter_h
+#define itkConfidenceToCenterlineGraphFilter_h
+
+#include "itkCenterlineGraph.h"
+#include "itkImage.h"
+#include "itkProcessObject.h"
+
+namespace itk
+{
+/** \class ConfidenceToCenterlineGraphFilter
+ * \brief Geodesic centerline graph from the confidence, accumulation and
+ * radius maps (Kerautret et al., ICPR 2016, Sec. III and Fig. 6).
+ *
+ * 1. Centerline voxels: confidence >= ConfidenceThreshold and accumulation >=
+ *    MinimumAccumulation. The work is done on their bounding box grown by the
+ *    dilation distance, so a small object in a big volume costs little.
+ * 2. They are dilated by DilationDistance (mm, by a Maurer distance map, so
+ *    the dilation is a true ball in physical space even for anisotropic
+ *    spacing) so that neighbouring centerline voxels connect.
+ * 3. Connected components (face connectivity) of the dilated set; each with
+ *    at least MinimumComponentSize centerline voxels is kept, up to
+ *    MaximumNumberOfComponents (largest first; 0 = no limit). The number
+ *    dropped for either reason is reported.
+ * 4. One fast marching (ITK's FastMarchingImageFilter, unit speed inside the
+ *    set, zero outside) from one start voxel per component: the centerline
+ *    voxel of largest accumulation, or of largest radius (StartRule); or the
+ *    set voxel nearest to StartPoint for the component that holds it.
+ * 5. The geodesic distance is cut into intervals of GeodesicInterval (mm);
+ *    the voxels of each interval are split into connected components (ITK's
+ *    ScalarConnectedComponentImageFilter), each making one vertex at the
+ *    barycentre of its centerline voxels (of all its voxels if it has none).
+ *    Vertices of adjacent regions in consecutive intervals are joined: a
+ *    split region marks a branching, and fronts meeting around a loop close
+ *    a cycle.
+ *
+ * Vertex radius: the mean distance of all the rays whose maximum lies in the
+ * region, i.e. the mean of the radius image over the region's centerline
+ * voxels weighted by their votes (confidence x accumulation). A vertex whose
+ * region holds no voted voxel takes the radius of its nearest neighbour in
+ * the graph. Vertex accumulation: the largest in the region; confidence: the
+ * mean over its centerline voxels.
+ *
+ * Defaults follow the reference code in voxels times the grid step h (the
+ * largest spacing): DilationDistance 2h, GeodesicInterval 3h (0 = these
+ * defaults); ConfidenceThreshold 0.5; MinimumAccumulation 0;
+ * MinimumComponentSize 2 voxels. The filter throws when no voxel passes the
+ * threshold, naming the largest confidence found. Graph coordinates are
+ * physical (LPS for ITK images).
+ *
+ * \sa AccumulationConfidenceImageFilter, CenterlineGraph
+ * \ingroup TubeVoteGraph
+ */
+template <typename TConfidenceImage = Image<float, 3>,
+          typename TAccumulationImage = Image<uint32_t, 3>,
+          typename TRadiusImage = TConfidenceImage>
+class ITK_TEMPLATE_EXPORT ConfidenceToCenterlineGraphFilter : public ProcessObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ConfidenceToCenterlineGraphFilter);
+
+  using Self = ConfidenceToCenterlineGraphFilter;
+  using Superclass = ProcessObject;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(ConfidenceToCenterlineGraphFilter, ProcessObject);
+
+  static constexpr unsigned int ImageDimension = TConfidenceImage::ImageDimension;
+  static_assert(ImageDimension == 3, "The centerline graph is three-dimensional");
+
+  using ConfidenceImageType = TConfidenceImage;
+  using AccumulationImageType = TAccumulationImage;
+  using RadiusImageType = TRadiusImage;
+  using GraphType = CenterlineGraph;
+  using PointType = typename ConfidenceImageType::PointType;
+  using RegionType = typename ConfidenceImageType::RegionType;
+
+  enum class StartRuleEnum
+  {
+    MaximumAccumulation,
+    MaximumRadius
+  };
+
+  void
+  SetConfidenceImage(const ConfidenceImageType * image)
+  {
+    this->SetNthInput(0, const_cast<ConfidenceImageType *>(image));
+  }
+  const ConfidenceImageType *
+  GetConfidenceImage() const
+  {
+    return static_cast<const ConfidenceImageType *>(this->ProcessObject::GetInput(0));
+  }
+  void
+  SetAccumulationImage(const AccumulationImageType * image)
+  {
+    this->SetNthInput(1, const_cast<AccumulationImageType *>(image));
+  }
+  const AccumulationImageType *
+  GetAccumulationImage() const
+  {
+    return static_cast<const AccumulationImageType *>(this->ProcessObject::GetInput(1));
+  }
+  void
+  SetRadiusImage(const RadiusImageType * image)
+  {
+    this->SetNthInput(2, const_cast<RadiusImageType *>(image));
+  }
+  const RadiusImageType *
+  GetRadiusImage() const
+  {
+    return static_cast<const RadiusImageType *>(this->ProcessObject::GetInput(2));
+  }
+
+  GraphType *
+  GetOutput()
+  {
+    return static_cast<GraphType *>(this->ProcessObject::GetOutput(0));
+  }
+
+  /** Centerline voxels have at least this confidence. Default 0.5. */
+  itkSetMacro(ConfidenceThreshold, double);
+  itkGetConstMacro(ConfidenceThreshold, double);
+  /** ... and at least this accumulation. Default 0. */
+  itkSetMacro(MinimumAccumulation, double);
+  itkGetConstMacro(MinimumAccumulation, double);
+  /** Dilation radius, mm. Default 0: twice the grid step. */
+  itkSetMacro(DilationDistance, double);
+  itkGetConstMacro(DilationDistance, double);
+  /** Geodesic interval deltaG, mm. Default 0: three grid steps. Must be at
+   * least the largest spacing. */
+  itkSetMacro(GeodesicInterval, double);
+  itkGetConstMacro(GeodesicInterval, double);
+  itkSetEnumMacro(StartRule, StartRuleEnum);
+  itkGetEnumMacro(StartRule, StartRuleEnum);
+  /** Largest number of components kept, largest first. Default 0: all. */
+  itkSetMacro(MaximumNumberOfComponents, SizeValueType);
+  itkGetConstMacro(MaximumNumberOfComponents, SizeValueType);
+  /** Components with fewer centerline voxels are dropped. Default 2. */
+  itkSetMacro(MinimumComponentSize, SizeValueType);
+  itkGetConstMacro(MinimumComponentSize, SizeValueType);
+
+  /** Optional start point (physical): the component holding the set voxel
+   * nearest to it starts there, even when the point lies outside the set. */
+  void
+  SetStartPoint(const PointType & point);
+  void
+  ClearStartPoint();
+
+  /** The distances in use (mm), after defaults are resolved. */
+  double
+  GetEffectiveDilationDistance() const;
+  double
+  GetEffectiveGeodesicInterval() const;
+
+  /** After Update(): centerline voxels, components kept and dropped. */
+  itkGetConstMacro(NumberOfCenterlineVoxels, SizeValueType);
+  itkGetConstMacro(NumberOfComponents, SizeValueType);
+  itkGetConstMacro(NumberOfDroppedComponents, SizeValueType);
+
+  using Superclass::MakeOutput;
+  DataObjectPointer
+  MakeOutput(DataObjectPointerArraySizeType idx) override;
+
+protected:
+  ConfidenceToCenterlineGraphFilter();
+  ~ConfidenceToCenterlineGraphFilter() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  GenerateData() override;
+
+private:
+  double
+  GetGridStep() const;
+
+  double        m_ConfidenceThreshold{ 0.5 };
+  double        m_MinimumAccumulation{ 0.0 };
+  double        m_DilationDistance{ 0.0 };
+  double        m_GeodesicInterval{ 0.0 };
+  StartRuleEnum m_StartRule{ StartRuleEnum::MaximumAccumulation };
+  SizeValueType m_MaximumNumberOfComponents{ 0 };
+  SizeValueType m_MinimumComponentSize{ 2 };
+  PointType     m_StartPoint{ 0.0 };
+  bool          m_HasStartPoint{ false };
+
+  SizeValueType m_NumberOfCenterlineVoxels{ 0 };
+  SizeValueType m_NumberOfComponents{ 0 };
+  SizeValueType m_NumberOfDroppedComponents{ 0 };
+};
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkConfidenceToCenterlineGraphFilter.hxx"
+#endif
+
+#endif

@@ -1,0 +1,640 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkConfidenceToCenterlineGraphFilter_hxx
+#define itkConfidenceToCenterlineGraphFilter_hxx
+
+#include "itkBinaryThresholdImageFilter.h"
+#include "itkConnectedComponentImageFilter.h"
+#include "itkFastMarchingImageFilter.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageRegionIterator.h"
+#include "itkScalarConnectedComponentImageFilter.h"
+#include "itkSignedMaurerDistanceMapImageFilter.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_set>
+#include <vector>
+
+namespace itk
+{
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::
+  ConfidenceToCenterlineGraphFilter()
+{
+  this->SetNumberOfRequiredInputs(3);
+  this->SetNumberOfRequiredOutputs(1);
+  this->SetNthOutput(0, this->MakeOutput(0));
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+DataObject::Pointer
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::MakeOutput(
+  DataObjectPointerArraySizeType)
+{
+  return GraphType::New().GetPointer();
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+void
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::SetStartPoint(
+  const PointType & point)
+{
+  if (!m_HasStartPoint || point != m_StartPoint)
+  {
+    m_StartPoint = point;
+    m_HasStartPoint = true;
+    this->Modified();
+  }
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+void
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::ClearStartPoint()
+{
+  if (m_HasStartPoint)
+  {
+    m_HasStartPoint = false;
+    this->Modified();
+  }
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+double
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GetGridStep() const
+{
+  const auto * image = this->GetConfidenceImage();
+  double       h = 0.0;
+  for (unsigned int k = 0; k < ImageDimension; ++k)
+  {
+    h = std::max(h, image ? image->GetSpacing()[k] : 1.0);
+  }
+  return h;
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+double
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GetEffectiveDilationDistance()
+  const
+{
+  return m_DilationDistance > 0.0 ? m_DilationDistance : 2.0 * this->GetGridStep();
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+double
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GetEffectiveGeodesicInterval()
+  const
+{
+  return m_GeodesicInterval > 0.0 ? m_GeodesicInterval : 3.0 * this->GetGridStep();
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+void
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::VerifyPreconditions()
+  ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  if (!std::isfinite(m_ConfidenceThreshold) || m_ConfidenceThreshold < 0.0 || m_ConfidenceThreshold > 1.0)
+  {
+    itkExceptionMacro("ConfidenceThreshold must lie in [0, 1], got " << m_ConfidenceThreshold);
+  }
+  if (!std::isfinite(m_MinimumAccumulation) || m_MinimumAccumulation < 0.0)
+  {
+    itkExceptionMacro("MinimumAccumulation must be non-negative, got " << m_MinimumAccumulation);
+  }
+  if (!std::isfinite(m_DilationDistance) || m_DilationDistance < 0.0)
+  {
+    itkExceptionMacro("DilationDistance must be non-negative and finite, got " << m_DilationDistance << " mm");
+  }
+  if (!std::isfinite(m_GeodesicInterval) || m_GeodesicInterval < 0.0)
+  {
+    itkExceptionMacro("GeodesicInterval must be non-negative and finite, got " << m_GeodesicInterval << " mm");
+  }
+  const double h = this->GetGridStep();
+  if (this->GetEffectiveGeodesicInterval() < h)
+  {
+    itkExceptionMacro("GeodesicInterval (" << this->GetEffectiveGeodesicInterval()
+                                           << " mm) must be at least the largest voxel spacing (" << h << " mm)");
+  }
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+void
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GenerateInputRequestedRegion()
+{
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    if (auto * image = dynamic_cast<ImageBase<ImageDimension> *>(this->ProcessObject::GetInput(i)))
+    {
+      image->SetRequestedRegionToLargestPossibleRegion();
+    }
+  }
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+void
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GenerateData()
+{
+  using MaskImageType = Image<uint8_t, ImageDimension>;
+  using FloatImageType = Image<float, ImageDimension>;
+  using LabelImageType = Image<uint32_t, ImageDimension>;
+
+  const ConfidenceImageType *   confidence = this->GetConfidenceImage();
+  const AccumulationImageType * accumulation = this->GetAccumulationImage();
+  const RadiusImageType *       radius = this->GetRadiusImage();
+  GraphType *                   graph = this->GetOutput();
+  graph->Initialize();
+
+  const RegionType region = confidence->GetLargestPossibleRegion();
+  if (accumulation->GetLargestPossibleRegion() != region || radius->GetLargestPossibleRegion() != region)
+  {
+    itkExceptionMacro("The confidence, accumulation and radius images must share one grid: sizes "
+                      << region.GetSize() << ", " << accumulation->GetLargestPossibleRegion().GetSize() << ", "
+                      << radius->GetLargestPossibleRegion().GetSize());
+  }
+  const double threshold = m_ConfidenceThreshold;
+  const double minimumAccumulation = m_MinimumAccumulation;
+  auto         isCenter = [threshold, minimumAccumulation](double c, double a) {
+    return c > 0.0 && c >= threshold && a >= minimumAccumulation;
+  };
+
+  // 1. Centerline voxels and their bounding box.
+  using IndexType = typename RegionType::IndexType;
+  IndexType lo;
+  IndexType hi;
+  lo.Fill(NumericTraits<IndexValueType>::max());
+  hi.Fill(NumericTraits<IndexValueType>::NonpositiveMin());
+  m_NumberOfCenterlineVoxels = 0;
+  double largestConfidence = 0.0;
+  {
+    ImageRegionConstIteratorWithIndex<ConfidenceImageType> cit(confidence, region);
+    ImageRegionConstIterator<AccumulationImageType>        ait(accumulation, region);
+    for (; !cit.IsAtEnd(); ++cit, ++ait)
+    {
+      const double c = cit.Get();
+      largestConfidence = std::max(largestConfidence, c);
+      if (isCenter(c, ait.Get()))
+      {
+        ++m_NumberOfCenterlineVoxels;
+        const IndexType & idx = cit.GetIndex();
+        for (unsigned int k = 0; k < ImageDimension; ++k)
+        {
+          lo[k] = std::min(lo[k], idx[k]);
+          hi[k] = std::max(hi[k], idx[k]);
+        }
+      }
+    }
+  }
+  if (m_NumberOfCenterlineVoxels == 0)
+  {
+    itkExceptionMacro("No centerline voxel: no voxel has confidence >= "
+                      << threshold << " and accumulation >= " << minimumAccumulation
+                      << " (largest confidence: " << largestConfidence << ")");
+  }
+  this->UpdateProgress(0.1f);
+
+  // 2. Crop to the bounding box grown by the dilation distance.
+  const double dilation = this->GetEffectiveDilationDistance();
+  const double interval = this->GetEffectiveGeodesicInterval();
+  const auto   spacing = confidence->GetSpacing();
+  RegionType   crop;
+  for (unsigned int k = 0; k < ImageDimension; ++k)
+  {
+    const auto margin = static_cast<IndexValueType>(std::ceil(dilation / spacing[k])) + 1;
+    const auto first = std::max(lo[k] - margin, region.GetIndex()[k]);
+    const auto last =
+      std::min(hi[k] + margin, region.GetIndex()[k] + static_cast<IndexValueType>(region.GetSize()[k]) - 1);
+    crop.SetIndex(k, first);
+    crop.SetSize(k, static_cast<SizeValueType>(last - first + 1));
+  }
+  typename ConfidenceImageType::PointType cropOrigin;
+  confidence->TransformIndexToPhysicalPoint(crop.GetIndex(), cropOrigin);
+  auto makeImage = [&](auto image) {
+    typename RegionType::SizeType size = crop.GetSize();
+    image->SetRegions(size);
+    image->SetSpacing(spacing);
+    image->SetOrigin(cropOrigin);
+    image->SetDirection(confidence->GetDirection());
+    image->Allocate(true);
+    return image;
+  };
+  auto mask = makeImage(MaskImageType::New());
+  {
+    ImageRegionConstIterator<ConfidenceImageType>   cit(confidence, crop);
+    ImageRegionConstIterator<AccumulationImageType> ait(accumulation, crop);
+    ImageRegionIterator<MaskImageType>              mit(mask, mask->GetLargestPossibleRegion());
+    for (; !cit.IsAtEnd(); ++cit, ++ait, ++mit)
+    {
+      mit.Set(isCenter(cit.Get(), ait.Get()) ? 1 : 0);
+    }
+  }
+
+  // 3. Dilation by a physical-space distance map.
+  typename MaskImageType::Pointer dilated;
+  {
+    using DistanceType = SignedMaurerDistanceMapImageFilter<MaskImageType, FloatImageType>;
+    auto distance = DistanceType::New();
+    distance->SetInput(mask);
+    distance->SetUseImageSpacing(true);
+    distance->SetSquaredDistance(false);
+    distance->SetInsideIsPositive(false);
+    distance->SetBackgroundValue(0);
+    distance->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    using ThresholdType = BinaryThresholdImageFilter<FloatImageType, MaskImageType>;
+    auto within = ThresholdType::New();
+    within->SetInput(distance->GetOutput());
+    within->SetLowerThreshold(NumericTraits<float>::NonpositiveMin());
+    within->SetUpperThreshold(static_cast<float>(dilation));
+    within->SetInsideValue(1);
+    within->SetOutsideValue(0);
+    within->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    within->Update();
+    dilated = within->GetOutput();
+    dilated->DisconnectPipeline();
+  }
+  this->UpdateProgress(0.25f);
+
+  // 4. Components of the dilated set, ranked by their centerline voxels.
+  typename LabelImageType::Pointer components;
+  {
+    using ComponentsType = ConnectedComponentImageFilter<MaskImageType, LabelImageType>;
+    auto cc = ComponentsType::New();
+    cc->SetInput(dilated);
+    cc->SetFullyConnected(false); // fast marching propagates through faces
+    cc->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    cc->Update();
+    components = cc->GetOutput();
+    components->DisconnectPipeline();
+  }
+  const SizeValueType voxels = crop.GetNumberOfPixels();
+  const uint32_t *    componentBuffer = components->GetBufferPointer();
+  const uint8_t *     maskBuffer = mask->GetBufferPointer();
+  uint32_t            numberOfComponents = 0;
+  for (SizeValueType v = 0; v < voxels; ++v)
+  {
+    numberOfComponents = std::max(numberOfComponents, componentBuffer[v]);
+  }
+  std::vector<SizeValueType> centerCount(numberOfComponents + 1, 0);
+  for (SizeValueType v = 0; v < voxels; ++v)
+  {
+    centerCount[componentBuffer[v]] += maskBuffer[v];
+  }
+  std::vector<uint32_t> ranked;
+  for (uint32_t c = 1; c <= numberOfComponents; ++c)
+  {
+    if (centerCount[c] >= std::max<SizeValueType>(1, m_MinimumComponentSize))
+    {
+      ranked.push_back(c);
+    }
+  }
+  std::stable_sort(ranked.begin(), ranked.end(), [&centerCount](uint32_t a, uint32_t b) {
+    return centerCount[a] > centerCount[b];
+  });
+  if (m_MaximumNumberOfComponents > 0 && ranked.size() > m_MaximumNumberOfComponents)
+  {
+    ranked.resize(m_MaximumNumberOfComponents);
+  }
+  m_NumberOfComponents = ranked.size();
+  m_NumberOfDroppedComponents = numberOfComponents - ranked.size();
+  if (ranked.empty())
+  {
+    itkExceptionMacro("No component of the centerline set has at least " << m_MinimumComponentSize
+                                                                          << " centerline voxels");
+  }
+  // kept[c]: rank + 1 of component c, 0 when dropped.
+  std::vector<uint32_t> kept(numberOfComponents + 1, 0);
+  for (std::size_t i = 0; i < ranked.size(); ++i)
+  {
+    kept[ranked[i]] = static_cast<uint32_t>(i + 1);
+  }
+
+  // Offsets of the crop voxels in the full input buffers.
+  const auto                  cropSize = crop.GetSize();
+  const auto                  fullSize = region.GetSize();
+  const auto *                confBuffer = confidence->GetBufferPointer();
+  const auto *                accBuffer = accumulation->GetBufferPointer();
+  const auto *                radBuffer = radius->GetBufferPointer();
+  const IndexType             cropStart = crop.GetIndex();
+  const IndexType             fullStart = region.GetIndex();
+  auto                        fullOffset = [&](SizeValueType x, SizeValueType y, SizeValueType z) {
+    return static_cast<SizeValueType>(cropStart[0] - fullStart[0] + x) +
+           fullSize[0] * (static_cast<SizeValueType>(cropStart[1] - fullStart[1] + y) +
+                          fullSize[1] * static_cast<SizeValueType>(cropStart[2] - fullStart[2] + z));
+  };
+  auto indexOf = [&cropSize](SizeValueType v) {
+    typename LabelImageType::IndexType idx;
+    idx[0] = static_cast<IndexValueType>(v % cropSize[0]);
+    idx[1] = static_cast<IndexValueType>((v / cropSize[0]) % cropSize[1]);
+    idx[2] = static_cast<IndexValueType>(v / (cropSize[0] * cropSize[1]));
+    return idx;
+  };
+  auto fullOffsetOf = [&](SizeValueType v) {
+    const auto idx = indexOf(v);
+    return fullOffset(idx[0], idx[1], idx[2]);
+  };
+
+  // Start voxels: one per kept component.
+  std::vector<SizeValueType> seed(ranked.size() + 1, std::numeric_limits<SizeValueType>::max());
+  std::vector<double>        seedScore(ranked.size() + 1, -1.0);
+  for (SizeValueType v = 0; v < voxels; ++v)
+  {
+    const uint32_t k = kept[componentBuffer[v]];
+    if (k == 0 || !maskBuffer[v])
+    {
+      continue;
+    }
+    const SizeValueType f = fullOffsetOf(v);
+    const double score = m_StartRule == StartRuleEnum::MaximumRadius ? static_cast<double>(radBuffer[f])
+                                                                     : static_cast<double>(accBuffer[f]);
+    if (score > seedScore[k])
+    {
+      seedScore[k] = score;
+      seed[k] = v;
+    }
+  }
+  if (m_HasStartPoint)
+  {
+    double        best = std::numeric_limits<double>::infinity();
+    SizeValueType bestVoxel = 0;
+    for (SizeValueType v = 0; v < voxels; ++v)
+    {
+      if (kept[componentBuffer[v]] == 0)
+      {
+        continue;
+      }
+      typename MaskImageType::PointType p;
+      mask->TransformIndexToPhysicalPoint(indexOf(v), p);
+      const double d = p.EuclideanDistanceTo(m_StartPoint);
+      if (d < best)
+      {
+        best = d;
+        bestVoxel = v;
+      }
+    }
+    seed[kept[componentBuffer[bestVoxel]]] = bestVoxel;
+  }
+
+  // 5. Geodesic distance from the start voxels, inside the kept set.
+  typename FloatImageType::Pointer arrival;
+  float                            unreached = 0.0f;
+  {
+    auto speed = makeImage(FloatImageType::New());
+    float * speedBuffer = speed->GetBufferPointer();
+    for (SizeValueType v = 0; v < voxels; ++v)
+    {
+      speedBuffer[v] = kept[componentBuffer[v]] ? 1.0f : 0.0f;
+    }
+    using MarchingType = FastMarchingImageFilter<FloatImageType, FloatImageType>;
+    auto marching = MarchingType::New();
+    auto trial = MarchingType::NodeContainer::New();
+    for (std::size_t k = 1; k < seed.size(); ++k)
+    {
+      typename MarchingType::NodeType node;
+      node.SetValue(0.0f);
+      node.SetIndex(indexOf(seed[k]));
+      trial->InsertElement(static_cast<unsigned int>(k - 1), node);
+    }
+    marching->SetInput(speed);
+    marching->SetTrialPoints(trial);
+    marching->SetNormalizationFactor(1.0);
+    marching->Update();
+    arrival = marching->GetOutput();
+    arrival->DisconnectPipeline();
+    // FastMarchingImageFilter marks unreached voxels with max() / 2 (its
+    // protected LargeValue).
+    unreached = static_cast<float>(NumericTraits<float>::max() / 2.0);
+  }
+  this->UpdateProgress(0.55f);
+
+  // 6. Intervals of geodesic distance, split into connected regions.
+  auto levels = makeImage(LabelImageType::New());
+  {
+    uint32_t *    levelBuffer = levels->GetBufferPointer();
+    const float * t = arrival->GetBufferPointer();
+    for (SizeValueType v = 0; v < voxels; ++v)
+    {
+      levelBuffer[v] = (kept[componentBuffer[v]] && t[v] < unreached)
+                         ? static_cast<uint32_t>(std::floor(t[v] / interval)) + 1
+                         : 0;
+    }
+  }
+  arrival = nullptr;
+  typename LabelImageType::Pointer regions;
+  {
+    using RegionsType = ScalarConnectedComponentImageFilter<LabelImageType, LabelImageType, LabelImageType>;
+    auto split = RegionsType::New();
+    split->SetInput(levels);
+    split->SetMaskImage(levels);
+    split->SetDistanceThreshold(0);
+    split->SetFullyConnected(false);
+    split->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    split->Update();
+    regions = split->GetOutput();
+    regions->DisconnectPipeline();
+  }
+  this->UpdateProgress(0.75f);
+
+  // 7. One vertex per region.
+  const uint32_t * regionBuffer = regions->GetBufferPointer();
+  const uint32_t * levelBuffer = levels->GetBufferPointer();
+  uint32_t         numberOfRegions = 0;
+  for (SizeValueType v = 0; v < voxels; ++v)
+  {
+    numberOfRegions = std::max(numberOfRegions, regionBuffer[v]);
+  }
+  struct RegionStats
+  {
+    double   center[3]{ 0, 0, 0 };
+    double   all[3]{ 0, 0, 0 };
+    double   centerCount{ 0 };
+    double   allCount{ 0 };
+    double   radiusSum{ 0 };
+    double   radiusWeight{ 0 };
+    double   confidenceSum{ 0 };
+    double   maxCenterAccumulation{ 0 };
+    double   maxAccumulation{ 0 };
+    uint32_t level{ 0 };
+    uint32_t component{ 0 };
+  };
+  std::vector<RegionStats> stats(numberOfRegions + 1);
+  {
+    ImageRegionConstIteratorWithIndex<LabelImageType> it(regions, regions->GetLargestPossibleRegion());
+    for (SizeValueType v = 0; !it.IsAtEnd(); ++it, ++v)
+    {
+      const uint32_t r = it.Get();
+      if (r == 0)
+      {
+        continue;
+      }
+      RegionStats & s = stats[r];
+      typename LabelImageType::PointType p;
+      regions->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+      const SizeValueType f = fullOffsetOf(v);
+      const double        a = accBuffer[f];
+      s.level = levelBuffer[v];
+      s.component = kept[componentBuffer[v]];
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        s.all[k] += p[k];
+      }
+      s.allCount += 1.0;
+      s.maxAccumulation = std::max(s.maxAccumulation, a);
+      if (maskBuffer[v])
+      {
+        const double c = confBuffer[f];
+        const double rr = radBuffer[f];
+        for (unsigned int k = 0; k < 3; ++k)
+        {
+          s.center[k] += p[k];
+        }
+        s.centerCount += 1.0;
+        s.confidenceSum += c;
+        s.maxCenterAccumulation = std::max(s.maxCenterAccumulation, a);
+        if (rr > 0.0)
+        {
+          s.radiusSum += c * a * rr;
+          s.radiusWeight += c * a;
+        }
+      }
+    }
+  }
+
+  // Vertex order: by component, then geodesic level, then region label.
+  // Region labels may have gaps: keep the labels that hold voxels.
+  std::vector<uint32_t> order;
+  for (uint32_t r = 1; r <= numberOfRegions; ++r)
+  {
+    if (stats[r].allCount > 0)
+    {
+      order.push_back(r);
+    }
+  }
+  std::sort(order.begin(), order.end(), [&stats](uint32_t a, uint32_t b) {
+    if (stats[a].component != stats[b].component)
+    {
+      return stats[a].component < stats[b].component;
+    }
+    if (stats[a].level != stats[b].level)
+    {
+      return stats[a].level < stats[b].level;
+    }
+    return a < b;
+  });
+  std::vector<GraphType::VertexIdType> vertexOf(numberOfRegions + 1, 0);
+  std::vector<bool>                    hasRadius;
+  for (const uint32_t r : order)
+  {
+    const RegionStats & s = stats[r];
+    GraphType::Vertex   vertex;
+    const bool          centred = s.centerCount > 0;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      vertex.Position[k] = centred ? s.center[k] / s.centerCount : s.all[k] / s.allCount;
+    }
+    vertex.Radius = s.radiusWeight > 0 ? s.radiusSum / s.radiusWeight : 0.0;
+    vertex.Accumulation = centred ? s.maxCenterAccumulation : s.maxAccumulation;
+    vertex.Confidence = centred ? s.confidenceSum / s.centerCount : 0.0;
+    vertexOf[r] = graph->AddVertex(vertex);
+    hasRadius.push_back(s.radiusWeight > 0);
+  }
+
+  // 8. Edges between face-adjacent regions of consecutive intervals.
+  {
+    std::unordered_set<uint64_t> pairs;
+    const SizeValueType          strides[3] = { 1, cropSize[0], cropSize[0] * cropSize[1] };
+    for (SizeValueType v = 0; v < voxels; ++v)
+    {
+      const uint32_t a = regionBuffer[v];
+      if (a == 0)
+      {
+        continue;
+      }
+      const auto idx = indexOf(v);
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        if (static_cast<SizeValueType>(idx[k]) + 1 >= cropSize[k])
+        {
+          continue;
+        }
+        const uint32_t b = regionBuffer[v + strides[k]];
+        if (b == 0 || b == a)
+        {
+          continue;
+        }
+        const auto la = static_cast<int64_t>(stats[a].level);
+        const auto lb = static_cast<int64_t>(stats[b].level);
+        if (std::abs(la - lb) == 1)
+        {
+          pairs.insert((static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
+        }
+      }
+    }
+    std::vector<uint64_t> sorted(pairs.begin(), pairs.end());
+    std::sort(sorted.begin(), sorted.end());
+    for (const uint64_t key : sorted)
+    {
+      graph->AddEdge(vertexOf[key >> 32], vertexOf[key & 0xffffffffu]);
+    }
+  }
+
+  // Vertices without a voted voxel take the radius of their nearest graph
+  // neighbour (breadth-first, in vertex order: deterministic).
+  {
+    const auto adjacency = graph->GetAdjacency();
+    bool       changed = true;
+    while (changed)
+    {
+      changed = false;
+      for (GraphType::VertexIdType i = 0; i < graph->GetNumberOfVertices(); ++i)
+      {
+        if (hasRadius[i])
+        {
+          continue;
+        }
+        for (const auto j : adjacency[i])
+        {
+          if (hasRadius[j])
+          {
+            auto vertex = graph->GetVertex(i);
+            vertex.Radius = graph->GetVertex(j).Radius;
+            graph->SetVertex(i, vertex);
+            hasRadius[i] = true;
+            changed = true;
+            break;
+          }
+        }
+      }
+    }
+  }
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+void
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::PrintSelf(std::ostream & os,
+                                                                                                 Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "ConfidenceThreshold: " << m_ConfidenceThreshold << std::endl;
+  os << indent << "MinimumAccumulation: " << m_MinimumAccumulation << std::endl;
+  os << indent << "DilationDistance: " << m_DilationDistance << " mm (effective "
+     << this->GetEffectiveDilationDistance() << " mm)" << std::endl;
+  os << indent << "GeodesicInterval: " << m_GeodesicInterval << " mm (effective "
+     << this->GetEffectiveGeodesicInterval() << " mm)" << std::endl;
+  os << indent << "StartRule: " << static_cast<int>(m_StartRule) << std::endl;
+  os << indent << "MaximumNumberOfComponents: " << m_MaximumNumberOfComponents << std::endl;
+  os << indent << "MinimumComponentSize: " << m_MinimumComponentSize << std::endl;
+  os << indent << "StartPoint: " << (m_HasStartPoint ? "" : "(none) ") << m_StartPoint << std::endl;
+  os << indent << "NumberOfCenterlineVoxels: " << m_NumberOfCenterlineVoxels << std::endl;
+  os << indent << "NumberOfComponents: " << m_NumberOfComponents << std::endl;
+  os << indent << "NumberOfDroppedComponents: " << m_NumberOfDroppedComponents << std::endl;
+}
+} // namespace itk
+
+#endif

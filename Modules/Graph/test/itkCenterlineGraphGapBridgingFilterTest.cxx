@@ -1,0 +1,251 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#include "itkCenterlineGraphGapBridgingFilter.h"
+#include "itkCenterlineGraphSpurPruningFilter.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace
+{
+using GraphType = itk::CenterlineGraph;
+using FilterType = itk::CenterlineGraphGapBridgingFilter;
+using Id = GraphType::VertexIdType;
+
+Id
+AddPoint(GraphType * g, double x, double y, double z = 0.0, double radius = 1.0)
+{
+  GraphType::Vertex v;
+  v.Position[0] = x;
+  v.Position[1] = y;
+  v.Position[2] = z;
+  v.Radius = radius;
+  return g->AddVertex(v);
+}
+
+// Chain of `count` vertices from (x0, y0) with step (dx, dy); returns the first id.
+Id
+AddChain(GraphType * g, double x0, double y0, double dx, double dy, int count)
+{
+  const Id first = g->GetNumberOfVertices();
+  for (int k = 0; k < count; ++k)
+  {
+    AddPoint(g, x0 + k * dx, y0 + k * dy);
+    if (k > 0)
+    {
+      g->AddEdge(first + k - 1, first + k);
+    }
+  }
+  return first;
+}
+
+GraphType::Pointer
+RunFilter(const GraphType * input, FilterType * filter)
+{
+  filter->SetInput(input);
+  filter->Update();
+  return filter->GetOutput();
+}
+} // namespace
+
+TEST(CenterlineGraphGapBridgingFilter, CollinearChainsAcrossTwoRadiiGapJoin)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, 0, 1, 0, 11);  // ids 0..10, x = 0..10
+  AddChain(g, 12, 0, 1, 0, 11); // ids 11..21, x = 12..22 (gap 2 r)
+  ASSERT_EQ(g->GetNumberOfComponents(), 2u);
+  auto filter = FilterType::New();
+  auto out = RunFilter(g, filter);
+  EXPECT_EQ(filter->GetNumberOfBridges(), 1u);
+  EXPECT_EQ(out->GetNumberOfComponents(), 1u);
+  EXPECT_TRUE(out->HasEdge(10, 11));
+  EXPECT_EQ(out->GetNumberOfEdges(), 21u);
+  EXPECT_EQ(out->GetBranches().size(), 1u);
+  EXPECT_DOUBLE_EQ(out->GetTotalLength(), 22.0);
+  EXPECT_EQ(g->GetNumberOfComponents(), 2u); // input untouched
+}
+
+TEST(CenterlineGraphGapBridgingFilter, ParallelChainsSideBySideDoNotJoin)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, 0, 1, 0, 11);
+  AddChain(g, 0, 1, 1, 0, 11); // 1 r beside, pointing the same way
+  auto filter = FilterType::New();
+  auto out = RunFilter(g, filter);
+  EXPECT_EQ(filter->GetNumberOfBridges(), 0u);
+  EXPECT_EQ(out->GetNumberOfComponents(), 2u);
+  EXPECT_EQ(out->GetNumberOfEdges(), 20u);
+}
+
+TEST(CenterlineGraphGapBridgingFilter, GapAndAngleLimits)
+{
+  // Gap of 5 r: too far for the default factor 4, fine for 6.
+  auto far = GraphType::New();
+  AddChain(far, 0, 0, 1, 0, 6);
+  AddChain(far, 10, 0, 1, 0, 6);
+  auto filter = FilterType::New();
+  RunFilter(far, filter);
+  EXPECT_EQ(filter->GetNumberOfBridges(), 0u);
+  filter->SetMaximumGapFactor(6.0);
+  filter->Update();
+  EXPECT_EQ(filter->GetNumberOfBridges(), 1u);
+  EXPECT_EQ(filter->GetOutput()->GetNumberOfComponents(), 1u);
+
+  // An isolated vertex (a fragment with no direction of its own) off to the
+  // side: the bridge would turn by atan(2.5 / 2) = 51 deg.
+  auto side = GraphType::New();
+  AddChain(side, 0, 0, 1, 0, 6); // endpoint 5 at (5, 0), facing +x
+  AddPoint(side, 7, 2.5);        // id 6
+  auto angled = FilterType::New();
+  RunFilter(side, angled);
+  EXPECT_EQ(angled->GetNumberOfBridges(), 0u);
+  angled->SetMaximumAngle(60.0);
+  angled->Update();
+  EXPECT_EQ(angled->GetNumberOfBridges(), 1u);
+  EXPECT_TRUE(angled->GetOutput()->HasEdge(5, 6));
+}
+
+TEST(CenterlineGraphGapBridgingFilter, PrefersFacingEndpointOverCloserInteriorVertex)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, 0, 1, 0, 11);          // A: ids 0..10, endpoint 10 at (10, 0) facing +x
+  AddChain(g, 11.5, -3, 0, 1, 7);       // C: ids 11..17, vertical at x = 11.5; id 14 at (11.5, 0)
+  const Id f = AddChain(g, 13, 0, 1, 0, 6); // B: ids 18..23, endpoint 18 at (13, 0) facing -x
+  auto filter = FilterType::New();
+  auto out = RunFilter(g, filter);
+  // 14 is closer (1.5) and within the angle, but 18 faces back at 10 (3.0).
+  EXPECT_EQ(filter->GetNumberOfBridges(), 1u);
+  EXPECT_TRUE(out->HasEdge(10, f));
+  EXPECT_FALSE(out->HasEdge(10, 14));
+  EXPECT_EQ(out->GetNumberOfComponents(), 2u);
+}
+
+TEST(CenterlineGraphGapBridgingFilter, ClosestInteriorVertexWhenNoEndpointFaces)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, 0, 1, 0, 11);    // endpoint 10 at (10, 0)
+  AddChain(g, 12, -3, 0, 1, 7);   // vertical at x = 12: id 14 at (12, 0) is 2 away
+  auto filter = FilterType::New();
+  auto out = RunFilter(g, filter);
+  EXPECT_EQ(filter->GetNumberOfBridges(), 1u);
+  EXPECT_TRUE(out->HasEdge(10, 14));
+  EXPECT_EQ(out->GetJunctions(), GraphType::VertexIdList{ 14 });
+}
+
+TEST(CenterlineGraphGapBridgingFilter, ManyFragmentsBecomeOneTreeQuickly)
+{
+  // 2000 collinear fragments of 50 vertices (100k vertices) with 2 r gaps,
+  // on a gentle arc in 3D so the grid is really 3D.
+  auto      g = GraphType::New();
+  const int fragments = 2000;
+  const int perFragment = 50;
+  for (int f = 0; f < fragments; ++f)
+  {
+    const Id first = g->GetNumberOfVertices();
+    for (int k = 0; k < perFragment; ++k)
+    {
+      const double s = f * (perFragment + 1) + k; // one missing step per gap
+      AddPoint(g, s, 0.0, 0.0001 * s);
+      if (k > 0)
+      {
+        g->AddEdge(first + k - 1, first + k);
+      }
+    }
+  }
+  ASSERT_EQ(g->GetNumberOfComponents(), static_cast<std::size_t>(fragments));
+  const auto start = std::chrono::steady_clock::now();
+  auto       filter = FilterType::New();
+  auto       out = RunFilter(g, filter);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(filter->GetNumberOfBridges(), static_cast<std::size_t>(fragments - 1));
+  EXPECT_EQ(out->GetNumberOfComponents(), 1u);
+  EXPECT_EQ(out->GetNumberOfCycles(), 0u);
+  EXPECT_EQ(out->GetEndpoints().size(), 2u);
+  EXPECT_LT(seconds, 5.0);
+}
+
+TEST(CenterlineGraphGapBridgingFilter, ChainOfThreeFragmentsIsDeterministic)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, 0, 1, 0, 5);
+  AddChain(g, 6.5, 0, 1, 0, 5);
+  AddChain(g, 13, 0, 1, 0, 5);
+  auto a = FilterType::New();
+  auto b = FilterType::New();
+  auto outA = RunFilter(g, a);
+  auto outB = RunFilter(g, b);
+  EXPECT_EQ(a->GetNumberOfBridges(), 2u);
+  EXPECT_EQ(outA->GetNumberOfComponents(), 1u);
+  EXPECT_EQ(outA->GetEdges(), outB->GetEdges());
+  EXPECT_TRUE(outA->HasEdge(4, 5));
+  EXPECT_TRUE(outA->HasEdge(9, 10));
+}
+
+TEST(CenterlineGraphGapBridgingFilter, RingStaysRingAndWithinComponentClosesAnOpenRing)
+{
+  // A closed ring has no endpoint: unchanged.
+  const int n = 60;
+  auto      ring = GraphType::New();
+  for (int i = 0; i < n; ++i)
+  {
+    AddPoint(ring, 10 * std::cos(2 * M_PI * i / n), 10 * std::sin(2 * M_PI * i / n));
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    ring->AddEdge(i, (i + 1) % n);
+  }
+  ASSERT_EQ(ring->GetNumberOfCycles(), 1u);
+  auto filter = FilterType::New();
+  auto out = RunFilter(ring, filter);
+  EXPECT_EQ(filter->GetNumberOfBridges(), 0u);
+  EXPECT_EQ(out->GetNumberOfCycles(), 1u);
+  EXPECT_EQ(out->GetNumberOfEdges(), static_cast<std::size_t>(n));
+
+  // An open ring (two vertices missing, gap about 3.1 r): one component, so
+  // only BridgeWithinComponent closes it.
+  auto open = GraphType::New();
+  for (int i = 0; i < n - 2; ++i)
+  {
+    AddPoint(open, 10 * std::cos(2 * M_PI * i / n), 10 * std::sin(2 * M_PI * i / n));
+    if (i > 0)
+    {
+      open->AddEdge(i - 1, i);
+    }
+  }
+  auto within = FilterType::New();
+  RunFilter(open, within);
+  EXPECT_EQ(within->GetNumberOfBridges(), 0u);
+  within->BridgeWithinComponentOn();
+  within->Update();
+  EXPECT_EQ(within->GetNumberOfBridges(), 1u);
+  EXPECT_TRUE(within->GetOutput()->HasEdge(0, n - 3));
+  EXPECT_EQ(within->GetOutput()->GetNumberOfCycles(), 1u);
+
+  // A straight chain never bridges to itself, even with the option.
+  auto line = GraphType::New();
+  AddChain(line, 0, 0, 1, 0, 20);
+  auto self = FilterType::New();
+  self->BridgeWithinComponentOn();
+  RunFilter(line, self);
+  EXPECT_EQ(self->GetNumberOfBridges(), 0u);
+}
+
+TEST(CenterlineGraphGapBridgingFilter, BadParametersThrow)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, 0, 1, 0, 3);
+  auto filter = FilterType::New();
+  filter->SetInput(g);
+  filter->SetMaximumGapFactor(0.0);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  filter->SetMaximumGapFactor(4.0);
+  filter->SetMaximumAngle(200.0);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  filter->SetMaximumAngle(45.0);
+  filter->SetDirectionSampleCount(0);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+}
