@@ -1,0 +1,163 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkMeshToOrientedPointsFilter_h
+#define itkMeshToOrientedPointsFilter_h
+
+#include "itkMeshSource.h"
+#include "itkOrientedPointSet.h"
+
+#include <cstdint>
+#include <ostream>
+#include <vector>
+
+namespace itk
+{
+/** \brief Enums of MeshToOrientedPointsFilter.
+ * \ingroup TubeVoteSources */
+class MeshToOrientedPointsFilterEnums
+{
+public:
+  /** How the input faces are wound.
+   * Outward: counter-clockwise seen from outside (the usual convention), so
+   *          the inward normal is -(v1-v0)x(v2-v0).
+   * Inward:  the opposite winding; the inward normal is +(v1-v0)x(v2-v0). */
+  enum class Orientation : std::uint8_t
+  {
+    Outward,
+    Inward
+  };
+};
+
+inline std::ostream &
+operator<<(std::ostream & os, const MeshToOrientedPointsFilterEnums::Orientation value)
+{
+  return os << (value == MeshToOrientedPointsFilterEnums::Orientation::Outward ? "Outward" : "Inward");
+}
+
+/** \class MeshToOrientedPointsFilter
+ * \brief One oriented point per face of a surface mesh: the face centroid and
+ * its unit normal pointing into the object, optionally smoothed.
+ *
+ * Triangle, quadrilateral and polygon cells are used; other cells (lines,
+ * vertices, volumes) are skipped and counted in GetNumberOfSkippedCells().
+ * A polygon is fan-triangulated from its first vertex: its sample is the
+ * area-weighted centroid of the fan, its normal and area come from the fan's
+ * vector area. A face is degenerate, skipped and counted in
+ * GetNumberOfDegenerateFaces(), when it has fewer than three vertices, a
+ * repeated vertex id, a non-finite normal, or an area not larger than
+ * RelativeAreaTolerance times the mean face area.
+ *
+ * Noisy normals are the main source of spurious confident votes (Kerautret et
+ * al., ICPR 2016; see METHOD.md, "Noisy normals"), so by default every normal
+ * is replaced by the area-weighted mean of the oriented normals of all faces
+ * whose centroids lie within NormalSmoothingRadius of its centroid, then
+ * renormalised. Neighbours come from a KD-tree (nanoflann) and are summed in
+ * face order, so the output is bit-identical for any number of work units.
+ *
+ * Per output point i, GetFaceIds()[i] is the id of its cell and
+ * GetFaceAreas()[i] its area (mm^2). GetMeanEdgeLength() is the mean length
+ * of the face edges of the kept faces, each face counting its own edges (an
+ * interior edge of a manifold mesh counts twice, a border edge once).
+ *
+ * \pre The mesh has points and cells, and every coordinate is finite.
+ *
+ * \sa PointCloudNormalEstimationFilter, SegmentationToOrientedPointsFilter
+ * \ingroup TubeVoteSources
+ */
+template <typename TInputMesh, typename TOutputPointSet = OrientedPointSet3>
+class ITK_TEMPLATE_EXPORT MeshToOrientedPointsFilter : public MeshSource<TOutputPointSet>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(MeshToOrientedPointsFilter);
+
+  using Self = MeshToOrientedPointsFilter;
+  using Superclass = MeshSource<TOutputPointSet>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(MeshToOrientedPointsFilter, MeshSource);
+
+  using InputMeshType = TInputMesh;
+  using OutputPointSetType = TOutputPointSet;
+  using OutputPointType = typename OutputPointSetType::PointType;
+  using OutputNormalType = typename OutputPointSetType::PixelType;
+  using OrientationEnum = MeshToOrientedPointsFilterEnums::Orientation;
+
+  static_assert(TInputMesh::PointDimension == 3, "MeshToOrientedPointsFilter needs a 3D mesh.");
+  static_assert(TOutputPointSet::PointDimension == 3, "MeshToOrientedPointsFilter needs a 3D point set.");
+
+  void
+  SetInput(const InputMeshType * mesh);
+  const InputMeshType *
+  GetInput() const;
+
+  /** Winding of the input faces. Default: Outward. */
+  itkSetEnumMacro(Orientation, OrientationEnum);
+  itkGetEnumMacro(Orientation, OrientationEnum);
+
+  /** Radius (mm) of the area-weighted normal smoothing, around each face
+   * centroid. Negative (default -1): automatic, 2 x GetMeanEdgeLength().
+   * Zero: no smoothing, the raw face normals are output. */
+  itkSetMacro(NormalSmoothingRadius, double);
+  itkGetConstMacro(NormalSmoothingRadius, double);
+
+  /** A face whose area is at most this fraction of the mean face area is
+   * degenerate. Default: 1e-6 (dimensionless). */
+  itkSetMacro(RelativeAreaTolerance, double);
+  itkGetConstMacro(RelativeAreaTolerance, double);
+
+  /** Results of the last update. */
+  itkGetConstMacro(NumberOfDegenerateFaces, SizeValueType);
+  itkGetConstMacro(NumberOfSkippedCells, SizeValueType);
+  /** Mean face-edge length of the kept faces (mm). */
+  itkGetConstMacro(MeanEdgeLength, double);
+  /** Smoothing radius actually used (mm; 0 when smoothing was off). */
+  itkGetConstMacro(EffectiveNormalSmoothingRadius, double);
+  const std::vector<IdentifierType> &
+  GetFaceIds() const
+  {
+    return m_FaceIds;
+  }
+  const std::vector<double> &
+  GetFaceAreas() const
+  {
+    return m_FaceAreas;
+  }
+
+protected:
+  MeshToOrientedPointsFilter();
+  ~MeshToOrientedPointsFilter() override = default;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+  /** The output is a point set: nothing to copy from the mesh. */
+  void
+  GenerateOutputInformation() override
+  {}
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  OrientationEnum m_Orientation{ OrientationEnum::Outward };
+  double          m_NormalSmoothingRadius{ -1.0 };
+  double          m_RelativeAreaTolerance{ 1e-6 };
+
+  SizeValueType               m_NumberOfDegenerateFaces{ 0 };
+  SizeValueType               m_NumberOfSkippedCells{ 0 };
+  double                      m_MeanEdgeLength{ 0.0 };
+  double                      m_EffectiveNormalSmoothingRadius{ 0.0 };
+  std::vector<IdentifierType> m_FaceIds;
+  std::vector<double>         m_FaceAreas;
+};
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkMeshToOrientedPointsFilter.hxx"
+#endif
+
+#endif

@@ -1,0 +1,366 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkMeshToOrientedPointsFilter_hxx
+#define itkMeshToOrientedPointsFilter_hxx
+
+#include "itkMeshToOrientedPointsFilter.h"
+#include "itkNanoflannPointAdaptor.h"
+
+#include "itkCommonEnums.h"
+#include "itkImageRegion.h"
+#include "itkMultiThreaderBase.h"
+
+#include <array>
+#include <cmath>
+
+namespace itk
+{
+namespace TubeVoteDetail
+{
+/** Per-face geometry computed in parallel by MeshToOrientedPointsFilter. */
+struct MeshFaceRecord
+{
+  std::array<double, 3> m_Centroid{ { 0.0, 0.0, 0.0 } };
+  std::array<double, 3> m_Normal{ { 0.0, 0.0, 0.0 } }; // unit, inward
+  double                m_Area{ 0.0 };
+  double                m_EdgeLengthSum{ 0.0 };
+  unsigned int          m_NumberOfEdges{ 0 };
+  bool                  m_Valid{ false };
+};
+} // namespace TubeVoteDetail
+
+template <typename TInputMesh, typename TOutputPointSet>
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::MeshToOrientedPointsFilter()
+{
+  this->SetNumberOfRequiredInputs(1);
+}
+
+template <typename TInputMesh, typename TOutputPointSet>
+void
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::SetInput(const InputMeshType * mesh)
+{
+  this->ProcessObject::SetNthInput(0, const_cast<InputMeshType *>(mesh));
+}
+
+template <typename TInputMesh, typename TOutputPointSet>
+auto
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GetInput() const -> const InputMeshType *
+{
+  return itkDynamicCastInDebugMode<const InputMeshType *>(this->GetPrimaryInput());
+}
+
+template <typename TInputMesh, typename TOutputPointSet>
+void
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+
+  if (std::isnan(m_NormalSmoothingRadius) || std::isinf(m_NormalSmoothingRadius))
+  {
+    itkExceptionMacro("NormalSmoothingRadius is " << m_NormalSmoothingRadius
+                                                  << ": it must be finite (negative = automatic, 0 = off).");
+  }
+  if (!(m_RelativeAreaTolerance >= 0.0) || std::isinf(m_RelativeAreaTolerance))
+  {
+    itkExceptionMacro("RelativeAreaTolerance is " << m_RelativeAreaTolerance
+                                                  << ": it must be finite and non-negative.");
+  }
+
+  const InputMeshType * mesh = this->GetInput();
+  if (mesh == nullptr)
+  {
+    itkExceptionMacro("The input is not a mesh of type " << typeid(InputMeshType).name() << '.');
+  }
+  const auto * points = mesh->GetPoints();
+  if (points == nullptr || points->Size() == 0)
+  {
+    itkExceptionMacro("The input mesh has no points.");
+  }
+  const auto * cells = mesh->GetCells();
+  if (cells == nullptr || cells->Size() == 0)
+  {
+    itkExceptionMacro("The input mesh has no cells (" << points->Size() << " points).");
+  }
+  for (auto it = points->Begin(); it != points->End(); ++it)
+  {
+    const auto & p = it.Value();
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      if (!std::isfinite(static_cast<double>(p[d])))
+      {
+        itkExceptionMacro("Input mesh point " << it.Index() << " has a non-finite coordinate: " << p << '.');
+      }
+    }
+  }
+}
+
+template <typename TInputMesh, typename TOutputPointSet>
+void
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
+{
+  using TubeVoteDetail::MeshFaceRecord;
+
+  const InputMeshType * mesh = this->GetInput();
+  const auto *          points = mesh->GetPoints();
+  const auto *          cells = mesh->GetCells();
+  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+
+  m_NumberOfDegenerateFaces = 0;
+  m_NumberOfSkippedCells = 0;
+  m_MeanEdgeLength = 0.0;
+  m_EffectiveNormalSmoothingRadius = 0.0;
+  m_FaceIds.clear();
+  m_FaceAreas.clear();
+
+  // 1. Serial pass: flatten the polygonal cells (CSR of vertex ids and
+  //    coordinates), in the container's order.
+  std::vector<IdentifierType> cellIds;
+  std::vector<SizeValueType>  offsets{ 0 };
+  std::vector<IdentifierType> vertexIds;
+  std::vector<double>         vertexCoordinates;
+  cellIds.reserve(cells->Size());
+  offsets.reserve(cells->Size() + 1);
+  vertexIds.reserve(3 * cells->Size());
+  vertexCoordinates.reserve(9 * cells->Size());
+  for (auto it = cells->Begin(); it != cells->End(); ++it)
+  {
+    const auto * cell = it.Value();
+    const auto   type = cell->GetType();
+    if (type != CellGeometryEnum::TRIANGLE_CELL && type != CellGeometryEnum::QUADRILATERAL_CELL &&
+        type != CellGeometryEnum::POLYGON_CELL)
+    {
+      ++m_NumberOfSkippedCells;
+      continue;
+    }
+    for (auto pid = cell->PointIdsBegin(); pid != cell->PointIdsEnd(); ++pid)
+    {
+      if (!points->IndexExists(*pid))
+      {
+        itkExceptionMacro("Cell " << it.Index() << " refers to point " << *pid << ", which the mesh does not have.");
+      }
+      const auto & p = points->ElementAt(*pid);
+      vertexIds.push_back(*pid);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        vertexCoordinates.push_back(static_cast<double>(p[d]));
+      }
+    }
+    cellIds.push_back(it.Index());
+    offsets.push_back(vertexIds.size());
+  }
+  const SizeValueType numberOfFaces = cellIds.size();
+  if (numberOfFaces == 0)
+  {
+    itkExceptionMacro("The input mesh has no triangle or polygon cells among its " << cells->Size() << " cells.");
+  }
+
+  // 2. Parallel pass: centroid, oriented unit normal, area, edge lengths.
+  const double                sign = (m_Orientation == OrientationEnum::Outward) ? -1.0 : 1.0;
+  std::vector<MeshFaceRecord> faces(numberOfFaces);
+  this->GetMultiThreader()->ParallelizeArray(
+    0,
+    numberOfFaces,
+    [&](SizeValueType f) {
+      MeshFaceRecord &    rec = faces[f];
+      const SizeValueType begin = offsets[f];
+      const SizeValueType n = offsets[f + 1] - begin;
+      if (n < 3)
+      {
+        return;
+      }
+      for (SizeValueType a = 0; a < n; ++a)
+      {
+        for (SizeValueType b = a + 1; b < n; ++b)
+        {
+          if (vertexIds[begin + a] == vertexIds[begin + b])
+          {
+            return;
+          }
+        }
+      }
+      const double * v = &vertexCoordinates[3 * begin];
+      double         vectorArea[3] = { 0.0, 0.0, 0.0 };
+      double         weightedCentroid[3] = { 0.0, 0.0, 0.0 };
+      double         fanArea = 0.0;
+      for (SizeValueType k = 1; k + 1 < n; ++k)
+      {
+        const double * v1 = v + 3 * k;
+        const double * v2 = v + 3 * (k + 1);
+        const double   e1[3] = { v1[0] - v[0], v1[1] - v[1], v1[2] - v[2] };
+        const double   e2[3] = { v2[0] - v[0], v2[1] - v[1], v2[2] - v[2] };
+        const double   c[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
+        const double   triangleArea = 0.5 * std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          vectorArea[d] += 0.5 * c[d];
+          weightedCentroid[d] += triangleArea * (v[d] + v1[d] + v2[d]) / 3.0;
+        }
+        fanArea += triangleArea;
+      }
+      const double area = std::sqrt(vectorArea[0] * vectorArea[0] + vectorArea[1] * vectorArea[1] +
+                                    vectorArea[2] * vectorArea[2]);
+      if (!(area > 0.0) || !std::isfinite(area) || !(fanArea > 0.0))
+      {
+        return;
+      }
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        rec.m_Centroid[d] = weightedCentroid[d] / fanArea;
+        rec.m_Normal[d] = sign * vectorArea[d] / area;
+      }
+      rec.m_Area = area;
+      for (SizeValueType k = 0; k < n; ++k)
+      {
+        const double * a = v + 3 * k;
+        const double * b = v + 3 * ((k + 1) % n);
+        rec.m_EdgeLengthSum +=
+          std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
+      }
+      rec.m_NumberOfEdges = static_cast<unsigned int>(n);
+      rec.m_Valid = std::isfinite(rec.m_Normal[0]) && std::isfinite(rec.m_Normal[1]) &&
+                    std::isfinite(rec.m_Normal[2]) && std::isfinite(rec.m_EdgeLengthSum);
+    },
+    nullptr);
+  this->UpdateProgress(0.3f);
+
+  // 3. Serial: reject tiny faces relative to the mean area; compact.
+  double        areaSum = 0.0;
+  SizeValueType validCount = 0;
+  for (const auto & rec : faces)
+  {
+    if (rec.m_Valid)
+    {
+      areaSum += rec.m_Area;
+      ++validCount;
+    }
+  }
+  const double        minimumArea = (validCount > 0) ? m_RelativeAreaTolerance * areaSum / validCount : 0.0;
+  std::vector<double> centroids;
+  std::vector<double> normals;
+  centroids.reserve(3 * validCount);
+  normals.reserve(3 * validCount);
+  m_FaceIds.reserve(validCount);
+  m_FaceAreas.reserve(validCount);
+  double        edgeSum = 0.0;
+  SizeValueType edgeCount = 0;
+  for (SizeValueType f = 0; f < numberOfFaces; ++f)
+  {
+    const MeshFaceRecord & rec = faces[f];
+    if (!rec.m_Valid || rec.m_Area <= minimumArea)
+    {
+      ++m_NumberOfDegenerateFaces;
+      continue;
+    }
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      centroids.push_back(rec.m_Centroid[d]);
+      normals.push_back(rec.m_Normal[d]);
+    }
+    m_FaceIds.push_back(cellIds[f]);
+    m_FaceAreas.push_back(rec.m_Area);
+    edgeSum += rec.m_EdgeLengthSum;
+    edgeCount += rec.m_NumberOfEdges;
+  }
+  faces.clear();
+  faces.shrink_to_fit();
+  const SizeValueType numberOfKept = m_FaceIds.size();
+  if (numberOfKept == 0)
+  {
+    itkExceptionMacro("All " << numberOfFaces << " faces of the input mesh are degenerate (zero area, repeated vertex "
+                             << "or non-finite normal).");
+  }
+  m_MeanEdgeLength = edgeSum / static_cast<double>(edgeCount);
+  this->UpdateProgress(0.4f);
+
+  // 4. Area-weighted normal smoothing over the faces within the radius.
+  const double radius = (m_NormalSmoothingRadius < 0.0) ? 2.0 * m_MeanEdgeLength : m_NormalSmoothingRadius;
+  std::vector<double> smoothed;
+  if (radius > 0.0 && numberOfKept > 1)
+  {
+    m_EffectiveNormalSmoothingRadius = radius;
+    TubeVoteDetail::FlatPointArrayAdaptor adaptor;
+    adaptor.m_Coordinates = &centroids;
+    const TubeVoteDetail::FlatPointKdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    const double                          squaredRadius = radius * radius;
+    smoothed.resize(normals.size());
+
+    ImageRegion<1> faceRegion;
+    faceRegion.SetIndex(0, 0);
+    faceRegion.SetSize(0, numberOfKept);
+    this->GetMultiThreader()->template ParallelizeImageRegion<1>(
+      faceRegion,
+      [&](const ImageRegion<1> & chunk) {
+        std::vector<std::pair<std::size_t, double>> matches;
+        const nanoflann::SearchParams                params(32, 0.0F, false);
+        const auto                                   first = static_cast<SizeValueType>(chunk.GetIndex(0));
+        const SizeValueType                          last = first + chunk.GetSize(0);
+        for (SizeValueType i = first; i < last; ++i)
+        {
+          tree.radiusSearch(&centroids[3 * i], squaredRadius, matches, params);
+          TubeVoteDetail::SortByIndex(matches);
+          double sum[3] = { 0.0, 0.0, 0.0 };
+          for (const auto & match : matches)
+          {
+            const double   w = m_FaceAreas[match.first];
+            const double * nj = &normals[3 * match.first];
+            sum[0] += w * nj[0];
+            sum[1] += w * nj[1];
+            sum[2] += w * nj[2];
+          }
+          const double norm = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+          // The neighbours cancel out (e.g. both sides of a thin sheet): keep the raw normal.
+          const bool usable = norm > 1e-12 * m_FaceAreas[i] && std::isfinite(norm);
+          for (unsigned int d = 0; d < 3; ++d)
+          {
+            smoothed[3 * i + d] = usable ? sum[d] / norm : normals[3 * i + d];
+          }
+        }
+      },
+      nullptr);
+    normals.swap(smoothed);
+  }
+  this->UpdateProgress(0.9f);
+
+  // 5. Output.
+  OutputPointSetType * output = this->GetOutput();
+  auto                 outPoints = OutputPointSetType::PointsContainer::New();
+  auto                 outNormals = OutputPointSetType::PointDataContainer::New();
+  outPoints->Reserve(numberOfKept);
+  outNormals->Reserve(numberOfKept);
+  for (SizeValueType i = 0; i < numberOfKept; ++i)
+  {
+    OutputPointType  p;
+    OutputNormalType n;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      p[d] = static_cast<typename OutputPointType::ValueType>(centroids[3 * i + d]);
+      n[d] = static_cast<typename OutputNormalType::ValueType>(normals[3 * i + d]);
+    }
+    outPoints->SetElement(i, p);
+    outNormals->SetElement(i, n);
+  }
+  output->SetPoints(outPoints);
+  output->SetPointData(outNormals);
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TInputMesh, typename TOutputPointSet>
+void
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Orientation: " << m_Orientation << std::endl;
+  os << indent << "NormalSmoothingRadius: " << m_NormalSmoothingRadius << std::endl;
+  os << indent << "RelativeAreaTolerance: " << m_RelativeAreaTolerance << std::endl;
+  os << indent << "NumberOfDegenerateFaces: " << m_NumberOfDegenerateFaces << std::endl;
+  os << indent << "NumberOfSkippedCells: " << m_NumberOfSkippedCells << std::endl;
+  os << indent << "MeanEdgeLength: " << m_MeanEdgeLength << std::endl;
+  os << indent << "EffectiveNormalSmoothingRadius: " << m_EffectiveNormalSmoothingRadius << std::endl;
+  os << indent << "Number of faces output: " << m_FaceIds.size() << std::endl;
+}
+
+} // namespace itk
+
+#endif
