@@ -1,0 +1,320 @@
+/*=========================================================================
+ *  TubeVote: tests of ConfidenceToCenterlineGraphFilter on analytic
+ *  phantoms (canal surfaces sampled as oriented points).
+ *=========================================================================*/
+#include "itkAccumulationConfidenceImageFilter.h"
+#include "itkCenterlineGraphCleanupFilter.h"
+#include "itkConfidenceToCenterlineGraphFilter.h"
+#include "itkNormalAccumulationImageFilter.h"
+#include "tvGraphMetrics.h"
+#include "tvSurfaceSampler.h"
+#include "tvTubeTree.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <tuple>
+
+namespace
+{
+using namespace tubevote::testing;
+using PointSet = itk::OrientedPointSet3;
+using AccumulationFilter = itk::NormalAccumulationImageFilter<PointSet>;
+using ConfidenceFilter = itk::AccumulationConfidenceImageFilter<PointSet>;
+using GraphFilter = itk::ConfidenceToCenterlineGraphFilter<>;
+
+struct Run
+{
+  AccumulationFilter::Pointer accumulation;
+  ConfidenceFilter::Pointer   confidence;
+  GraphFilter::Pointer        graph;
+};
+
+Run
+Extract(const TubeTree & tree, const SamplingOptions & sampling, double h, unsigned threads = 0)
+{
+  Run          run;
+  auto         points = SampleOrientedPoints(tree, sampling);
+  const double rmax = tree.GetMaximumRadius() * 1.2;
+  run.accumulation = AccumulationFilter::New();
+  run.accumulation->SetInput(points);
+  run.accumulation->SetMaximumRadius(rmax);
+  AccumulationFilter::SpacingType spacing;
+  spacing.Fill(h);
+  run.accumulation->SetSpacing(spacing);
+  run.confidence = ConfidenceFilter::New();
+  run.confidence->SetAccumulationImage(run.accumulation->GetOutput());
+  run.confidence->SetPointSet(points);
+  run.confidence->SetMaximumRadius(rmax);
+  run.graph = GraphFilter::New();
+  run.graph->SetConfidenceImage(run.confidence->GetConfidenceOutput());
+  run.graph->SetAccumulationImage(run.accumulation->GetOutput());
+  run.graph->SetRadiusImage(run.confidence->GetRadiusOutput());
+  if (threads)
+  {
+    run.accumulation->SetNumberOfWorkUnits(threads);
+    run.confidence->SetNumberOfWorkUnits(threads);
+    run.graph->SetNumberOfWorkUnits(threads);
+  }
+  run.graph->Update();
+  return run;
+}
+
+GraphMetrics
+Evaluate(const itk::CenterlineGraph * graph, const TubeTree & tree)
+{
+  MetricOptions options;
+  options.EndMargin = tree.GetMaximumRadius();
+  return EvaluateGraph(*graph, tree, options);
+}
+enum class Damage
+{
+  Full,
+  OneSided,
+  Holes,
+  Noisy,
+  NoisyOneSided
+};
+
+const char *
+Name(Damage d)
+{
+  const char * names[] = { "full", "one-sided", "holes", "noisy", "noisy one-sided" };
+  return names[static_cast<int>(d)];
+}
+
+SamplingOptions
+Sampling(Damage d)
+{
+  SamplingOptions s;
+  s.Spacing = 0.3;
+  s.OneSided = d == Damage::OneSided || d == Damage::NoisyOneSided;
+  s.NumberOfHoles = d == Damage::Holes ? 8 : 0;
+  s.HoleRadius = 1.5;
+  const bool noisy = d == Damage::Noisy || d == Damage::NoisyOneSided;
+  s.PositionNoiseSigma = noisy ? 0.1 : 0.0;  // a third of the sample spacing
+  s.NormalNoiseSigma = noisy ? 0.15 : 0.0;   // radians
+  s.Seed = 5;
+  return s;
+}
+
+itk::CenterlineGraph::Pointer
+Cleaned(const itk::CenterlineGraph * raw)
+{
+  auto clean = itk::CenterlineGraphCleanupFilter::New();
+  clean->SetInput(raw);
+  clean->Update();
+  itk::CenterlineGraph::Pointer out = clean->GetOutput();
+  return out;
+}
+
+struct PhantomCase
+{
+  const char * name;
+  TubeTree (*make)();
+};
+
+TubeTree
+Straight()
+{
+  return TubeTree::MakeCylinder(30.0, 2.0);
+}
+TubeTree
+Bent()
+{
+  return TubeTree::MakeTorusArc();
+}
+TubeTree
+YBranch()
+{
+  return TubeTree::MakeYBranch();
+}
+TubeTree
+ThreeLevelTree()
+{
+  return TubeTree::MakeBinaryTree();
+}
+TubeTree
+Torus()
+{
+  return TubeTree::MakeTorus();
+}
+} // namespace
+
+class PhantomGraph : public ::testing::TestWithParam<std::tuple<PhantomCase, Damage>>
+{};
+
+TEST_P(PhantomGraph, MatchesTheTruth)
+{
+  const auto [phantom, damage] = GetParam();
+  const TubeTree tree = phantom.make();
+  auto           run = Extract(tree, Sampling(damage), 0.4);
+  auto           graph = Cleaned(run.graph->GetOutput());
+  const auto     m = Evaluate(graph, tree);
+  SCOPED_TRACE(std::string(phantom.name) + " " + Name(damage));
+  std::cerr << phantom.name << " " << Name(damage) << ": " << m << "\n";
+
+  const bool   perfect = damage == Damage::Full;
+  const double floor = perfect ? 0.95 : 0.9;
+  EXPECT_GE(m.Precision, floor) << m;
+  EXPECT_GE(m.Recall, floor) << m;
+  EXPECT_LE(m.MeanRelativeRadiusError, 0.10) << m;
+  EXPECT_EQ(m.NumberOfComponents, 1u) << m;
+  const auto expected = tree.GetExpectedTopology();
+  if (perfect)
+  {
+    EXPECT_EQ(m.NumberOfJunctions, expected.Junctions) << m;
+    EXPECT_EQ(m.NumberOfEndpoints, expected.Endpoints) << m;
+  }
+  else
+  {
+    EXPECT_LE(std::abs(static_cast<int>(m.NumberOfJunctions) - static_cast<int>(expected.Junctions)), 1) << m;
+  }
+  if (tree.HasCycle())
+  {
+    EXPECT_EQ(m.NumberOfCycles, 1u) << m;
+    EXPECT_EQ(m.NumberOfEndpoints, 0u) << m;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+  Phantoms,
+  PhantomGraph,
+  ::testing::Combine(::testing::Values(PhantomCase{ "straight", Straight },
+                                       PhantomCase{ "bent", Bent },
+                                       PhantomCase{ "ybranch", YBranch },
+                                       PhantomCase{ "tree", ThreeLevelTree },
+                                       PhantomCase{ "torus", Torus }),
+                     ::testing::Values(Damage::Full, Damage::OneSided, Damage::Holes, Damage::Noisy,
+                                       Damage::NoisyOneSided)),
+  [](const ::testing::TestParamInfo<PhantomGraph::ParamType> & info) {
+    std::string name = std::string(std::get<0>(info.param).name) + "_" + Name(std::get<1>(info.param));
+    std::replace(name.begin(), name.end(), ' ', '_');
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name;
+  });
+
+TEST(ConfidenceToCenterlineGraphFilter, RawGraphIsPlacedOnTheAxisWithBarycentresInPhysicalSpace)
+{
+  const TubeTree tree = TubeTree::MakeYBranch();
+  auto           run = Extract(tree, Sampling(Damage::Full), 0.4);
+  const auto *   g = run.graph->GetOutput();
+  ASSERT_GT(g->GetNumberOfVertices(), 20u);
+  // Vertices carry the maps' values and lie near the axis.
+  std::size_t near = 0;
+  for (const auto & v : g->GetVertices())
+  {
+    EXPECT_GT(v.Radius, 0.0);
+    EXPECT_GE(v.Confidence, 0.0);
+    EXPECT_LE(v.Confidence, 1.0);
+    near += tree.DistanceToAxis(v.Position) < 0.5 * tree.GetMinimumRadius();
+  }
+  EXPECT_GE(near, 0.9 * g->GetNumberOfVertices());
+  EXPECT_EQ(g->GetNumberOfComponents(), 1u);
+  EXPECT_EQ(run.graph->GetNumberOfComponents(), 1u);
+  EXPECT_EQ(run.graph->GetNumberOfDroppedComponents(), 0u);
+  EXPECT_DOUBLE_EQ(run.graph->GetEffectiveDilationDistance(), 0.8);
+  EXPECT_DOUBLE_EQ(run.graph->GetEffectiveGeodesicInterval(), 1.2);
+}
+
+TEST(ConfidenceToCenterlineGraphFilter, ThreadCountDoesNotChangeTheGraph)
+{
+  const TubeTree tree = TubeTree::MakeBinaryTree();
+  std::vector<itk::CenterlineGraph::Pointer> graphs;
+  for (unsigned threads : { 1u, 2u, 8u })
+  {
+    auto run = Extract(tree, Sampling(Damage::NoisyOneSided), 0.4, threads);
+    graphs.push_back(Cleaned(run.graph->GetOutput()));
+  }
+  for (int i = 1; i < 3; ++i)
+  {
+    ASSERT_EQ(graphs[0]->GetNumberOfVertices(), graphs[i]->GetNumberOfVertices());
+    EXPECT_EQ(graphs[0]->GetEdges(), graphs[i]->GetEdges());
+    for (std::size_t v = 0; v < graphs[0]->GetNumberOfVertices(); ++v)
+    {
+      EXPECT_EQ(graphs[0]->GetVertex(v).Position, graphs[i]->GetVertex(v).Position);
+      EXPECT_EQ(graphs[0]->GetVertex(v).Radius, graphs[i]->GetVertex(v).Radius);
+    }
+  }
+}
+
+TEST(ConfidenceToCenterlineGraphFilter, EmptyConfidenceMapThrowsAClearError)
+{
+  using Image = itk::Image<float, 3>;
+  auto conf = Image::New();
+  conf->SetRegions(itk::Size<3>{ { 10, 10, 10 } });
+  conf->Allocate(true);
+  conf->FillBuffer(0.2f);
+  auto acc = itk::Image<uint32_t, 3>::New();
+  acc->SetRegions(conf->GetLargestPossibleRegion());
+  acc->Allocate(true);
+  auto filter = GraphFilter::New();
+  filter->SetConfidenceImage(conf);
+  filter->SetAccumulationImage(acc);
+  filter->SetRadiusImage(conf);
+  try
+  {
+    filter->Update();
+    FAIL() << "no exception";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string what = e.GetDescription();
+    EXPECT_NE(what.find("No centerline voxel"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.2"), std::string::npos) << what; // names the largest confidence
+  }
+}
+
+TEST(ConfidenceToCenterlineGraphFilter, StartPointOutsideTheSetSnapsToTheNearestVoxel)
+{
+  const TubeTree tree = TubeTree::MakeCylinder(30.0, 2.0);
+  auto           run = Extract(tree, Sampling(Damage::Full), 0.4);
+  // Far outside the tube, beyond its top end.
+  GraphFilter::PointType start;
+  start[0] = 10.0;
+  start[1] = 0.0;
+  start[2] = 40.0;
+  run.graph->SetStartPoint(start);
+  run.graph->Update();
+  const auto * g = run.graph->GetOutput();
+  ASSERT_GT(g->GetNumberOfVertices(), 10u);
+  // Vertex 0 is the start region: at the top end of the tube.
+  EXPECT_GT(g->GetVertex(0).Position[2], 13.0);
+  auto clean = Cleaned(g);
+  const auto m = Evaluate(clean, tree);
+  EXPECT_GE(m.Recall, 0.95) << m;
+  EXPECT_EQ(m.NumberOfEndpoints, 2u) << m;
+}
+
+TEST(ConfidenceToCenterlineGraphFilter, RejectsBadParameters)
+{
+  auto filter = GraphFilter::New();
+  auto image = itk::Image<float, 3>::New();
+  image->SetRegions(itk::Size<3>{ { 4, 4, 4 } });
+  image->Allocate(true);
+  auto acc = itk::Image<uint32_t, 3>::New();
+  acc->SetRegions(image->GetLargestPossibleRegion());
+  acc->Allocate(true);
+  filter->SetConfidenceImage(image);
+  filter->SetAccumulationImage(acc);
+  filter->SetRadiusImage(image);
+  auto error = [&filter]() -> std::string {
+    try
+    {
+      filter->Update();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      return e.GetDescription();
+    }
+    return "";
+  };
+  filter->SetConfidenceThreshold(1.5);
+  EXPECT_NE(error().find("ConfidenceThreshold"), std::string::npos);
+  filter->SetConfidenceThreshold(0.5);
+  filter->SetGeodesicInterval(0.5); // below the 1 mm spacing
+  EXPECT_NE(error().find("GeodesicInterval"), std::string::npos);
+  filter->SetGeodesicInterval(0.0);
+  filter->SetDilationDistance(-1.0);
+  EXPECT_NE(error().find("DilationDistance"), std::string::npos);
+}
