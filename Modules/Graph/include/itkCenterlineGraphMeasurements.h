@@ -47,7 +47,7 @@ struct BranchMeasurement
   double                        StartRadius{ 0.0 };
   double                        EndRadius{ 0.0 };
   double                        MeanCurvature{ 0.0 };    ///< length-weighted mean of kappa_i (1/mm)
-  double                        MaximumCurvature{ 0.0 }; ///< max of kappa_i (1/mm)
+  double                        MaximumCurvature{ 0.0 }; ///< max of kappa_i (1/mm); pointwise, so noisy on uneven vertices
   Vector<double, 3>             ChordDirection{ 0.0 };   ///< (end - start) / C; zero when C == 0
   double                        AngleToReferenceAxis{ 0.0 }; ///< in [0, 90]; NaN when C == 0
 };

@@ -1,0 +1,171 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkOrientedPointsToCenterlineGraphFilter_h
+#define itkOrientedPointsToCenterlineGraphFilter_h
+
+#include "itkAccumulationConfidenceImageFilter.h"
+#include "itkCenterlineGraphCleanupFilter.h"
+#include "itkConfidenceToCenterlineGraphFilter.h"
+#include "itkNormalAccumulationImageFilter.h"
+#include "itkProcessObject.h"
+
+namespace itk
+{
+/** \class OrientedPointsToCenterlineGraphFilter
+ * \brief The whole vote in one filter: oriented points in, centerline graph
+ * and maps out.
+ *
+ * A mini-pipeline, in the spirit of CGAL's one-call skeletonization:
+ * NormalAccumulationImageFilter -> AccumulationConfidenceImageFilter ->
+ * ConfidenceToCenterlineGraphFilter -> CenterlineGraphCleanupFilter (when
+ * Cleanup is on, the default). SetMaximumRadius() / SetAccumulationDistance()
+ * set the ray length of both ray-casting steps, so they always agree. Every
+ * other parameter is set on the step itself, reached through
+ * GetAccumulationFilter(), GetConfidenceFilter(), GetGraphFilter() and
+ * GetCleanupFilter(); a user who needs another wiring can build the same
+ * pipeline by hand from those classes.
+ *
+ * Outputs: 0 the (cleaned) CenterlineGraph, 1 the accumulation image,
+ * 2 the confidence image, 3 the radius image, 4 the vote counts, 5 the
+ * per-point ray maxima (thickness).
+ *
+ * \sa NormalAccumulationImageFilter, AccumulationConfidenceImageFilter,
+ *     ConfidenceToCenterlineGraphFilter, CenterlineGraphCleanupFilter
+ * \ingroup TubeVoteGraph
+ */
+template <typename TPointSet = OrientedPointSet3>
+class ITK_TEMPLATE_EXPORT OrientedPointsToCenterlineGraphFilter : public ProcessObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(OrientedPointsToCenterlineGraphFilter);
+
+  using Self = OrientedPointsToCenterlineGraphFilter;
+  using Superclass = ProcessObject;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(OrientedPointsToCenterlineGraphFilter, ProcessObject);
+
+  using PointSetType = TPointSet;
+  using AccumulationFilterType = NormalAccumulationImageFilter<TPointSet>;
+  using AccumulationImageType = typename AccumulationFilterType::OutputImageType;
+  using ConfidenceFilterType = AccumulationConfidenceImageFilter<TPointSet, AccumulationImageType>;
+  using FloatImageType = typename ConfidenceFilterType::OutputImageType;
+  using GraphFilterType = ConfidenceToCenterlineGraphFilter<FloatImageType, AccumulationImageType, FloatImageType>;
+  using CleanupFilterType = CenterlineGraphCleanupFilter;
+  using GraphType = CenterlineGraph;
+  using RayMaximumObjectType = typename ConfidenceFilterType::RayMaximumObjectType;
+
+  void
+  SetInput(const PointSetType * points)
+  {
+    this->SetNthInput(0, const_cast<PointSetType *>(points));
+  }
+  const PointSetType *
+  GetInput() const
+  {
+    return static_cast<const PointSetType *>(this->ProcessObject::GetInput(0));
+  }
+
+  /** r_max, mm, for both ray-casting steps. */
+  void
+  SetMaximumRadius(double r);
+  double
+  GetMaximumRadius() const
+  {
+    return m_AccumulationFilter->GetMaximumRadius();
+  }
+  /** d_acc, mm (default 0: 1.2 r_max), for both ray-casting steps. */
+  void
+  SetAccumulationDistance(double d);
+
+  /** Run the clean-up step. Default on. */
+  itkSetMacro(Cleanup, bool);
+  itkGetConstMacro(Cleanup, bool);
+  itkBooleanMacro(Cleanup);
+
+  AccumulationFilterType *
+  GetAccumulationFilter()
+  {
+    return m_AccumulationFilter;
+  }
+  ConfidenceFilterType *
+  GetConfidenceFilter()
+  {
+    return m_ConfidenceFilter;
+  }
+  GraphFilterType *
+  GetGraphFilter()
+  {
+    return m_GraphFilter;
+  }
+  CleanupFilterType *
+  GetCleanupFilter()
+  {
+    return m_CleanupFilter;
+  }
+
+  GraphType *
+  GetOutput()
+  {
+    return static_cast<GraphType *>(this->ProcessObject::GetOutput(0));
+  }
+  AccumulationImageType *
+  GetAccumulationOutput()
+  {
+    return static_cast<AccumulationImageType *>(this->ProcessObject::GetOutput(1));
+  }
+  FloatImageType *
+  GetConfidenceOutput()
+  {
+    return static_cast<FloatImageType *>(this->ProcessObject::GetOutput(2));
+  }
+  FloatImageType *
+  GetRadiusOutput()
+  {
+    return static_cast<FloatImageType *>(this->ProcessObject::GetOutput(3));
+  }
+  AccumulationImageType *
+  GetVotesOutput()
+  {
+    return static_cast<AccumulationImageType *>(this->ProcessObject::GetOutput(4));
+  }
+  const typename ConfidenceFilterType::RayMaximumContainer &
+  GetRayMaxima() const;
+
+  using Superclass::MakeOutput;
+  DataObjectPointer
+  MakeOutput(DataObjectPointerArraySizeType idx) override;
+
+  /** Includes the steps' modification times. */
+  ModifiedTimeType
+  GetMTime() const override;
+
+protected:
+  OrientedPointsToCenterlineGraphFilter();
+  ~OrientedPointsToCenterlineGraphFilter() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+  /** The image outputs take the accumulation grid. */
+  void
+  GenerateOutputInformation() override;
+  void
+  GenerateData() override;
+
+private:
+  typename AccumulationFilterType::Pointer m_AccumulationFilter{ AccumulationFilterType::New() };
+  typename ConfidenceFilterType::Pointer   m_ConfidenceFilter{ ConfidenceFilterType::New() };
+  typename GraphFilterType::Pointer        m_GraphFilter{ GraphFilterType::New() };
+  typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
+  bool                                     m_Cleanup{ true };
+};
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkOrientedPointsToCenterlineGraphFilter.hxx"
+#endif
+
+#endif

@@ -1,0 +1,152 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkOrientedPointsToCenterlineGraphFilter_hxx
+#define itkOrientedPointsToCenterlineGraphFilter_hxx
+
+#include "itkProgressAccumulator.h"
+
+#include <algorithm>
+
+namespace itk
+{
+template <typename TPointSet>
+OrientedPointsToCenterlineGraphFilter<TPointSet>::OrientedPointsToCenterlineGraphFilter()
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->SetNumberOfRequiredOutputs(6);
+  for (unsigned int i = 0; i < 6; ++i)
+  {
+    this->SetNthOutput(i, this->MakeOutput(i));
+  }
+}
+
+template <typename TPointSet>
+ProcessObject::DataObjectPointer
+OrientedPointsToCenterlineGraphFilter<TPointSet>::MakeOutput(DataObjectPointerArraySizeType idx)
+{
+  switch (idx)
+  {
+    case 0:
+      return GraphType::New().GetPointer();
+    case 1:
+    case 4:
+      return AccumulationImageType::New().GetPointer();
+    case 5:
+      return RayMaximumObjectType::New().GetPointer();
+    default:
+      return FloatImageType::New().GetPointer();
+  }
+}
+
+template <typename TPointSet>
+void
+OrientedPointsToCenterlineGraphFilter<TPointSet>::SetMaximumRadius(double r)
+{
+  m_AccumulationFilter->SetMaximumRadius(r);
+  m_ConfidenceFilter->SetMaximumRadius(r);
+  this->Modified();
+}
+
+template <typename TPointSet>
+void
+OrientedPointsToCenterlineGraphFilter<TPointSet>::SetAccumulationDistance(double d)
+{
+  m_AccumulationFilter->SetAccumulationDistance(d);
+  m_ConfidenceFilter->SetAccumulationDistance(d);
+  this->Modified();
+}
+
+template <typename TPointSet>
+auto
+OrientedPointsToCenterlineGraphFilter<TPointSet>::GetRayMaxima() const ->
+  const typename ConfidenceFilterType::RayMaximumContainer &
+{
+  return static_cast<const RayMaximumObjectType *>(this->ProcessObject::GetOutput(5))->Get();
+}
+
+template <typename TPointSet>
+ModifiedTimeType
+OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
+{
+  ModifiedTimeType t = Superclass::GetMTime();
+  t = std::max(t, m_AccumulationFilter->GetMTime());
+  t = std::max(t, m_ConfidenceFilter->GetMTime());
+  t = std::max(t, m_GraphFilter->GetMTime());
+  t = std::max(t, m_CleanupFilter->GetMTime());
+  return t;
+}
+
+template <typename TPointSet>
+void
+OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateOutputInformation()
+{
+  m_AccumulationFilter->SetInput(this->GetInput());
+  m_AccumulationFilter->UpdateOutputInformation();
+  for (unsigned int i = 1; i <= 4; ++i)
+  {
+    this->ProcessObject::GetOutput(i)->CopyInformation(m_AccumulationFilter->GetOutput());
+  }
+}
+
+template <typename TPointSet>
+void
+OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
+{
+  auto progress = ProgressAccumulator::New();
+  progress->SetMiniPipelineFilter(this);
+  progress->RegisterInternalFilter(m_AccumulationFilter, 0.35f);
+  progress->RegisterInternalFilter(m_ConfidenceFilter, 0.35f);
+  progress->RegisterInternalFilter(m_GraphFilter, 0.25f);
+  progress->RegisterInternalFilter(m_CleanupFilter, 0.05f);
+
+  // A private copy of the input keeps the internal pipeline apart from the
+  // caller's.
+  auto points = PointSetType::New();
+  points->Graft(this->GetInput());
+
+  m_AccumulationFilter->SetInput(points);
+  m_ConfidenceFilter->SetAccumulationImage(m_AccumulationFilter->GetOutput());
+  m_ConfidenceFilter->SetPointSet(points);
+  m_GraphFilter->SetConfidenceImage(m_ConfidenceFilter->GetConfidenceOutput());
+  m_GraphFilter->SetAccumulationImage(m_AccumulationFilter->GetOutput());
+  m_GraphFilter->SetRadiusImage(m_ConfidenceFilter->GetRadiusOutput());
+  m_GraphFilter->Update();
+
+  GraphType * graph = this->GetOutput();
+  if (m_Cleanup)
+  {
+    m_CleanupFilter->SetInput(m_GraphFilter->GetOutput());
+    m_CleanupFilter->Update();
+    graph->DeepCopy(m_CleanupFilter->GetOutput());
+  }
+  else
+  {
+    graph->DeepCopy(m_GraphFilter->GetOutput());
+  }
+  this->ProcessObject::GetOutput(1)->Graft(m_AccumulationFilter->GetOutput());
+  this->ProcessObject::GetOutput(2)->Graft(m_ConfidenceFilter->GetConfidenceOutput());
+  this->ProcessObject::GetOutput(3)->Graft(m_ConfidenceFilter->GetRadiusOutput());
+  this->ProcessObject::GetOutput(4)->Graft(m_ConfidenceFilter->GetVotesOutput());
+  static_cast<RayMaximumObjectType *>(this->ProcessObject::GetOutput(5))->Set(m_ConfidenceFilter->GetRayMaxima());
+}
+
+template <typename TPointSet>
+void
+OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Cleanup: " << (m_Cleanup ? "On" : "Off") << std::endl;
+  os << indent << "AccumulationFilter:" << std::endl;
+  m_AccumulationFilter->Print(os, indent.GetNextIndent());
+  os << indent << "ConfidenceFilter:" << std::endl;
+  m_ConfidenceFilter->Print(os, indent.GetNextIndent());
+  os << indent << "GraphFilter:" << std::endl;
+  m_GraphFilter->Print(os, indent.GetNextIndent());
+  os << indent << "CleanupFilter:" << std::endl;
+  m_CleanupFilter->Print(os, indent.GetNextIndent());
+}
+} // namespace itk
+
+#endif

@@ -1,0 +1,53 @@
+# Shared by demo.sh and test.sh: installs the Debian packages TubeVote needs,
+# and only those that are missing. Source it, then call tubevote_setup.
+TUBEVOTE_PACKAGES=(
+  cmake g++ make pkg-config
+  libinsighttoolkit5-dev libvtk9-dev libeigen3-dev
+  libgtest-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libnanoflann-dev
+  libxml2-utils
+)
+
+tubevote_missing_packages() {
+  local pkg missing=()
+  for pkg in "$@"; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$pkg")
+    fi
+  done
+  echo "${missing[@]}"
+}
+
+tubevote_install() {
+  local missing
+  missing=$(tubevote_missing_packages "$@")
+  if [ -z "$missing" ]; then
+    return 0
+  fi
+  echo "Installing missing Debian packages: $missing"
+  local sudo=""
+  if [ "$(id -u)" != "0" ]; then
+    if command -v sudo >/dev/null 2>&1; then sudo="sudo"; else
+      echo "error: packages missing ($missing) and not root; install them with apt-get" >&2
+      return 1
+    fi
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  # shellcheck disable=SC2086
+  $sudo apt-get install -y -qq --no-install-recommends $missing
+}
+
+tubevote_setup() {
+  tubevote_install "${TUBEVOTE_PACKAGES[@]}"
+}
+
+# Configure and build into $1 (default: build/) with extra CMake arguments.
+tubevote_build() {
+  local top build
+  top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+  build=${1:-$top/build}
+  shift || true
+  cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@"
+  cmake --build "$build" -j"$(nproc)"
+}
