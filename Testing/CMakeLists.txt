@@ -9,3 +9,8 @@ add_subdirectory(Phantoms/test)
 if(TubeVote_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/CMakeLists.txt)
   add_subdirectory(Benchmarks)
 endif()
+
+# tvMakePhantom: phantoms as files (demo, end-to-end tests, benchmarks).
+find_package(CLI11 REQUIRED)
+add_executable(tvMakePhantom Tools/tvMakePhantom.cxx)
+target_link_libraries(tvMakePhantom PRIVATE TubeVoteTesting CLI11::CLI11 ${ITK_LIBRARIES})

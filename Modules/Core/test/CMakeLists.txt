@@ -1,1 +1,1 @@
-tubevote_add_gtests(Core TubeVoteCore TubeVoteTesting)
+tubevote_add_gtests(Core TubeVoteCore TubeVoteSources TubeVoteTesting)

@@ -55,6 +55,9 @@ operator<<(std::ostream & os, const MeshToOrientedPointsFilterEnums::Orientation
  * whose centroids lie within NormalSmoothingRadius of its centroid, then
  * renormalised. Neighbours come from a KD-tree (nanoflann) and are summed in
  * face order, so the output is bit-identical for any number of work units.
+ * The loop is the one of OrientedPointSetNormalSmoothingFilter. When the
+ * winding is unknown, set NormalSmoothingRadius to 0, orient the raw normals
+ * with NormalOrientationVoteFilter, then smooth them with that filter.
  *
  * Per output point i, GetFaceIds()[i] is the id of its cell and
  * GetFaceAreas()[i] its area (mm^2). GetMeanEdgeLength() is the mean length
@@ -63,7 +66,8 @@ operator<<(std::ostream & os, const MeshToOrientedPointsFilterEnums::Orientation
  *
  * \pre The mesh has points and cells, and every coordinate is finite.
  *
- * \sa PointCloudNormalEstimationFilter, SegmentationToOrientedPointsFilter
+ * \sa PointCloudNormalEstimationFilter, SegmentationToOrientedPointsFilter,
+ *     OrientedPointSetNormalSmoothingFilter
  * \ingroup TubeVoteSources
  */
 template <typename TInputMesh, typename TOutputPointSet = OrientedPointSet3>

@@ -6,10 +6,9 @@
 #define itkMeshToOrientedPointsFilter_hxx
 
 #include "itkMeshToOrientedPointsFilter.h"
-#include "itkNanoflannPointAdaptor.h"
+#include "itkOrientedPointSetNormalSmoothingFilter.h"
 
 #include "itkCommonEnums.h"
-#include "itkImageRegion.h"
 #include "itkMultiThreaderBase.h"
 
 #include <array>
@@ -276,49 +275,11 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
 
   // 4. Area-weighted normal smoothing over the faces within the radius.
   const double radius = (m_NormalSmoothingRadius < 0.0) ? 2.0 * m_MeanEdgeLength : m_NormalSmoothingRadius;
-  std::vector<double> smoothed;
   if (radius > 0.0 && numberOfKept > 1)
   {
     m_EffectiveNormalSmoothingRadius = radius;
-    TubeVoteDetail::FlatPointArrayAdaptor adaptor;
-    adaptor.m_Coordinates = &centroids;
-    const TubeVoteDetail::FlatPointKdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-    const double                          squaredRadius = radius * radius;
-    smoothed.resize(normals.size());
-
-    ImageRegion<1> faceRegion;
-    faceRegion.SetIndex(0, 0);
-    faceRegion.SetSize(0, numberOfKept);
-    this->GetMultiThreader()->template ParallelizeImageRegion<1>(
-      faceRegion,
-      [&](const ImageRegion<1> & chunk) {
-        std::vector<std::pair<std::size_t, double>> matches;
-        const nanoflann::SearchParams                params(32, 0.0F, false);
-        const auto                                   first = static_cast<SizeValueType>(chunk.GetIndex(0));
-        const SizeValueType                          last = first + chunk.GetSize(0);
-        for (SizeValueType i = first; i < last; ++i)
-        {
-          tree.radiusSearch(&centroids[3 * i], squaredRadius, matches, params);
-          TubeVoteDetail::SortByIndex(matches);
-          double sum[3] = { 0.0, 0.0, 0.0 };
-          for (const auto & match : matches)
-          {
-            const double   w = m_FaceAreas[match.first];
-            const double * nj = &normals[3 * match.first];
-            sum[0] += w * nj[0];
-            sum[1] += w * nj[1];
-            sum[2] += w * nj[2];
-          }
-          const double norm = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
-          // The neighbours cancel out (e.g. both sides of a thin sheet): keep the raw normal.
-          const bool usable = norm > 1e-12 * m_FaceAreas[i] && std::isfinite(norm);
-          for (unsigned int d = 0; d < 3; ++d)
-          {
-            smoothed[3 * i + d] = usable ? sum[d] / norm : normals[3 * i + d];
-          }
-        }
-      },
-      nullptr);
+    std::vector<double> smoothed;
+    TubeVoteDetail::SmoothNormalsWithinRadius(centroids, normals, m_FaceAreas, radius, this->GetMultiThreader(), smoothed);
     normals.swap(smoothed);
   }
   this->UpdateProgress(0.9f);

@@ -1,0 +1,867 @@
+/*=========================================================================
+ *  TubeVote command line: `tubevote centerline`.
+ *
+ *  Wires the library: input file -> oriented points (Sources) -> automatic
+ *  orientation and normal smoothing -> accumulation, confidence, graph and
+ *  clean-up (OrientedPointsToCenterlineGraphFilter) -> files, written to
+ *  temporary names and renamed only when all of them are written.
+ *=========================================================================*/
+#include "tvCenterlineCommand.h"
+
+#include "itkCenterlineGraphMeasurements.h"
+#include "itkImageFileReader.h"
+#include "itkImageIOFactory.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkMeshToOrientedPointsFilter.h"
+#include "itkMultiThreaderBase.h"
+#include "itkNanoflannPointAdaptor.h"
+#include "itkNormalOrientationVoteFilter.h"
+#include "itkOrientedPointSetNormalSmoothingFilter.h"
+#include "itkOrientedPointsToCenterlineGraphFilter.h"
+#include "itkPointCloudNormalEstimationFilter.h"
+#include "itkSegmentationToOrientedPointsFilter.h"
+#include "itkSignedMaurerDistanceMapImageFilter.h"
+#include "tvCenterlineGraphIO.h"
+#include "tvImageIO.h"
+#include "tvInputError.h"
+#include "tvInterrupt.h"
+#include "tvMeshIO.h"
+#include "tvOutputTransaction.h"
+#include "tvPointCloudIO.h"
+#include "tvProgress.h"
+#include "tvThicknessIO.h"
+
+#include "itksys/SystemInformation.hxx"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+namespace tubevote
+{
+namespace fs = std::filesystem;
+using PointSet = itk::OrientedPointSet3;
+using FloatImage = itk::Image<float, 3>;
+using CountImage = itk::Image<uint32_t, 3>;
+using VoteFilter = itk::OrientedPointsToCenterlineGraphFilter<PointSet>;
+
+namespace
+{
+enum class InputKind
+{
+  Mesh,
+  PointCloud,
+  Volume
+};
+
+std::string
+Lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+bool
+EndsWith(const std::string & s, const std::string & suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+InputKind
+Classify(const std::string & path)
+{
+  const std::string p = Lower(path);
+  for (const char * ext : { ".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd" })
+  {
+    if (EndsWith(p, ext))
+    {
+      return InputKind::Volume;
+    }
+  }
+  for (const char * ext : { ".xyz", ".txt", ".pts", ".asc" })
+  {
+    if (EndsWith(p, ext))
+    {
+      return InputKind::PointCloud;
+    }
+  }
+  if (EndsWith(p, ".ply") && IsPointCloudFile(path))
+  {
+    return InputKind::PointCloud;
+  }
+  return InputKind::Mesh;
+}
+
+/** "8G", "512M", "300k" or a plain number of bytes. */
+double
+ParseBytes(const std::string & text)
+{
+  std::size_t  used = 0;
+  double       value = 0.0;
+  try
+  {
+    value = std::stod(text, &used);
+  }
+  catch (const std::exception &)
+  {
+    throw UsageError("--max-memory: cannot read '" + text + "' (use e.g. 8G, 512M or a number of bytes)");
+  }
+  std::string unit = Lower(text.substr(used));
+  double      scale = 1.0;
+  if (unit == "k" || unit == "kb" || unit == "kib")
+    scale = 1024.0;
+  else if (unit == "m" || unit == "mb" || unit == "mib")
+    scale = 1024.0 * 1024.0;
+  else if (unit == "g" || unit == "gb" || unit == "gib")
+    scale = 1024.0 * 1024.0 * 1024.0;
+  else if (unit == "t" || unit == "tb" || unit == "tib")
+    scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  else if (!unit.empty() && unit != "b")
+    throw UsageError("--max-memory: unknown unit '" + unit + "' in '" + text + "'");
+  if (!(value > 0.0) || !std::isfinite(value))
+  {
+    throw UsageError("--max-memory must be positive, got '" + text + "'");
+  }
+  return value * scale;
+}
+
+/** Default memory budget: 3/4 of the physical memory. */
+double
+DefaultMemoryBudget()
+{
+  itksys::SystemInformation info;
+  info.RunMemoryCheck();
+  const double mib = static_cast<double>(info.GetTotalPhysicalMemory());
+  return mib > 0 ? 0.75 * mib * 1024.0 * 1024.0 : 8.0 * 1024.0 * 1024.0 * 1024.0;
+}
+
+/** Mean distance of each point to its nearest neighbour (nanoflann). */
+double
+MeanNearestNeighbourDistance(const PointSet * points)
+{
+  std::vector<double> xyz;
+  const auto          n = points->GetNumberOfPoints();
+  xyz.reserve(3 * n);
+  for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      xyz.push_back(it.Value()[k]);
+    }
+  }
+  itk::TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &xyz };
+  itk::TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+  double sum = 0.0;
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    std::size_t ids[2];
+    double      d2[2];
+    if (tree.knnSearch(&xyz[3 * i], 2, ids, d2) == 2 && d2[1] > 0.0)
+    {
+      sum += std::sqrt(d2[1]);
+      ++counted;
+    }
+  }
+  if (counted == 0)
+  {
+    throw InputError("the point cloud has no two distinct points: cannot derive a grid step");
+  }
+  return sum / static_cast<double>(counted);
+}
+
+/** The loaded input as oriented points, plus what the outputs need. */
+struct LoadedInput
+{
+  InputKind                   kind{ InputKind::Mesh };
+  PointSet::Pointer           points;     // normals of any sign when orientation is automatic
+  bool                        oriented{ false };
+  bool                        givenNormals{ false }; // point clouds: normals came from the file
+  TriangleMeshType::Pointer   mesh;       // meshes only
+  std::vector<itk::IdentifierType> faceIds;
+  std::vector<double>         weights;    // face areas for the normal smoothing
+  std::size_t                 numberOfFaces{ 0 };
+  double                      gridStep{ 0.0 };
+  FloatImage::Pointer         volume;     // volumes only: the reference grid
+  double                      automaticRadius{ 0.0 };
+  std::vector<std::string>    notes;
+};
+
+void
+LoadMesh(const std::string & path, const CenterlineOptions & o, StepReporter & steps, LoadedInput & in)
+{
+  steps.Begin("read mesh");
+  MeshReadReport report;
+  in.mesh = ReadTriangleMesh(path, &report);
+  in.numberOfFaces = report.numberOfTriangles;
+  steps.End();
+  if (report.numberOfDegenerateFaces > 0)
+  {
+    in.notes.push_back("skipped " + std::to_string(report.numberOfDegenerateFaces) + " degenerate faces");
+  }
+  using MeshFilter = itk::MeshToOrientedPointsFilter<TriangleMeshType, PointSet>;
+  auto faces = MeshFilter::New();
+  faces->SetInput(in.mesh);
+  faces->SetOrientation(o.orientation == "inward" ? MeshFilter::OrientationEnum::Inward
+                                                  : MeshFilter::OrientationEnum::Outward);
+  faces->SetNormalSmoothingRadius(0.0); // smoothing runs after the orientation
+  steps.Watch(faces, "face normals");
+  faces->Update();
+  in.points = faces->GetOutput();
+  in.faceIds = faces->GetFaceIds();
+  in.weights = faces->GetFaceAreas();
+  in.oriented = o.orientation != "auto";
+  in.gridStep = faces->GetMeanEdgeLength();
+}
+
+void
+LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReporter & steps, LoadedInput & in)
+{
+  steps.Begin("read points");
+  PointCloudReadReport report;
+  auto                 cloud = ReadPointCloud(path, &report);
+  steps.End();
+  if (cloud->GetNumberOfPoints() < 3)
+  {
+    throw InputError(path, "a point cloud needs at least 3 points, got " + std::to_string(cloud->GetNumberOfPoints()));
+  }
+  in.gridStep = MeanNearestNeighbourDistance(cloud);
+  const double h = o.gridStep > 0.0 ? o.gridStep : in.gridStep;
+  if (report.hasNormals)
+  {
+    // File normals follow the usual outward convention unless told.
+    if (o.orientation != "inward")
+    {
+      for (auto it = cloud->GetPointData()->Begin(); it != cloud->GetPointData()->End(); ++it)
+      {
+        it.Value() = -it.Value();
+      }
+    }
+    in.points = cloud;
+    in.oriented = o.orientation != "auto";
+    in.givenNormals = true;
+  }
+  else
+  {
+    using Estimator = itk::PointCloudNormalEstimationFilter<PointSet, PointSet>;
+    auto pca = Estimator::New();
+    pca->SetInput(cloud);
+    pca->SetUseInputNormals(false);
+    pca->SetNeighborhoodRadius(o.normalSmoothing > 0.0 ? o.normalSmoothing : 2.0 * h);
+    steps.Watch(pca, "PCA normals");
+    pca->Update();
+    in.points = pca->GetOutput();
+    in.oriented = false; // the sign of a PCA normal is arbitrary
+    if (o.orientation != "auto")
+    {
+      in.notes.push_back("normals estimated by PCA have no sign: orientation chosen automatically");
+    }
+    if (pca->GetNumberOfSkippedPoints() > 0)
+    {
+      in.notes.push_back("skipped " + std::to_string(pca->GetNumberOfSkippedPoints()) +
+                         " points with too few neighbours for a normal");
+    }
+  }
+}
+
+void
+LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter & steps, LoadedInput & in)
+{
+  steps.Begin("read volume");
+  if (!fs::exists(path))
+  {
+    throw InputError(path, "no such file");
+  }
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    throw InputError(path, "not a readable image (unknown format or corrupt header)");
+  }
+  try
+  {
+    io->SetFileName(path);
+    io->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw InputError(path, std::string("cannot read the image header: ") + e.GetDescription());
+  }
+  if (io->GetNumberOfDimensions() != 3)
+  {
+    throw InputError(path, "the image is " + std::to_string(io->GetNumberOfDimensions()) +
+                             "-D; a 3-D volume is needed");
+  }
+  if (io->GetNumberOfComponents() != 1)
+  {
+    throw InputError(path, "the image has " + std::to_string(io->GetNumberOfComponents()) +
+                             " components per voxel; a scalar label or mask image is needed");
+  }
+  const auto component = io->GetComponentType();
+  const bool isFloat = component == itk::IOComponentEnum::FLOAT || component == itk::IOComponentEnum::DOUBLE;
+  if (isFloat && std::isnan(o.threshold) && o.label.empty())
+  {
+    throw UsageError(path + ": a floating-point image needs --threshold X (and --inside below|above)");
+  }
+  auto reader = itk::ImageFileReader<FloatImage>::New();
+  reader->SetFileName(path);
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw InputError(path, std::string("cannot read the image: ") + e.GetDescription());
+  }
+  in.volume = reader->GetOutput();
+  steps.End();
+
+  using Segmentation = itk::SegmentationToOrientedPointsFilter<FloatImage, PointSet>;
+  auto boundary = Segmentation::New();
+  boundary->SetInput(in.volume);
+  if (!std::isnan(o.threshold))
+  {
+    boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Threshold);
+    boundary->SetThreshold(o.threshold);
+    boundary->SetInsideIsBelow(o.inside == "below");
+  }
+  else if (!o.label.empty())
+  {
+    if (o.label == "all")
+    {
+      throw UsageError("--label all is not supported yet: give one label value");
+    }
+    double value = 0.0;
+    try
+    {
+      value = std::stod(o.label);
+    }
+    catch (const std::exception &)
+    {
+      throw UsageError("--label: expected a number or 'all', got '" + o.label + "'");
+    }
+    boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Label);
+    boundary->SetLabel(static_cast<float>(value));
+  }
+  if (o.sigma > 0.0)
+  {
+    boundary->SetSigma(o.sigma);
+  }
+  steps.Watch(boundary, "boundary normals");
+  boundary->Update();
+  in.points = boundary->GetOutput();
+  in.oriented = true;
+
+  // Automatic r_max: the largest inscribed ball of the foreground, x 1.2.
+  if (!(o.rmax > 0.0))
+  {
+    steps.Begin("estimate r_max");
+    using Mask = itk::Image<uint8_t, 3>;
+    auto mask = Mask::New();
+    mask->CopyInformation(in.volume);
+    mask->SetRegions(in.volume->GetLargestPossibleRegion());
+    mask->Allocate(true);
+    itk::ImageRegionConstIterator<FloatImage> vit(in.volume, in.volume->GetLargestPossibleRegion());
+    itk::ImageRegionIterator<Mask>            mit(mask, mask->GetLargestPossibleRegion());
+    const bool                                byThreshold = !std::isnan(o.threshold);
+    const bool                                byLabel = !o.label.empty();
+    const float                               label = byLabel ? static_cast<float>(std::stod(o.label)) : 0.0f;
+    for (; !vit.IsAtEnd(); ++vit, ++mit)
+    {
+      const float v = vit.Get();
+      bool        inside = false;
+      if (byThreshold)
+        inside = o.inside == "below" ? v < o.threshold : v > o.threshold;
+      else if (byLabel)
+        inside = v == label;
+      else
+        inside = v != 0.0f;
+      mit.Set(inside ? 1 : 0);
+    }
+    auto distance = itk::SignedMaurerDistanceMapImageFilter<Mask, FloatImage>::New();
+    distance->SetInput(mask);
+    distance->SetUseImageSpacing(true);
+    distance->SetInsideIsPositive(true);
+    distance->SetSquaredDistance(false);
+    distance->Update();
+    float                                     largest = 0.0f;
+    itk::ImageRegionConstIterator<FloatImage> dit(distance->GetOutput(), mask->GetLargestPossibleRegion());
+    for (; !dit.IsAtEnd(); ++dit)
+    {
+      largest = std::max(largest, dit.Get());
+    }
+    in.automaticRadius = 1.2 * largest;
+    steps.End();
+  }
+}
+
+/** Copies a cropped map into a zero image of the full input grid. */
+template <typename TImage>
+typename TImage::Pointer
+PasteIntoGrid(const TImage * crop, const FloatImage * grid)
+{
+  auto full = TImage::New();
+  full->CopyInformation(grid);
+  full->SetRegions(grid->GetLargestPossibleRegion());
+  full->Allocate(true);
+  typename TImage::IndexType start;
+  grid->TransformPhysicalPointToIndex(crop->GetOrigin(), start);
+  typename TImage::RegionType target(start, crop->GetLargestPossibleRegion().GetSize());
+  itk::ImageRegionConstIterator<TImage> src(crop, crop->GetLargestPossibleRegion());
+  itk::ImageRegionIterator<TImage>      dst(full, target);
+  for (; !src.IsAtEnd(); ++src, ++dst)
+  {
+    dst.Set(src.Get());
+  }
+  return full;
+}
+
+/** Output files, grouped per folder, each folder one OutputTransaction. */
+class Outputs
+{
+public:
+  explicit Outputs(std::string directory)
+    : m_Directory(std::move(directory))
+  {}
+  /** Temporary path for `name` in the output folder, or for an explicit
+   * path when `explicitPath` is set. */
+  std::string
+  Path(const std::string & name, const std::string & explicitPath = std::string())
+  {
+    const fs::path target = explicitPath.empty() ? fs::path(m_Directory) / name : fs::path(explicitPath);
+    const std::string folder = target.parent_path().empty() ? "." : target.parent_path().string();
+    auto &            tx = m_Transactions[folder];
+    if (!tx)
+    {
+      tx = std::make_unique<OutputTransaction>(folder);
+    }
+    const std::string tmp = tx->TemporaryPath(target.filename().string());
+    RegisterTemporaryFile(tmp);
+    m_Final.push_back(tx->FinalPath(target.filename().string()));
+    return tmp;
+  }
+  void
+  Commit()
+  {
+    for (auto & entry : m_Transactions)
+    {
+      entry.second->Commit();
+    }
+    ClearTemporaryFiles();
+  }
+  const std::vector<std::string> &
+  GetFinalPaths() const
+  {
+    return m_Final;
+  }
+
+private:
+  std::string                                               m_Directory;
+  std::map<std::string, std::unique_ptr<OutputTransaction>> m_Transactions;
+  std::vector<std::string>                                  m_Final;
+};
+
+ProgressStyle
+ChooseStyle(const CenterlineOptions & o)
+{
+  if (o.slicerProgress || !o.returnParameterFile.empty() || !o.processInformationAddress.empty())
+  {
+    return ProgressStyle::Slicer;
+  }
+  if (o.quiet)
+  {
+    return ProgressStyle::Quiet;
+  }
+  return isatty(STDERR_FILENO) ? ProgressStyle::Bar : ProgressStyle::Lines;
+}
+} // namespace
+
+void
+AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
+{
+  c.add_option("input", o.input, "Input mesh (.off .ply .stl .obj .vtk .vtp), point cloud (.ply .xyz .txt .pts) or "
+                                 "segmented volume (.nrrd .nhdr .nii .nii.gz .mha .mhd)");
+  c.add_option("--input-volume", o.inputVolume, "Input segmented volume (as INPUT; used by 3D Slicer)");
+  c.add_option("--input-model", o.inputModel, "Input surface model (as INPUT; used by 3D Slicer)");
+  c.add_option("--rmax", o.rmax, "Largest tube radius r_max, mm (required for meshes and point clouds; "
+                                 "volumes: default 1.2 x largest inscribed ball)");
+  c.add_option("--output-dir,-o", o.outputDir, "Output folder (default: ./<input stem>_tubevote)");
+  c.add_option("--grid-step", o.gridStep, "Grid step, mm (default: mean edge length of a mesh, mean "
+                                          "nearest-neighbour spacing of a cloud; volumes use their own grid)");
+  c.add_option("--confidence-threshold", o.confidenceThreshold, "Centerline voxels have confidence >= T, in [0, 1] (default 0.5)")
+    ->check(CLI::Range(0.0, 1.0));
+  c.add_option("--min-accumulation", o.minimumAccumulation, "Confidence is 0 where fewer rays cross a voxel (default 3)");
+  c.add_option("--orientation", o.orientation, "Normal orientation: auto (vote), outward (faces counter-clockwise seen "
+                                               "from outside; cloud normals point out) or inward (default auto)")
+    ->check(CLI::IsMember({ "auto", "outward", "inward" }));
+  c.add_option("--normal-smoothing", o.normalSmoothing, "Normal smoothing radius, mm (default 2 x grid step; 0 disables)");
+  c.add_option("--dilation", o.dilation, "Dilation of the centerline voxels before the geodesic graph, mm (default 2 x grid step)");
+  c.add_option("--geodesic-interval", o.geodesicInterval, "Geodesic interval between graph vertices, mm (default 3 x grid step)");
+  c.add_option("--start-rule", o.startRule, "Start voxel of each component: accumulation (largest) or radius (largest) "
+                                            "(default accumulation)")
+    ->check(CLI::IsMember({ "accumulation", "radius" }));
+  c.add_flag("--no-cleanup", o.noCleanup, "Keep the raw geodesic graph (no spur pruning, merging, bridging, smoothing)");
+  c.add_option("--spur-length", o.spurFactor, "Prune terminal branches shorter than this many radii (default 2)");
+  c.add_option("--bridge-gap", o.gapFactor, "Bridge gaps up to this many radii between fragment ends (default 4)");
+  c.add_option("--bridge-angle", o.gapAngle, "Largest angle of a bridge to its endpoint's direction, degrees (default 45)");
+  c.add_option("--min-length", o.minLength, "Drop graph components shorter than this, mm (default 0: keep all)");
+  c.add_option("--label", o.label, "Volumes: foreground is this label value (default: every non-zero voxel)");
+  c.add_option("--threshold", o.threshold, "Volumes: foreground by threshold on the voxel value (level sets, float images)");
+  c.add_option("--inside", o.inside, "With --threshold: inside is below or above the threshold (default below)")
+    ->check(CLI::IsMember({ "below", "above" }));
+  c.add_option("--sigma", o.sigma, "Volumes: Gaussian sigma of the gradient normals, mm (default one voxel diagonal)");
+  c.add_option("--threads", o.threads, "Number of threads (default: all cores)");
+  c.add_option("--max-memory", o.maxMemory, "Memory budget, e.g. 8G or 512M (default 3/4 of physical memory)");
+  c.add_flag("--quiet,-q", o.quiet, "No progress and no summary");
+  c.add_option("--output-curve", o.outputCurve, "Also write the branches as Slicer markups to this .mrk.json");
+  c.add_option("--output-model", o.outputModel, "Also write the centerline polylines to this .vtp");
+  c.add_option("--output-accumulation", o.outputAccumulation, "Also write the accumulation map to this image file");
+  c.add_option("--output-confidence", o.outputConfidence, "Also write the confidence map to this image file");
+  c.add_option("--output-radius", o.outputRadius, "Also write the radius map to this image file");
+  c.add_option("--returnparameterfile", o.returnParameterFile, "Slicer: write the return values to this file");
+  c.add_option("--processinformationaddress", o.processInformationAddress, "Slicer: process information (unused)");
+  c.add_flag("--slicer-progress", o.slicerProgress, "Print progress as Slicer Execution Model XML on stdout");
+}
+
+int
+RunCenterline(const CenterlineOptions & o)
+{
+  std::string input = o.input;
+  for (const std::string * alt : { &o.inputVolume, &o.inputModel })
+  {
+    if (!alt->empty())
+    {
+      if (!input.empty())
+      {
+        throw UsageError("give one input: INPUT, --input-volume or --input-model");
+      }
+      input = *alt;
+    }
+  }
+  if (input.empty())
+  {
+    throw UsageError("no input file: tubevote centerline INPUT --rmax R (see --help)");
+  }
+  if (!fs::exists(input))
+  {
+    throw InputError(input, "no such file");
+  }
+  if (fs::is_directory(input))
+  {
+    throw InputError(input, "is a folder, not a file");
+  }
+  if (o.rmax < 0.0 || !std::isfinite(o.rmax))
+  {
+    throw UsageError("--rmax must be a positive radius in mm, got " + std::to_string(o.rmax));
+  }
+  if (o.gridStep < 0.0 || !std::isfinite(o.gridStep))
+  {
+    throw UsageError("--grid-step must be positive, got " + std::to_string(o.gridStep));
+  }
+  const double budget = o.maxMemory.empty() ? DefaultMemoryBudget() : ParseBytes(o.maxMemory);
+  if (o.threads > 0)
+  {
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(o.threads);
+    itk::MultiThreaderBase::SetGlobalMaximumNumberOfThreads(o.threads);
+  }
+
+  const InputKind kind = Classify(input);
+  if (kind != InputKind::Volume && !(o.rmax > 0.0))
+  {
+    throw UsageError("--rmax R (the largest tube radius, mm) is required for meshes and point clouds");
+  }
+  std::string outputDir = o.outputDir;
+  if (outputDir.empty() && ChooseStyle(o) == ProgressStyle::Slicer)
+  {
+    // Under Slicer the explicit output paths matter; the rest goes aside.
+    outputDir = (fs::temp_directory_path() / ("tubevote-" + std::to_string(::getpid()))).string();
+  }
+  if (outputDir.empty())
+  {
+    std::string stem = fs::path(input).filename().string();
+    for (const char * ext : { ".nii.gz", ".mrk.json" })
+    {
+      if (EndsWith(Lower(stem), ext))
+      {
+        stem = stem.substr(0, stem.size() - std::string(ext).size());
+      }
+    }
+    stem = fs::path(stem).stem().string();
+    outputDir = stem + "_tubevote";
+  }
+
+  const ProgressStyle style = ChooseStyle(o);
+  StepReporter        steps(style, kind == InputKind::Volume ? 8 : 9);
+  LoadedInput         in;
+  in.kind = kind;
+  if (kind == InputKind::Mesh)
+    LoadMesh(input, o, steps, in);
+  else if (kind == InputKind::PointCloud)
+    LoadPointCloud(input, o, steps, in);
+  else
+    LoadVolume(input, o, steps, in);
+
+  const double rmax = o.rmax > 0.0 ? o.rmax : in.automaticRadius;
+  if (!(rmax > 0.0))
+  {
+    throw InputError(input, "cannot estimate r_max: the foreground has no interior");
+  }
+  const double h = kind == InputKind::Volume
+                     ? std::max({ in.volume->GetSpacing()[0], in.volume->GetSpacing()[1], in.volume->GetSpacing()[2] })
+                     : (o.gridStep > 0.0 ? o.gridStep : in.gridStep);
+  if (!(h > 0.0) || !std::isfinite(h))
+  {
+    throw InputError(input, "cannot derive a grid step (all points coincide?)");
+  }
+  if (rmax > 1e4 * h)
+  {
+    throw UsageError("--rmax " + std::to_string(rmax) + " mm is absurd for a grid step of " + std::to_string(h) +
+                     " mm (over 10000 voxels): check the units");
+  }
+
+  // Automatic orientation: bidirectional accumulation, then the vote.
+  PointSet::Pointer points = in.points;
+  if (!in.oriented)
+  {
+    using Accumulation = itk::NormalAccumulationImageFilter<PointSet>;
+    auto both = Accumulation::New();
+    both->SetInput(points);
+    both->SetMaximumRadius(rmax);
+    Accumulation::SpacingType spacing;
+    spacing.Fill(h);
+    both->SetSpacing(spacing);
+    both->SetBidirectional(true);
+    both->SetMaximumNumberOfBytes(budget / 4.0);
+    steps.Watch(both, "orientation rays");
+    auto vote = itk::NormalOrientationVoteFilter<PointSet>::New();
+    vote->SetInput(points);
+    vote->SetAccumulationImage(both->GetOutput());
+    vote->SetMaximumRadius(rmax);
+    steps.Watch(vote, "orientation vote");
+    vote->Update();
+    points = vote->GetOutput();
+    points->DisconnectPipeline();
+  }
+  // Normal smoothing (meshes and clouds with given normals).
+  const double smoothing = o.normalSmoothing >= 0.0 ? o.normalSmoothing : 2.0 * h;
+  if (smoothing > 0.0 && (kind == InputKind::Mesh || (kind == InputKind::PointCloud && in.givenNormals)))
+  {
+    auto smooth = itk::OrientedPointSetNormalSmoothingFilter<PointSet>::New();
+    smooth->SetInput(points);
+    smooth->SetNormalSmoothingRadius(smoothing);
+    smooth->SetWeights(in.weights);
+    steps.Watch(smooth, "normal smoothing");
+    smooth->Update();
+    points = smooth->GetOutput();
+    points->DisconnectPipeline();
+  }
+
+  // The vote.
+  auto vote = VoteFilter::New();
+  vote->SetInput(points);
+  vote->SetMaximumRadius(rmax);
+  auto * accumulation = vote->GetAccumulationFilter();
+  accumulation->SetMaximumNumberOfBytes(budget / 4.0);
+  if (kind == InputKind::Volume)
+  {
+    // The image's own grid, cropped to the points plus the ray length.
+    const double dacc = accumulation->GetEffectiveAccumulationDistance();
+    const auto   region = in.volume->GetLargestPossibleRegion();
+    itk::Index<3> lo, hi;
+    lo.Fill(itk::NumericTraits<itk::IndexValueType>::max());
+    hi.Fill(itk::NumericTraits<itk::IndexValueType>::NonpositiveMin());
+    for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
+    {
+      itk::Point<double, 3> p;
+      for (int k = 0; k < 3; ++k)
+        p[k] = it.Value()[k];
+      itk::Index<3> idx;
+      in.volume->TransformPhysicalPointToIndex(p, idx);
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], idx[k]);
+        hi[k] = std::max(hi[k], idx[k]);
+      }
+    }
+    itk::ImageRegion<3> crop;
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto margin = static_cast<itk::IndexValueType>(std::ceil(dacc / in.volume->GetSpacing()[k])) + 1;
+      const auto first = std::max(lo[k] - margin, region.GetIndex()[k]);
+      const auto last = std::min(hi[k] + margin, region.GetIndex()[k] + static_cast<itk::IndexValueType>(region.GetSize()[k]) - 1);
+      crop.SetIndex(k, first);
+      crop.SetSize(k, static_cast<itk::SizeValueType>(std::max<itk::IndexValueType>(last - first + 1, 1)));
+    }
+    itk::Point<double, 3> origin;
+    in.volume->TransformIndexToPhysicalPoint(crop.GetIndex(), origin);
+    accumulation->SetSpacing(in.volume->GetSpacing());
+    accumulation->SetDirection(in.volume->GetDirection());
+    accumulation->SetOrigin(origin);
+    accumulation->SetSize(crop.GetSize());
+  }
+  else
+  {
+    VoteFilter::AccumulationFilterType::SpacingType spacing;
+    spacing.Fill(h);
+    accumulation->SetSpacing(spacing);
+  }
+  vote->GetConfidenceFilter()->SetMinimumAccumulation(o.minimumAccumulation);
+  auto * graph = vote->GetGraphFilter();
+  graph->SetConfidenceThreshold(o.confidenceThreshold);
+  graph->SetDilationDistance(o.dilation);
+  graph->SetGeodesicInterval(o.geodesicInterval);
+  graph->SetStartRule(o.startRule == "radius" ? VoteFilter::GraphFilterType::StartRuleEnum::MaximumRadius
+                                              : VoteFilter::GraphFilterType::StartRuleEnum::MaximumAccumulation);
+  vote->SetCleanup(!o.noCleanup);
+  auto * cleanup = vote->GetCleanupFilter();
+  cleanup->SetSpurLengthFactor(o.spurFactor);
+  cleanup->SetMaximumGapFactor(o.gapFactor);
+  cleanup->SetMaximumGapAngle(o.gapAngle);
+  cleanup->SetMinimumComponentLength(o.minLength);
+  steps.Watch(accumulation, "accumulation");
+  steps.Watch(vote->GetConfidenceFilter(), "confidence");
+  steps.Watch(graph, "geodesic graph");
+  steps.Watch(cleanup, "clean-up");
+  vote->Update();
+
+  // Outputs.
+  steps.Begin("write outputs");
+  const itk::CenterlineGraph * result = vote->GetOutput();
+  Outputs                      out(outputDir);
+  GraphFileMetadata            meta;
+  meta.units = "mm";
+  meta.coordinateSystem = "LPS";
+  meta.numericParameters = { { "rmax", rmax },
+                             { "accumulationDistance", accumulation->GetEffectiveAccumulationDistance() },
+                             { "gridStep", h },
+                             { "confidenceThreshold", o.confidenceThreshold },
+                             { "minimumAccumulation", static_cast<double>(o.minimumAccumulation) },
+                             { "normalSmoothing", (kind == InputKind::Mesh || in.givenNormals) ? smoothing : 0.0 },
+                             { "dilation", graph->GetEffectiveDilationDistance() },
+                             { "geodesicInterval", graph->GetEffectiveGeodesicInterval() } };
+  meta.textParameters = { { "input", fs::path(input).filename().string() },
+                          { "orientation", o.orientation },
+                          { "startRule", o.startRule },
+                          { "cleanup", o.noCleanup ? "off" : "on" } };
+  WriteCenterlineGraphJSON(*result, out.Path("centerline.json"), meta);
+  WriteCenterlineGraphVTP(*result, out.Path("centerline.vtp"));
+  WriteCenterlineGraphMarkups(*result, out.Path("centerline.mrk.json"), "LPS");
+  WriteCenterlineGraphSWC(*result, out.Path("centerline.swc"));
+  if (!o.outputCurve.empty())
+    WriteCenterlineGraphMarkups(*result, out.Path("", o.outputCurve), "LPS");
+  if (!o.outputModel.empty())
+    WriteCenterlineGraphVTP(*result, out.Path("", o.outputModel));
+
+  auto writeMap = [&](auto * image, const std::string & name, const std::string & explicitPath) {
+    using ImageType = std::remove_pointer_t<decltype(image)>;
+    typename ImageType::Pointer full = image;
+    if (kind == InputKind::Volume)
+    {
+      full = PasteIntoGrid<ImageType>(image, in.volume);
+    }
+    WriteImage(full.GetPointer(), out.Path(name));
+    if (!explicitPath.empty())
+      WriteImage(full.GetPointer(), out.Path("", explicitPath));
+  };
+  writeMap(vote->GetAccumulationOutput(), "accumulation.nrrd", o.outputAccumulation);
+  writeMap(vote->GetConfidenceOutput(), "confidence.nrrd", o.outputConfidence);
+  writeMap(vote->GetRadiusOutput(), "radius.nrrd", o.outputRadius);
+
+  const auto & maxima = vote->GetRayMaxima();
+  if (kind == InputKind::Mesh)
+  {
+    std::vector<float> thickness(in.numberOfFaces, std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t i = 0; i < maxima.size() && i < in.faceIds.size(); ++i)
+    {
+      if (maxima[i].Offset >= 0 && in.faceIds[i] < thickness.size())
+        thickness[in.faceIds[i]] = maxima[i].Distance;
+    }
+    WriteThicknessVTP(*in.mesh, thickness, out.Path("thickness.vtp"));
+  }
+  else
+  {
+    std::vector<float> thickness(maxima.size(), std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t i = 0; i < maxima.size(); ++i)
+    {
+      if (maxima[i].Offset >= 0)
+        thickness[i] = maxima[i].Distance;
+    }
+    WriteThicknessVTP(*points, thickness, out.Path("thickness.vtp"));
+  }
+
+  // Summary numbers.
+  const auto   branches = itk::MeasureBranches(result);
+  const double totalLength = result->GetTotalLength();
+  double       rmin = std::numeric_limits<double>::infinity(), rlargest = 0.0;
+  for (const auto & v : result->GetVertices())
+  {
+    rmin = std::min(rmin, v.Radius);
+    rlargest = std::max(rlargest, v.Radius);
+  }
+  if (result->GetNumberOfVertices() == 0)
+    rmin = 0.0;
+  if (!o.returnParameterFile.empty())
+  {
+    std::ofstream ret(out.Path("", o.returnParameterFile));
+    ret << "vertexCount = " << result->GetNumberOfVertices() << "\n";
+    ret << "branchCount = " << branches.size() << "\n";
+    ret << "totalLength = " << totalLength << "\n";
+    ret << "rmaxUsed = " << rmax << "\n";
+    if (!ret)
+      throw InputError(o.returnParameterFile, "cannot write the return parameters");
+  }
+  out.Commit();
+  steps.End();
+
+  if (style != ProgressStyle::Quiet && style != ProgressStyle::Slicer)
+  {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(3);
+    s << "TubeVote centerline of " << input << "\n";
+    for (const auto & note : in.notes)
+      s << "  note: " << note << "\n";
+    s << "  points:      " << points->GetNumberOfPoints() << " (grid step " << h << " mm, r_max " << rmax
+      << " mm" << (o.rmax > 0.0 ? "" : ", estimated") << ")\n";
+    const auto size = vote->GetAccumulationOutput()->GetLargestPossibleRegion().GetSize();
+    s << "  grid:        " << size[0] << " x " << size[1] << " x " << size[2] << " voxels, "
+      << graph->GetNumberOfCenterlineVoxels() << " centerline voxels\n";
+    s << "  graph:       " << result->GetNumberOfVertices() << " vertices, " << result->GetNumberOfEdges()
+      << " edges, " << branches.size() << " branches, " << result->GetJunctions().size() << " junctions, "
+      << result->GetEndpoints().size() << " endpoints, " << result->GetNumberOfComponents() << " components, "
+      << result->GetNumberOfCycles() << " cycles\n";
+    s << "  length:      " << totalLength << " mm\n";
+    s << "  radius:      " << rmin << " .. " << rlargest << " mm\n";
+    if (!o.noCleanup)
+    {
+      s << "  clean-up:    " << cleanup->GetNumberOfPrunedBranches() << " spurs pruned, "
+        << cleanup->GetNumberOfMergedJunctions() << " junctions merged, " << cleanup->GetNumberOfBridges()
+        << " gaps bridged, " << cleanup->GetNumberOfDroppedComponents() << " short components dropped\n";
+    }
+    if (graph->GetNumberOfDroppedComponents() > 0)
+    {
+      s << "  dropped:     " << graph->GetNumberOfDroppedComponents()
+        << " tiny clusters of centerline voxels (below the minimum component size)\n";
+    }
+    s << "  time:       ";
+    double total = 0.0;
+    for (const auto & t : steps.GetTimes())
+    {
+      s << " " << t.first << " " << std::setprecision(2) << t.second << " s;";
+      total += t.second;
+    }
+    s << " total " << total << " s\n";
+    s << "  outputs in " << fs::absolute(outputDir).lexically_normal().string() << "/\n";
+    std::cout << s.str() << std::flush;
+  }
+  return 0;
+}
+} // namespace tubevote

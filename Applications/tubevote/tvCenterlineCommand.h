@@ -1,0 +1,76 @@
+/*=========================================================================
+ *  TubeVote command line: `tubevote centerline`.
+ *=========================================================================*/
+#ifndef tvCenterlineCommand_h
+#define tvCenterlineCommand_h
+
+#include <CLI/CLI.hpp>
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace tubevote
+{
+/** Bad command-line usage (exit code 2). */
+class UsageError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/** Every option of `tubevote centerline`, with its default. Lengths in mm. */
+struct CenterlineOptions
+{
+  std::string input;
+  std::string inputVolume; // Slicer: --input-volume
+  std::string inputModel;  // Slicer: --input-model
+  double      rmax{ 0.0 };
+  std::string outputDir;
+  double      gridStep{ 0.0 };
+  double      confidenceThreshold{ 0.5 };
+  unsigned    minimumAccumulation{ 3 };
+  std::string orientation{ "auto" };
+  double      normalSmoothing{ -1.0 }; // < 0: 2 x grid step
+  double      dilation{ 0.0 };
+  double      geodesicInterval{ 0.0 };
+  std::string startRule{ "accumulation" };
+  bool        noCleanup{ false };
+  double      spurFactor{ 2.0 };
+  double      gapFactor{ 4.0 };
+  double      gapAngle{ 45.0 };
+  double      minLength{ 0.0 };
+  std::string label;
+  double      threshold{ std::numeric_limits<double>::quiet_NaN() };
+  std::string inside{ "below" };
+  double      sigma{ 0.0 };
+  unsigned    threads{ 0 };
+  std::string maxMemory;
+  bool        quiet{ false };
+  // Explicit output paths (Slicer passes these); empty: in outputDir.
+  std::string outputCurve;
+  std::string outputModel;
+  std::string outputAccumulation;
+  std::string outputConfidence;
+  std::string outputRadius;
+  std::string returnParameterFile;
+  std::string processInformationAddress;
+  bool        slicerProgress{ false };
+};
+
+/** Declares the options on the `centerline` subcommand. */
+void
+AddCenterlineOptions(CLI::App & command, CenterlineOptions & options);
+
+/** Runs the command. Throws UsageError / InputError / itk::ExceptionObject
+ * for bad usage or input (exit code 2) and anything else for other
+ * failures (exit code 1). Returns 0. */
+int
+RunCenterline(const CenterlineOptions & options);
+
+/** The Slicer Execution Model description printed by --xml. */
+std::string
+SlicerModuleDescription();
+} // namespace tubevote
+
+#endif

@@ -1,0 +1,125 @@
+/*=========================================================================
+ *  TubeVote command line.
+ *
+ *  tubevote centerline INPUT --rmax R [options]   centerline graph and maps
+ *  tubevote --version
+ *
+ *  Exit codes: 0 success; 2 bad usage or bad input (one line on stderr);
+ *  1 any other failure; 130 interrupted.
+ *=========================================================================*/
+#include "tvCenterlineCommand.h"
+#include "tvInputError.h"
+#include "tvInterrupt.h"
+#include "tvVersion.h"
+
+#include "itkMacro.h"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+namespace
+{
+std::string
+OneLine(std::string message)
+{
+  for (char & c : message)
+  {
+    if (c == '\n' || c == '\r')
+    {
+      c = ' ';
+    }
+  }
+  while (!message.empty() && message.back() == ' ')
+  {
+    message.pop_back();
+  }
+  return message;
+}
+
+int
+Fail(int code, const std::string & message)
+{
+  std::cerr << "tubevote: error: " << OneLine(message) << std::endl;
+  return code;
+}
+} // namespace
+
+int
+main(int argc, char ** argv)
+{
+  tubevote::InstallInterruptHandler();
+  CLI::App app{ "TubeVote " TUBEVOTE_VERSION ": centerline, radius and branching graph of tubular shapes from "
+                "meshes, point clouds and segmented volumes, by confidence vote in a normal-accumulation map "
+                "(Kerautret et al., ICPR 2016).",
+                "tubevote" };
+  app.set_version_flag("--version", std::string("tubevote ") + TUBEVOTE_VERSION);
+  app.require_subcommand(0, 1);
+  bool topXml = false;
+  app.add_flag("--xml", topXml, "Print the 3D Slicer module description of `centerline` and exit");
+
+  tubevote::CenterlineOptions options;
+  bool                        xml = false;
+  CLI::App *                  centerline =
+    app.add_subcommand("centerline", "Centerline graph with radius, and the accumulation, confidence, radius and "
+                                     "thickness maps");
+  centerline->add_flag("--xml", xml, "Print the 3D Slicer Execution Model description and exit");
+  tubevote::AddCenterlineOptions(*centerline, options);
+
+  try
+  {
+    app.parse(argc, argv);
+  }
+  catch (const CLI::CallForHelp & e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::CallForAllHelp & e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::CallForVersion & e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::ParseError & e)
+  {
+    return Fail(2, e.what());
+  }
+
+  if (topXml || xml)
+  {
+    std::cout << tubevote::SlicerModuleDescription();
+    return 0;
+  }
+  if (!centerline->parsed())
+  {
+    std::cerr << app.help() << std::flush;
+    return Fail(2, "no command given: use `tubevote centerline INPUT --rmax R`");
+  }
+  try
+  {
+    return tubevote::RunCenterline(options);
+  }
+  catch (const tubevote::UsageError & e)
+  {
+    return Fail(2, e.what());
+  }
+  catch (const tubevote::InputError & e)
+  {
+    return Fail(2, e.what());
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    // The filters check their input and throw with a message naming it.
+    return Fail(2, e.GetDescription());
+  }
+  catch (const std::bad_alloc &)
+  {
+    return Fail(1, "out of memory: lower --max-memory's budget or use a coarser --grid-step");
+  }
+  catch (const std::exception & e)
+  {
+    return Fail(1, e.what());
+  }
+}

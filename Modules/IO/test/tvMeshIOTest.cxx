@@ -1,0 +1,619 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+// Tests of tubevote::ReadTriangleMesh: one small good file per format with
+// known counts and a known coordinate, and one tiny bad file per error case.
+
+#include "tvIOTestUtilities.h"
+#include "tvMeshIO.h"
+
+#include <vtkCellArray.h>
+#include <vtkPLYWriter.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataWriter.h>
+#include <vtkSTLWriter.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+using tubevote::testing::ExpectInputError;
+using tubevote::testing::TempDir;
+using tubevote::testing::WriteFile;
+
+namespace
+{
+// A square pyramid: a quad base, 4 side triangles, one repeated-vertex face
+// and one zero-area (collinear) face; vertex 5 is unused.
+const std::vector<std::array<double, 3>> Points = {
+  { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0.5, 0.5, 1 }, { 9, 9, 9 }, { 2, 0, 0 }
+};
+const std::vector<std::vector<int>> Faces = { { 0, 3, 2, 1 }, { 0, 1, 4 }, { 1, 2, 4 }, { 2, 3, 4 },
+                                              { 3, 0, 4 },    { 0, 0, 1 }, { 0, 1, 6 } };
+// The same surface with the base split in two triangles (for STL).
+const std::vector<std::vector<int>> TriangleFaces = { { 0, 3, 2 }, { 0, 2, 1 }, { 0, 1, 4 }, { 1, 2, 4 },
+                                                      { 2, 3, 4 }, { 3, 0, 4 }, { 0, 0, 1 } };
+
+std::string
+OFFText()
+{
+  std::ostringstream s;
+  s << "OFF\n# a comment\n" << Points.size() << " " << Faces.size() << " 0\n";
+  for (const auto & p : Points)
+  {
+    s << p[0] << " " << p[1] << " " << p[2] << "\n";
+  }
+  for (const auto & f : Faces)
+  {
+    s << f.size();
+    for (int id : f)
+    {
+      s << " " << id;
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+vtkSmartPointer<vtkPolyData>
+MakePolyData(const std::vector<std::vector<int>> & faces)
+{
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  for (const auto & p : Points)
+  {
+    points->InsertNextPoint(p[0], p[1], p[2]);
+  }
+  auto polys = vtkSmartPointer<vtkCellArray>::New();
+  for (const auto & f : faces)
+  {
+    polys->InsertNextCell(static_cast<vtkIdType>(f.size()));
+    for (int id : f)
+    {
+      polys->InsertCellPoint(id);
+    }
+  }
+  auto polyData = vtkSmartPointer<vtkPolyData>::New();
+  polyData->SetPoints(points);
+  polyData->SetPolys(polys);
+  return polyData;
+}
+
+void
+AppendFloat(std::string & bytes, float value)
+{
+  char b[4];
+  std::memcpy(b, &value, 4); // the test machine is little-endian like STL
+  bytes.append(b, 4);
+}
+
+std::string
+BinarySTL(const std::string & header80, const std::vector<std::vector<int>> & faces)
+{
+  std::string bytes = header80;
+  bytes.resize(80, ' ');
+  const auto n = static_cast<std::uint32_t>(faces.size());
+  for (int k = 0; k < 4; ++k)
+  {
+    bytes.push_back(static_cast<char>((n >> (8 * k)) & 0xFF));
+  }
+  for (const auto & f : faces)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      AppendFloat(bytes, 0.0f);
+    }
+    for (int id : f)
+    {
+      for (int d = 0; d < 3; ++d)
+      {
+        AppendFloat(bytes, static_cast<float>(Points[id][d]));
+      }
+    }
+    bytes.append(2, '\0');
+  }
+  return bytes;
+}
+
+void
+ExpectApex(const tubevote::TriangleMeshType * mesh)
+{
+  // The apex (0.5, 0.5, 1) must be one of the mesh points.
+  bool found = false;
+  for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
+  {
+    const auto & p = it.Value();
+    found = found || (p[0] == 0.5f && p[1] == 0.5f && p[2] == 1.0f);
+  }
+  EXPECT_TRUE(found);
+  for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
+  {
+    EXPECT_EQ(it.Value()->GetNumberOfPoints(), 3u);
+  }
+}
+
+// Counts expected from a file holding Points and Faces as they are.
+void
+ExpectPyramidCounts(const tubevote::MeshReadReport & report, const tubevote::TriangleMeshType * mesh)
+{
+  EXPECT_EQ(report.numberOfPoints, 7u);
+  EXPECT_EQ(report.numberOfInputFaces, 7u);
+  EXPECT_EQ(report.numberOfTriangles, 6u);
+  EXPECT_EQ(report.numberOfDegenerateFaces, 2u);
+  EXPECT_EQ(report.numberOfNonTriangleFacesTriangulated, 1u);
+  EXPECT_EQ(mesh->GetNumberOfPoints(), 7u);
+  EXPECT_EQ(mesh->GetNumberOfCells(), 6u);
+  const auto & apex = mesh->GetPoint(4);
+  EXPECT_FLOAT_EQ(apex[0], 0.5f);
+  EXPECT_FLOAT_EQ(apex[1], 0.5f);
+  EXPECT_FLOAT_EQ(apex[2], 1.0f);
+  ExpectApex(mesh);
+}
+} // namespace
+
+TEST(MeshIO, ReadsOFF)
+{
+  TempDir dir;
+  WriteFile(dir / "pyramid.off", OFFText());
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.off", &report);
+  EXPECT_EQ(report.format, "OFF");
+  ExpectPyramidCounts(report, mesh);
+}
+
+TEST(MeshIO, ReadsUpperCaseExtension)
+{
+  TempDir dir;
+  WriteFile(dir / "PYRAMID.OFF", OFFText());
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "PYRAMID.OFF", &report);
+  ExpectPyramidCounts(report, mesh);
+}
+
+TEST(MeshIO, ReadsASCIIPLY)
+{
+  TempDir            dir;
+  std::ostringstream s;
+  s << "ply\nformat ascii 1.0\ncomment test\nelement vertex " << Points.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << Faces.size()
+    << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto & p : Points)
+  {
+    s << p[0] << " " << p[1] << " " << p[2] << "\n";
+  }
+  for (const auto & f : Faces)
+  {
+    s << f.size();
+    for (int id : f)
+    {
+      s << " " << id;
+    }
+    s << "\n";
+  }
+  WriteFile(dir / "pyramid.ply", s.str());
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.ply", &report);
+  EXPECT_EQ(report.format, "PLY");
+  ExpectPyramidCounts(report, mesh);
+}
+
+TEST(MeshIO, ReadsBinaryPLY)
+{
+  TempDir dir;
+  auto    writer = vtkSmartPointer<vtkPLYWriter>::New();
+  writer->SetInputData(MakePolyData(Faces));
+  writer->SetFileTypeToBinary();
+  writer->SetFileName((dir / "pyramid.ply").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.ply", &report);
+  ExpectPyramidCounts(report, mesh);
+}
+
+TEST(MeshIO, ReadsASCIISTL)
+{
+  TempDir dir;
+  auto    writer = vtkSmartPointer<vtkSTLWriter>::New();
+  writer->SetInputData(MakePolyData({ TriangleFaces.begin(), TriangleFaces.end() - 1 }));
+  writer->SetFileTypeToASCII();
+  writer->SetFileName((dir / "pyramid.stl").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.stl", &report);
+  EXPECT_EQ(report.format, "STL (ASCII)");
+  EXPECT_EQ(report.numberOfTriangles, 6u);
+  EXPECT_EQ(report.numberOfPoints, 5u); // STL repeats corners; VTK merges them
+  ExpectApex(mesh);
+}
+
+TEST(MeshIO, ReadsBinarySTL)
+{
+  TempDir dir;
+  WriteFile(dir / "pyramid.stl", BinarySTL("binary STL written by a test", TriangleFaces));
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.stl", &report);
+  EXPECT_EQ(report.format, "STL (binary)");
+  EXPECT_EQ(report.numberOfInputFaces, 7u);
+  EXPECT_EQ(report.numberOfTriangles, 6u);
+  EXPECT_EQ(report.numberOfDegenerateFaces, 1u);
+  EXPECT_EQ(report.numberOfPoints, 5u);
+  ExpectApex(mesh);
+}
+
+// Regression: binary STL whose 80-byte header starts with "solid" (written so
+// by several CAD tools) must not be parsed as ASCII STL.
+TEST(MeshIO, ReadsBinarySTLWithSolidHeader)
+{
+  TempDir dir;
+  WriteFile(dir / "solid.stl", BinarySTL("solid pyramid exported by CAD", TriangleFaces));
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "solid.stl", &report);
+  EXPECT_EQ(report.format, "STL (binary)");
+  EXPECT_EQ(report.numberOfTriangles, 6u);
+  ExpectApex(mesh);
+}
+
+TEST(MeshIO, ReadsVTKWrittenBinarySTL)
+{
+  TempDir dir;
+  auto    writer = vtkSmartPointer<vtkSTLWriter>::New();
+  writer->SetInputData(MakePolyData({ TriangleFaces.begin(), TriangleFaces.end() - 1 }));
+  writer->SetFileTypeToBinary();
+  writer->SetFileName((dir / "pyramid.stl").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.stl", &report);
+  EXPECT_EQ(report.format, "STL (binary)");
+  EXPECT_EQ(report.numberOfTriangles, 6u);
+  EXPECT_EQ(report.numberOfPoints, 5u);
+  ExpectApex(mesh);
+}
+
+TEST(MeshIO, ReadsOBJ)
+{
+  TempDir            dir;
+  std::ostringstream s;
+  s << "# pyramid\no pyramid\n";
+  for (const auto & p : Points)
+  {
+    s << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+  }
+  for (const auto & f : Faces)
+  {
+    s << "f";
+    for (int id : f)
+    {
+      s << " " << id + 1;
+    }
+    s << "\n";
+  }
+  WriteFile(dir / "pyramid.obj", s.str());
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.obj", &report);
+  EXPECT_EQ(report.format, "OBJ");
+  ExpectPyramidCounts(report, mesh);
+}
+
+TEST(MeshIO, ReadsLegacyVTK)
+{
+  TempDir dir;
+  auto    writer = vtkSmartPointer<vtkPolyDataWriter>::New();
+  writer->SetInputData(MakePolyData(Faces));
+  writer->SetFileName((dir / "pyramid.vtk").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.vtk", &report);
+  EXPECT_EQ(report.format, "VTK legacy");
+  ExpectPyramidCounts(report, mesh);
+}
+
+TEST(MeshIO, ReadsVTP)
+{
+  TempDir dir;
+  auto    writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+  writer->SetInputData(MakePolyData(Faces));
+  writer->SetFileName((dir / "pyramid.vtp").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.vtp", &report);
+  EXPECT_EQ(report.format, "VTP");
+  ExpectPyramidCounts(report, mesh);
+}
+
+// --- bad input ------------------------------------------------------------
+
+TEST(MeshIO, MissingFile)
+{
+  TempDir dir;
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "nothere.off"); }, { "nothere.off", "not found" });
+}
+
+TEST(MeshIO, EmptyFile)
+{
+  TempDir dir;
+  for (const char * name : { "empty.off", "empty.ply", "empty.stl", "empty.obj", "empty.vtk", "empty.vtp" })
+  {
+    WriteFile(dir / name, "");
+    ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / name); }, { name, "empty" });
+  }
+}
+
+TEST(MeshIO, UnsupportedExtension)
+{
+  TempDir dir;
+  WriteFile(dir / "mesh.xyz3", "1 2 3\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "mesh.xyz3"); }, { "mesh.xyz3", "unsupported" });
+}
+
+TEST(MeshIO, OFFWrongMagic)
+{
+  TempDir dir;
+  WriteFile(dir / "bad.off", "PLY\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "bad.off"); }, { "bad.off", "not an OFF file" });
+}
+
+TEST(MeshIO, OFFTruncated)
+{
+  TempDir dir;
+  WriteFile(dir / "short.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "short.off"); }, { "short.off", "truncated", "2 faces" });
+  WriteFile(dir / "short2.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "short2.off"); }, { "short2.off", "truncated", "4 vertices" });
+}
+
+TEST(MeshIO, OFFUnparsableCounts)
+{
+  TempDir dir;
+  WriteFile(dir / "counts.off", "OFF\nfour two zero\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "counts.off"); }, { "counts.off", "numVertices" });
+}
+
+TEST(MeshIO, OFFNaNCoordinate)
+{
+  TempDir dir;
+  WriteFile(dir / "nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "nan.off"); }, { "nan.off", "vertex 1", "non-finite" });
+  WriteFile(dir / "inf.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 inf 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "inf.off"); }, { "inf.off", "vertex 2", "non-finite" });
+}
+
+TEST(MeshIO, OFFFaceIndexOutOfRange)
+{
+  TempDir dir;
+  WriteFile(dir / "index.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 99\n");
+  const std::string message = ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "index.off"); }, {});
+  EXPECT_NE(message.find("index.off: face 1 references vertex 99 but the mesh has 4 vertices"), std::string::npos)
+    << message;
+}
+
+TEST(MeshIO, OFFNoFaces)
+{
+  TempDir dir;
+  WriteFile(dir / "nofaces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "nofaces.off"); }, { "nofaces.off", "no faces" });
+}
+
+TEST(MeshIO, AllFacesDegenerate)
+{
+  TempDir dir;
+  WriteFile(dir / "flat.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n3 0 0 1\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "flat.off"); }, { "flat.off", "all 2 faces are degenerate" });
+}
+
+TEST(MeshIO, PLYWrongMagic)
+{
+  TempDir dir;
+  WriteFile(dir / "bad.ply", "plx\nformat ascii 1.0\nend_header\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "bad.ply"); }, { "bad.ply", "not a PLY file" });
+}
+
+TEST(MeshIO, PLYFaceIndexOutOfRange)
+{
+  TempDir dir;
+  WriteFile(dir / "index.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "index.ply"); },
+                   { "index.ply", "face 0 references vertex 7 but the mesh has 3 vertices" });
+}
+
+TEST(MeshIO, PLYTruncatedBinary)
+{
+  TempDir dir;
+  auto    writer = vtkSmartPointer<vtkPLYWriter>::New();
+  writer->SetInputData(MakePolyData(Faces));
+  writer->SetFileTypeToBinary();
+  writer->SetFileName((dir / "full.ply").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  std::ifstream in(dir / "full.ply", std::ios::binary);
+  std::string   bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  WriteFile(dir / "cut.ply", bytes.substr(0, bytes.size() - 30));
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "cut.ply"); }, { "cut.ply" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(MeshIO, PLYNaN)
+{
+  TempDir dir;
+  WriteFile(dir / "nan.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "nan.ply"); }, { "nan.ply" });
+}
+
+TEST(MeshIO, STLTruncatedBinary)
+{
+  TempDir     dir;
+  std::string bytes = BinarySTL("binary", TriangleFaces);
+  WriteFile(dir / "cut.stl", bytes.substr(0, bytes.size() - 10));
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "cut.stl"); }, { "cut.stl", "truncated", "7 triangles" });
+  // The same with a "solid" header: still recognised as a truncated binary file.
+  bytes = BinarySTL("solid looks ascii", TriangleFaces);
+  WriteFile(dir / "cutsolid.stl", bytes.substr(0, bytes.size() - 10));
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "cutsolid.stl"); }, { "cutsolid.stl" });
+}
+
+TEST(MeshIO, STLNaN)
+{
+  TempDir     dir;
+  std::string bytes = BinarySTL("binary", TriangleFaces);
+  const float nan = std::nanf("");
+  std::memcpy(&bytes[84 + 12], &nan, 4);
+  WriteFile(dir / "nan.stl", bytes);
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "nan.stl"); }, { "nan.stl", "non-finite" });
+}
+
+TEST(MeshIO, STLTooShort)
+{
+  TempDir dir;
+  WriteFile(dir / "tiny.stl", "abc");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "tiny.stl"); }, { "tiny.stl", "not an STL" });
+}
+
+TEST(MeshIO, STLNoFaces)
+{
+  TempDir dir;
+  WriteFile(dir / "zero.stl", BinarySTL("binary", {}));
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "zero.stl"); }, { "zero.stl", "no faces" });
+}
+
+TEST(MeshIO, OBJOutOfRangeAndNoFaces)
+{
+  TempDir dir;
+  WriteFile(dir / "points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "points.obj"); }, { "points.obj", "no faces" });
+  WriteFile(dir / "index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "index.obj"); },
+                   { "index.obj", "face 0 references vertex 9 (counting from 1) but the mesh has 3 vertices" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(MeshIO, CorruptVTPIsSilent)
+{
+  TempDir dir;
+  WriteFile(dir / "bad.vtp", "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\"><PolyData><Piece NumberOfPoints=\"3\"");
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "bad.vtp"); }, { "bad.vtp" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(MeshIO, VTKWrongMagicAndNotPolyData)
+{
+  TempDir dir;
+  WriteFile(dir / "junk.vtk", "hello world\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "junk.vtk"); }, { "junk.vtk", "legacy VTK" });
+  WriteFile(dir / "grid.vtk",
+            "# vtk DataFile Version 3.0\ngrid\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nSPACING 1 1 1\n"
+            "ORIGIN 0 0 0\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "grid.vtk"); }, { "grid.vtk", "POLYDATA" });
+}
+
+TEST(MeshIO, BuildTriangleMeshFanTriangulates)
+{
+  // A regular hexagon: one face, 4 fan triangles.
+  std::vector<double> points;
+  for (int k = 0; k < 6; ++k)
+  {
+    points.push_back(std::cos(k * M_PI / 3));
+    points.push_back(std::sin(k * M_PI / 3));
+    points.push_back(0.0);
+  }
+  tubevote::MeshReadReport report;
+  auto mesh = tubevote::BuildTriangleMesh(points, { { 0, 1, 2, 3, 4, 5 } }, "hexagon", &report);
+  EXPECT_EQ(mesh->GetNumberOfCells(), 4u);
+  EXPECT_EQ(report.numberOfNonTriangleFacesTriangulated, 1u);
+  EXPECT_EQ(report.numberOfDegenerateFaces, 0u);
+}
+
+// Robustness: every good file cut at several lengths, or with bytes
+// overwritten, must either read or throw InputError; never crash, hang or
+// print on stderr.
+TEST(MeshIO, DamagedFilesNeverCrash)
+{
+  TempDir dir;
+  WriteFile(dir / "good.off", OFFText());
+  WriteFile(dir / "good.stl", BinarySTL("solid but binary", TriangleFaces));
+  std::ostringstream obj;
+  for (const auto & p : Points)
+  {
+    obj << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+  }
+  obj << "f 1 4 3 2\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n";
+  WriteFile(dir / "good.obj", obj.str());
+  {
+    auto ply = vtkSmartPointer<vtkPLYWriter>::New();
+    ply->SetInputData(MakePolyData(Faces));
+    ply->SetFileTypeToBinary();
+    ply->SetFileName((dir / "good.ply").c_str());
+    ply->Write();
+    auto stl = vtkSmartPointer<vtkSTLWriter>::New();
+    stl->SetInputData(MakePolyData({ TriangleFaces.begin(), TriangleFaces.end() - 1 }));
+    stl->SetFileTypeToASCII();
+    stl->SetFileName((dir / "ascii.stl").c_str());
+    stl->Write();
+    auto vtk = vtkSmartPointer<vtkPolyDataWriter>::New();
+    vtk->SetInputData(MakePolyData(Faces));
+    vtk->SetFileName((dir / "good.vtk").c_str());
+    vtk->Write();
+    vtk->SetFileTypeToBinary();
+    vtk->SetFileName((dir / "binary.vtk").c_str());
+    vtk->Write();
+    auto vtp = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+    vtp->SetInputData(MakePolyData(Faces));
+    vtp->SetFileName((dir / "good.vtp").c_str());
+    vtp->Write();
+    vtp->SetDataModeToAscii();
+    vtp->SetFileName((dir / "ascii.vtp").c_str());
+    vtp->Write();
+  }
+  for (const std::string name :
+       { "good.off", "good.stl", "ascii.stl", "good.obj", "good.ply", "good.vtk", "binary.vtk", "good.vtp", "ascii.vtp" })
+  {
+    std::ifstream     in(dir / name, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 20u) << name;
+    const std::string ext = name.substr(name.find('.'));
+    std::vector<std::string> variants;
+    for (const double fraction : { 0.05, 0.3, 0.5, 0.7, 0.9, 0.99 })
+    {
+      variants.push_back(bytes.substr(0, static_cast<std::size_t>(fraction * bytes.size())));
+    }
+    for (const double fraction : { 0.1, 0.4, 0.6, 0.8, 0.95 })
+    {
+      std::string damaged = bytes;
+      const auto  at = static_cast<std::size_t>(fraction * bytes.size());
+      for (std::size_t k = at; k < std::min(at + 8, damaged.size()); ++k)
+      {
+        damaged[k] = static_cast<char>(0xFF);
+      }
+      variants.push_back(damaged);
+    }
+    for (std::size_t v = 0; v < variants.size(); ++v)
+    {
+      const std::string path = dir / ("damaged" + std::to_string(v) + ext);
+      WriteFile(path, variants[v]);
+      ::testing::internal::CaptureStderr();
+      try
+      {
+        tubevote::MeshReadReport report;
+        tubevote::ReadTriangleMesh(path, &report);
+        EXPECT_GT(report.numberOfTriangles, 0u);
+      }
+      catch (const tubevote::InputError & e)
+      {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+        if (std::getenv("TUBEVOTE_PRINT_ERRORS") != nullptr)
+        {
+          std::cout << "  InputError: " << e.what() << std::endl;
+        }
+      }
+      EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << name << " variant " << v;
+    }
+  }
+}

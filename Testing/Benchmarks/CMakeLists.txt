@@ -1,0 +1,11 @@
+# Google Benchmark targets of the TubeVote pipeline (accumulation, confidence,
+# graph extraction) on synthetic branching tubes. Run them with
+# Testing/Benchmarks/run_benchmarks.sh; see Documentation/Performance.md.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "TubeVote: Google Benchmark not found, the benchmarks are not built")
+  return()
+endif()
+
+add_executable(tvPipelineBenchmark tvPipelineBenchmark.cxx)
+target_link_libraries(tvPipelineBenchmark PRIVATE TubeVoteTesting TubeVoteGraph TubeVoteCore benchmark::benchmark)
