@@ -600,7 +600,13 @@ RunCenterline(const CenterlineOptions & o)
   }
 
   const ProgressStyle style = ChooseStyle(o);
-  StepReporter        steps(style, kind == InputKind::Volume ? 8 : 9);
+  // Steps shown: reading and normals, orientation, smoothing, the vote, writing.
+  std::size_t numberOfSteps = (o.noCleanup ? 3 : 4) + 1 + 2;
+  if (kind == InputKind::Volume)
+    numberOfSteps += o.rmax > 0.0 ? 0 : 1;
+  else
+    numberOfSteps += (o.orientation == "auto" || kind == InputKind::PointCloud ? 2 : 0) + 1;
+  StepReporter steps(style, numberOfSteps);
   LoadedInput         in;
   in.kind = kind;
   if (kind == InputKind::Mesh)

@@ -27,6 +27,7 @@ StepReporter::Begin(const std::string & name)
   m_Open = true;
   m_LastPercent = -1;
   ++m_Step;
+  m_NumberOfSteps = std::max(m_NumberOfSteps, m_Step);
   m_Start = Clock::now();
   switch (m_Style)
   {
