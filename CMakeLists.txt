@@ -21,8 +21,11 @@ if(ITK_SOURCE_DIR)
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Core/include
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Sources/include
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/include)
-  set(TubeVote_LIBRARIES TubeVoteGraph)
+  set(TubeVote_LIBRARIES TubeVote)
   itk_module_impl()
+  # The non-template code (the graph and its clean-up) as the module library.
+  file(GLOB TubeVote_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/src/*.cxx)
+  itk_module_add_library(TubeVote ${TubeVote_SRCS})
   return()
 endif()
 
@@ -41,7 +44,14 @@ option(TubeVote_BUILD_TESTING "Build the GoogleTest suite" ON)
 option(TubeVote_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(TubeVote_BUILD_APPLICATIONS "Build the tubevote command line (needs VTK)" ON)
 option(TubeVote_USE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TubeVote_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 
+if(TubeVote_BUILD_FUZZERS)
+  # Coverage instrumentation for every TubeVote library; the fuzz targets
+  # add the libFuzzer driver (Testing/Fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(TubeVote_USE_SANITIZERS)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -53,6 +63,12 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKDistanceMap ITKBinaryMathematicalMorphology ITKLabelMap ITKImageLabel
   ITKMesh ITKIOImageBase ITKIONRRD ITKIOMeta ITKIONIFTI ITKIOMeshBase ITKIOMeshOFF)
 include(${ITK_USE_FILE})
+if(TubeVote_BUILD_FUZZERS)
+  include(CMake/TubeVoteClangITKOverlay.cmake)
+  list(GET ITK_INCLUDE_DIRS 0 _tv_itk_include)
+  tubevote_make_clang_itk_overlay(${_tv_itk_include} ${CMAKE_BINARY_DIR}/itk-clang-overlay)
+  include_directories(BEFORE ${CMAKE_BINARY_DIR}/itk-clang-overlay)
+endif()
 
 include(CMake/TubeVoteTesting.cmake)
 if(TubeVote_BUILD_TESTING)
@@ -68,11 +84,24 @@ add_subdirectory(Testing)
 
 if(TubeVote_BUILD_APPLICATIONS)
   find_package(VTK 9 REQUIRED COMPONENTS
-    CommonCore CommonDataModel IOXML IOLegacy IOPLY IOGeometry FiltersCore)
+    CommonCore CommonDataModel IOXML IOLegacy IOPLY IOGeometry FiltersCore
+    # tubevote render / --png (Applications/tubevote/tvRender.cxx)
+    RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType InteractionStyle
+    FiltersGeneral FiltersModeling FiltersSources IOImage)
   add_subdirectory(Modules/IO)
   add_subdirectory(Applications)
+  if(TubeVote_BUILD_FUZZERS)
+    add_subdirectory(Testing/Fuzz)
+  endif()
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Examples/CMakeLists.txt)
   add_subdirectory(Examples)
+endif()
+
+# cmake --install: headers, libraries, tubevote, and TubeVoteConfig.cmake for
+# find_package(TubeVote) (CMake/TubeVoteInstall.cmake); tested by Testing/Packaging.
+include(CMake/TubeVoteInstall.cmake)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Testing/Packaging/CMakeLists.txt)
+  add_subdirectory(Testing/Packaging)
 endif()

@@ -14,3 +14,10 @@ endif()
 find_package(CLI11 REQUIRED)
 add_executable(tvMakePhantom Tools/tvMakePhantom.cxx)
 target_link_libraries(tvMakePhantom PRIVATE TubeVoteTesting CLI11::CLI11 ${ITK_LIBRARIES})
+
+# Validation on real data (../shared/data; skipped when absent). Needs the
+# tubevote application and the IO module, which are added after Testing/
+# (so `if(TARGET tubevote)` would be false here): guard on the option.
+if(TubeVote_BUILD_APPLICATIONS AND TubeVote_BUILD_TESTING)
+  add_subdirectory(Validation)
+endif()

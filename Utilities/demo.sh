@@ -13,7 +13,8 @@ sample="$top/Examples/Data/partial-scan-tree.off"
 out="$top/build/demo/partial-scan-tree_tubevote"
 echo
 echo "== tubevote centerline on $(basename "$sample") (one-sided scan, holes, noise; r_max 4.8 mm)"
-"$top/build/bin/tubevote" centerline "$sample" --rmax 4.8 --output-dir "$out"
+"$top/build/bin/tubevote" centerline "$sample" --rmax 4.8 --output-dir "$out" \
+  --png "$out/centerline.png"
 echo
 echo "The result is in $out:"
 echo "  centerline.vtp       polylines with Radius   -> ParaView: File > Open"
@@ -22,4 +23,6 @@ echo "  centerline.json      vertices, edges, radii, branches (for scripts)"
 echo "  centerline.swc       tree for neuron/vessel tools"
 echo "  confidence.nrrd, accumulation.nrrd, radius.nrrd  the maps -> ParaView or 3D Slicer"
 echo "  thickness.vtp        the scan coloured by local thickness"
+echo "  centerline.png       picture: the scan + centerline tubes coloured by radius"
+echo "                       (redraw: build/bin/tubevote render $sample $out/centerline.vtp -o x.png --view iso)"
 echo "The truth it should match: Examples/Data/partial-scan-tree.truth.json (3 junctions, 5 endpoints)."

@@ -6,6 +6,10 @@ TUBEVOTE_PACKAGES=(
   libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libnanoflann-dev
   libxml2-utils
+  # tubevote render / --png: Debian's VTK draws through X11/GLX only; without
+  # a display tubevote starts its own Xvfb with Mesa's software OpenGL.
+  xvfb libgl1-mesa-dri
+  snakemake
 )
 
 tubevote_missing_packages() {

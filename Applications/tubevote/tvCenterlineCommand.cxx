@@ -22,15 +22,19 @@
 #include "itkPointCloudNormalEstimationFilter.h"
 #include "itkSegmentationToOrientedPointsFilter.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
+#include "tvBranchLabelMap.h"
+#include "tvBranchTableIO.h"
 #include "tvCenterlineGraphIO.h"
 #include "tvImageIO.h"
 #include "tvInputError.h"
 #include "tvInterrupt.h"
+#include "tvLabels.h"
 #include "tvMeshIO.h"
 #include "tvOutputTransaction.h"
 #include "tvPointCloudIO.h"
 #include "tvProgress.h"
 #include "tvThicknessIO.h"
+#include "tvRender.h"
 
 #include "itksys/SystemInformation.hxx"
 
@@ -236,7 +240,6 @@ LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReport
     throw InputError(path, "a point cloud needs at least 3 points, got " + std::to_string(cloud->GetNumberOfPoints()));
   }
   in.gridStep = MeanNearestNeighbourDistance(cloud);
-  const double h = o.gridStep > 0.0 ? o.gridStep : in.gridStep;
   if (report.hasNormals)
   {
     // File normals follow the usual outward convention unless told.
@@ -257,7 +260,14 @@ LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReport
     auto pca = Estimator::New();
     pca->SetInput(cloud);
     pca->SetUseInputNormals(false);
-    pca->SetNeighborhoodRadius(o.normalSmoothing > 0.0 ? o.normalSmoothing : 2.0 * h);
+    // Default: the filter's k = 16 nearest neighbours (measured best on noisy
+    // clouds; a radius of 2 x the nearest-neighbour spacing leaves too few
+    // points once noise shrinks that spacing: Documentation/Method.md,
+    // "Robust normals"). An explicit --normal-smoothing R uses the radius R.
+    if (o.normalSmoothing > 0.0)
+    {
+      pca->SetNeighborhoodRadius(o.normalSmoothing);
+    }
     steps.Watch(pca, "PCA normals");
     pca->Update();
     in.points = pca->GetOutput();
@@ -365,27 +375,25 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
   if (!(o.rmax > 0.0))
   {
     steps.Begin("estimate r_max");
+    // Only on the foreground's bounding box plus one voxel of background
+    // (tvBranchLabelMap.h): a 512^3 volume with a small object stays small.
     using Mask = itk::Image<uint8_t, 3>;
+    const ForegroundRule rule = ForegroundRuleFromOptions(o);
+    auto                 box = ForegroundBoundingRegion(in.volume, rule);
+    if (box.GetNumberOfPixels() == 0)
+    {
+      throw InputError(path, "the foreground is empty: no voxel matches the label or threshold");
+    }
+    box.PadByRadius(1);
     auto mask = Mask::New();
     mask->CopyInformation(in.volume);
-    mask->SetRegions(in.volume->GetLargestPossibleRegion());
+    mask->SetRegions(box);
     mask->Allocate(true);
-    itk::ImageRegionConstIterator<FloatImage> vit(in.volume, in.volume->GetLargestPossibleRegion());
-    itk::ImageRegionIterator<Mask>            mit(mask, mask->GetLargestPossibleRegion());
-    const bool                                byThreshold = !std::isnan(o.threshold);
-    const bool                                byLabel = !o.label.empty();
-    const float                               label = byLabel ? static_cast<float>(std::stod(o.label)) : 0.0f;
-    for (; !vit.IsAtEnd(); ++vit, ++mit)
+    itk::ImageRegionIterator<Mask> mit(mask, box);
+    for (; !mit.IsAtEnd(); ++mit)
     {
-      const float v = vit.Get();
-      bool        inside = false;
-      if (byThreshold)
-        inside = o.inside == "below" ? v < o.threshold : v > o.threshold;
-      else if (byLabel)
-        inside = v == label;
-      else
-        inside = v != 0.0f;
-      mit.Set(inside ? 1 : 0);
+      const auto & idx = mit.GetIndex();
+      mit.Set(in.volume->GetBufferedRegion().IsInside(idx) && rule.Inside(in.volume->GetPixel(idx)) ? 1 : 0);
     }
     auto distance = itk::SignedMaurerDistanceMapImageFilter<Mask, FloatImage>::New();
     distance->SetInput(mask);
@@ -394,12 +402,17 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
     distance->SetSquaredDistance(false);
     distance->Update();
     float                                     largest = 0.0f;
-    itk::ImageRegionConstIterator<FloatImage> dit(distance->GetOutput(), mask->GetLargestPossibleRegion());
+    itk::ImageRegionConstIterator<FloatImage> dit(distance->GetOutput(), box);
     for (; !dit.IsAtEnd(); ++dit)
     {
       largest = std::max(largest, dit.Get());
     }
-    in.automaticRadius = 1.2 * largest;
+    // The distance is to the centres of the boundary voxels, on average half
+    // a voxel inside the surface, and the deepest voxel centre is up to half
+    // a voxel off the axis: add one voxel (the largest spacing), else r_max
+    // falls a voxel short and, on coarse grids, the rays stop before the axis.
+    const auto & spacing = in.volume->GetSpacing();
+    in.automaticRadius = 1.2 * (largest + std::max({ spacing[0], spacing[1], spacing[2] }));
     steps.End();
   }
 }
@@ -423,6 +436,70 @@ PasteIntoGrid(const TImage * crop, const FloatImage * grid)
     dst.Set(src.Get());
   }
   return full;
+}
+
+/** Resident memory of this process now and its peak so far, bytes (Linux
+ * /proc/self/status VmRSS and VmHWM; 0 where unavailable). */
+void
+ResidentBytes(double & current, double & peak)
+{
+  current = peak = 0.0;
+  std::ifstream status("/proc/self/status");
+  std::string   line;
+  while (std::getline(status, line))
+  {
+    double kib = 0.0;
+    if (line.rfind("VmRSS:", 0) == 0 && std::istringstream(line.substr(6)) >> kib)
+      current = 1024.0 * kib;
+    else if (line.rfind("VmHWM:", 0) == 0 && std::istringstream(line.substr(6)) >> kib)
+      peak = 1024.0 * kib;
+  }
+}
+
+/** Peak-memory estimate of the rest of the run, checked against the budget
+ * before the vote (issue 6). What is still to come:
+ * - the four maps of the full grid (accumulation, votes, confidence, radius:
+ *   4 B each), 16 B per grid voxel, alive until the end;
+ * - the graph's working images on its crop (the centerline box plus the
+ *   dilation): mask, dilated mask, components, speed, arrival, fast-marching
+ *   labels, levels, regions: ~20 B per crop voxel;
+ * - per point: two copies of its ray maximum (16 B each), its thickness and
+ *   the thickness model: ~96 B;
+ * - extraBytes (volumes: one map pasted into the full input grid at a time).
+ * Added to the resident size now; the peak so far is a lower bound. Throws
+ * UsageError naming the bytes needed and the budget. Returns the estimate. */
+double
+CheckMemoryBudget(const double grid[3], const double crop[3], std::size_t numberOfPoints, double extraBytes,
+                  double budget, double step)
+{
+  constexpr double MapBytesPerVoxel = 16.0;
+  constexpr double GraphBytesPerVoxel = 20.0;
+  constexpr double BytesPerPoint = 96.0;
+  const double     voxels = grid[0] * grid[1] * grid[2];
+  const double     cropVoxels = std::min(voxels, crop[0] * crop[1] * crop[2]);
+  double           current = 0.0, peakSoFar = 0.0;
+  ResidentBytes(current, peakSoFar);
+  const double needed = std::max(peakSoFar, current + MapBytesPerVoxel * voxels + GraphBytesPerVoxel * cropVoxels +
+                                              BytesPerPoint * static_cast<double>(numberOfPoints) + extraBytes);
+  if (!(needed <= budget))
+  {
+    auto bytes = [](double b) {
+      std::ostringstream t;
+      if (b < 1e18)
+        t << std::fixed << std::setprecision(0) << b;
+      else
+        t << std::setprecision(3) << b;
+      return t.str();
+    };
+    std::ostringstream s;
+    s << std::setprecision(4) << "not enough memory: the run needs an estimated " << bytes(needed) << " bytes ("
+      << needed / (1024.0 * 1024.0 * 1024.0) << " GiB; grid " << grid[0] << " x " << grid[1] << " x " << grid[2]
+      << " voxels at " << step << " mm), over the memory budget of " << bytes(budget) << " bytes ("
+      << budget / (1024.0 * 1024.0 * 1024.0)
+      << " GiB, --max-memory): use a coarser --grid-step, a smaller --rmax or a larger --max-memory";
+    throw UsageError(s.str());
+  }
+  return needed;
 }
 
 /** Output files, grouped per folder, each folder one OutputTransaction. */
@@ -490,14 +567,14 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
 {
   c.add_option("input", o.input, "Input mesh (.off .ply .stl .obj .vtk .vtp), point cloud (.ply .xyz .txt .pts) or "
                                  "segmented volume (.nrrd .nhdr .nii .nii.gz .mha .mhd)");
-  c.add_option("--input-volume", o.inputVolume, "Input segmented volume (as INPUT; used by 3D Slicer)");
-  c.add_option("--input-model", o.inputModel, "Input surface model (as INPUT; used by 3D Slicer)");
+  c.add_option("--input-volume,--inputVolume", o.inputVolume, "Input segmented volume (as INPUT; used by 3D Slicer)");
+  c.add_option("--input-model,--inputModel", o.inputModel, "Input surface model (as INPUT; used by 3D Slicer)");
   c.add_option("--rmax", o.rmax, "Largest tube radius r_max, mm (required for meshes and point clouds; "
                                  "volumes: default 1.2 x largest inscribed ball)");
-  c.add_option("--output-dir,-o", o.outputDir, "Output folder (default: ./<input stem>_tubevote)");
+  c.add_option("--output-dir,--outputDir,-o", o.outputDir, "Output folder (default: ./<input stem>_tubevote)");
   c.add_option("--grid-step", o.gridStep, "Grid step, mm (default: mean edge length of a mesh, mean "
                                           "nearest-neighbour spacing of a cloud; volumes use their own grid)");
-  c.add_option("--confidence-threshold", o.confidenceThreshold, "Centerline voxels have confidence >= T, in [0, 1] (default 0.5)")
+  c.add_option("--confidence-threshold,--confidenceThreshold", o.confidenceThreshold, "Centerline voxels have confidence >= T, in [0, 1] (default 0.5)")
     ->check(CLI::Range(0.0, 1.0));
   c.add_option("--min-accumulation", o.minimumAccumulation, "Confidence is 0 where fewer rays cross a voxel (default 3)");
   c.add_option("--orientation", o.orientation, "Normal orientation: auto (vote), outward (faces counter-clockwise seen "
@@ -514,6 +591,7 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--bridge-gap", o.gapFactor, "Bridge gaps up to this many radii between fragment ends (default 4)");
   c.add_option("--bridge-angle", o.gapAngle, "Largest angle of a bridge to its endpoint's direction, degrees (default 45)");
   c.add_option("--min-length", o.minLength, "Drop graph components shorter than this, mm (default 0: keep all)");
+  c.add_option("--reference-axis", o.referenceAxis, "Axis X,Y,Z of the angle column of branches.csv (default 0,0,1: z)");
   c.add_option("--label", o.label, "Volumes: foreground is this label value (default: every non-zero voxel)");
   c.add_option("--threshold", o.threshold, "Volumes: foreground by threshold on the voxel value (level sets, float images)");
   c.add_option("--inside", o.inside, "With --threshold: inside is below or above the threshold (default below)")
@@ -522,19 +600,31 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--threads", o.threads, "Number of threads (default: all cores)");
   c.add_option("--max-memory", o.maxMemory, "Memory budget, e.g. 8G or 512M (default 3/4 of physical memory)");
   c.add_flag("--quiet,-q", o.quiet, "No progress and no summary");
-  c.add_option("--output-curve", o.outputCurve, "Also write the branches as Slicer markups to this .mrk.json");
-  c.add_option("--output-model", o.outputModel, "Also write the centerline polylines to this .vtp");
-  c.add_option("--output-accumulation", o.outputAccumulation, "Also write the accumulation map to this image file");
-  c.add_option("--output-confidence", o.outputConfidence, "Also write the confidence map to this image file");
-  c.add_option("--output-radius", o.outputRadius, "Also write the radius map to this image file");
+  c.add_option("--output-curve,--outputCurve", o.outputCurve, "Also write the branches as Slicer markups to this .mrk.json");
+  c.add_option("--output-model,--outputModel", o.outputModel, "Also write the centerline polylines to this .vtp");
+  c.add_option("--output-accumulation,--outputAccumulation", o.outputAccumulation, "Also write the accumulation map to this image file");
+  c.add_option("--output-confidence,--outputConfidence", o.outputConfidence, "Also write the confidence map to this image file");
+  c.add_option("--output-radius,--outputRadius", o.outputRadius, "Also write the radius map to this image file");
+  c.add_option("--labelmap-out,--labelmapOut", o.labelmapOut, "Volumes: also write the branch label map (each foreground "
+                                                              "voxel: 1 + id of its nearest branch) to this image file");
   c.add_option("--returnparameterfile", o.returnParameterFile, "Slicer: write the return values to this file");
   c.add_option("--processinformationaddress", o.processInformationAddress, "Slicer: process information (unused)");
   c.add_flag("--slicer-progress", o.slicerProgress, "Print progress as Slicer Execution Model XML on stdout");
+  c.add_option("--png", o.png, "Also write a picture (input surface + centerline tubes coloured by radius) to this "
+                               ".png (as `tubevote render`; starts Xvfb when there is no display)");
+  c.add_option("--png-view", o.pngView, "View of --png: auto, +x, -x, +y, -y, +z, -z or iso (default auto)")
+    ->check(CLI::IsMember({ "auto", "+x", "-x", "+y", "-y", "+z", "-z", "iso" }));
+  c.add_option("--png-size", o.pngSize, "Size of --png, WIDTHxHEIGHT pixels (default: 1200 high, as wide as the shape needs)");
 }
 
 int
 RunCenterline(const CenterlineOptions & o)
 {
+  if (o.label == "all")
+  {
+    return RunCenterlineAllLabels(o); // tvLabels.cxx: one run per label, merged
+  }
+  const auto referenceAxis = ParseReferenceAxis(o.referenceAxis);
   std::string input = o.input;
   for (const std::string * alt : { &o.inputVolume, &o.inputModel })
   {
@@ -567,6 +657,24 @@ RunCenterline(const CenterlineOptions & o)
   {
     throw UsageError("--grid-step must be positive, got " + std::to_string(o.gridStep));
   }
+  RenderOptions picture;
+  if (!o.png.empty())
+  {
+    // Before the work: a bad size or no OpenGL at all fails at once.
+    try
+    {
+      if (!o.pngSize.empty())
+        ParseRenderSize(o.pngSize, picture);
+      else
+        picture.fitWidth = true;
+    }
+    catch (const std::invalid_argument & e)
+    {
+      throw UsageError(e.what());
+    }
+    picture.view = o.pngView;
+    RequireOpenGL();
+  }
   const double budget = o.maxMemory.empty() ? DefaultMemoryBudget() : ParseBytes(o.maxMemory);
   if (o.threads > 0)
   {
@@ -575,6 +683,10 @@ RunCenterline(const CenterlineOptions & o)
   }
 
   const InputKind kind = Classify(input);
+  if (kind != InputKind::Volume && !o.labelmapOut.empty())
+  {
+    throw UsageError("--labelmap-out needs a segmented volume input");
+  }
   if (kind != InputKind::Volume && !(o.rmax > 0.0))
   {
     throw UsageError("--rmax R (the largest tube radius, mm) is required for meshes and point clouds");
@@ -632,6 +744,30 @@ RunCenterline(const CenterlineOptions & o)
   {
     throw UsageError("--rmax " + std::to_string(rmax) + " mm is absurd for a grid step of " + std::to_string(h) +
                      " mm (over 10000 voxels): check the units");
+  }
+
+  // Memory budget, meshes and clouds: the accumulation grid of the points'
+  // box (as NormalAccumulationImageFilter derives it) and the graph crop.
+  const double dilationDistance = o.dilation > 0.0 ? o.dilation : 2.0 * h;
+  double       estimatedPeak = 0.0;
+  if (kind != InputKind::Volume)
+  {
+    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    for (auto it = in.points->GetPoints()->Begin(); it != in.points->GetPoints()->End(); ++it)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], static_cast<double>(it.Value()[k]));
+        hi[k] = std::max(hi[k], static_cast<double>(it.Value()[k]));
+      }
+    }
+    double grid[3], crop[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      grid[k] = std::ceil((hi[k] - lo[k] + 2.0 * (1.2 * rmax + h)) / h) + 1.0;
+      crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilationDistance + h)) / h) + 1.0;
+    }
+    estimatedPeak = CheckMemoryBudget(grid, crop, in.points->GetNumberOfPoints(), 0.0, budget, h);
   }
 
   // Automatic orientation: bidirectional accumulation, then the vote.
@@ -713,6 +849,15 @@ RunCenterline(const CenterlineOptions & o)
     accumulation->SetDirection(in.volume->GetDirection());
     accumulation->SetOrigin(origin);
     accumulation->SetSize(crop.GetSize());
+    double grid[3], graphCrop[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      grid[k] = static_cast<double>(crop.GetSize()[k]);
+      graphCrop[k] = std::min(grid[k], static_cast<double>(hi[k] - lo[k] + 1) +
+                                         2.0 * (std::ceil(dilationDistance / in.volume->GetSpacing()[k]) + 1.0));
+    }
+    estimatedPeak = CheckMemoryBudget(grid, graphCrop, points->GetNumberOfPoints(),
+                      4.0 * static_cast<double>(region.GetNumberOfPixels()), budget, h);
   }
   else
   {
@@ -742,6 +887,13 @@ RunCenterline(const CenterlineOptions & o)
   // Outputs.
   steps.Begin("write outputs");
   const itk::CenterlineGraph * result = vote->GetOutput();
+  // --label L: every vertex carries L (the Label of the outputs; issue 8).
+  itk::CenterlineGraph::Pointer tagged;
+  if (kind == InputKind::Volume && !o.label.empty() && std::isnan(o.threshold))
+  {
+    tagged = TagGraphLabel(*result, static_cast<int>(std::lround(std::stod(o.label))));
+    result = tagged;
+  }
   Outputs                      out(outputDir);
   GraphFileMetadata            meta;
   meta.units = "mm";
@@ -758,10 +910,25 @@ RunCenterline(const CenterlineOptions & o)
                           { "orientation", o.orientation },
                           { "startRule", o.startRule },
                           { "cleanup", o.noCleanup ? "off" : "on" } };
+  for (unsigned int k = 0; k < 3; ++k)
+    meta.referenceAxis[k] = referenceAxis[k];
+  meta.extraction = {
+    { "centerlineVoxels", static_cast<double>(graph->GetNumberOfCenterlineVoxels()) },
+    { "minimumComponentSize", static_cast<double>(graph->GetMinimumComponentSize()) },
+    { "maximumNumberOfComponents", static_cast<double>(graph->GetMaximumNumberOfComponents()) },
+    { "componentsExtracted", static_cast<double>(graph->GetNumberOfComponents()) },
+    { "componentsDroppedBySize", static_cast<double>(graph->GetNumberOfDroppedComponents()) },
+    { "minimumComponentLength", o.noCleanup ? 0.0 : o.minLength },
+    { "componentsDroppedByLength", o.noCleanup ? 0.0 : static_cast<double>(cleanup->GetNumberOfDroppedComponents()) },
+    { "gapsBridged", o.noCleanup ? 0.0 : static_cast<double>(cleanup->GetNumberOfBridges()) },
+    { "outputComponents", static_cast<double>(result->GetNumberOfComponents()) }
+  };
   WriteCenterlineGraphJSON(*result, out.Path("centerline.json"), meta);
   WriteCenterlineGraphVTP(*result, out.Path("centerline.vtp"));
   WriteCenterlineGraphMarkups(*result, out.Path("centerline.mrk.json"), "LPS");
   WriteCenterlineGraphSWC(*result, out.Path("centerline.swc"));
+  WriteBranchTableCSV(itk::MeasureBranches(result, referenceAxis), out.Path("branches.csv"));
+  WriteComponentTableCSV(itk::SummarizeComponents(result), out.Path("components.csv"));
   if (!o.outputCurve.empty())
     WriteCenterlineGraphMarkups(*result, out.Path("", o.outputCurve), "LPS");
   if (!o.outputModel.empty())
@@ -781,6 +948,12 @@ RunCenterline(const CenterlineOptions & o)
   writeMap(vote->GetAccumulationOutput(), "accumulation.nrrd", o.outputAccumulation);
   writeMap(vote->GetConfidenceOutput(), "confidence.nrrd", o.outputConfidence);
   writeMap(vote->GetRadiusOutput(), "radius.nrrd", o.outputRadius);
+  if (!o.labelmapOut.empty())
+  {
+    // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
+    const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
+    WriteImage(labels.GetPointer(), out.Path("", o.labelmapOut));
+  }
 
   const auto & maxima = vote->GetRayMaxima();
   if (kind == InputKind::Mesh)
@@ -825,6 +998,18 @@ RunCenterline(const CenterlineOptions & o)
     if (!ret)
       throw InputError(o.returnParameterFile, "cannot write the return parameters");
   }
+  if (!o.png.empty())
+  {
+    std::ostringstream title;
+    title << fs::path(input).filename().string() << ": " << branches.size() << " branches, "
+          << result->GetJunctions().size() << " junctions, " << std::fixed << std::setprecision(0) << totalLength
+          << " mm";
+    picture.title = title.str();
+    RenderRunPicture(in.mesh.GetPointer(), in.volume.GetPointer(),
+                     VolumeSurfaceOptions{ o.label, o.threshold, o.inside == "below" },
+                     kind == InputKind::PointCloud ? points.GetPointer() : nullptr, *result, picture,
+                     out.Path("", o.png));
+  }
   out.Commit();
   steps.End();
 
@@ -845,6 +1030,9 @@ RunCenterline(const CenterlineOptions & o)
       << result->GetEndpoints().size() << " endpoints, " << result->GetNumberOfComponents() << " components, "
       << result->GetNumberOfCycles() << " cycles\n";
     s << "  length:      " << totalLength << " mm\n";
+    s << "  memory:      estimated peak " << std::setprecision(0) << estimatedPeak << " bytes, budget " << budget
+      << " bytes\n"
+      << std::setprecision(3);
     s << "  radius:      " << rmin << " .. " << rlargest << " mm\n";
     if (!o.noCleanup)
     {
@@ -857,6 +1045,14 @@ RunCenterline(const CenterlineOptions & o)
       s << "  dropped:     " << graph->GetNumberOfDroppedComponents()
         << " tiny clusters of centerline voxels (below the minimum component size)\n";
     }
+    s << "  components:  " << result->GetNumberOfComponents() << " out; extracted " << graph->GetNumberOfComponents()
+      << ", dropped " << graph->GetNumberOfDroppedComponents() << " below " << graph->GetMinimumComponentSize()
+      << " centerline voxels"
+      << (graph->GetMaximumNumberOfComponents() > 0
+            ? " or beyond the " + std::to_string(graph->GetMaximumNumberOfComponents()) + " largest"
+            : std::string())
+      << ", " << (o.noCleanup ? 0 : cleanup->GetNumberOfDroppedComponents()) << " shorter than " << o.minLength
+      << " mm (--min-length)\n";
     s << "  time:       ";
     double total = 0.0;
     for (const auto & t : steps.GetTimes())

@@ -40,6 +40,7 @@ struct CenterlineOptions
   double      gapFactor{ 4.0 };
   double      gapAngle{ 45.0 };
   double      minLength{ 0.0 };
+  std::string referenceAxis{ "0,0,1" }; // --reference-axis X,Y,Z (angle column of branches.csv)
   std::string label;
   double      threshold{ std::numeric_limits<double>::quiet_NaN() };
   std::string inside{ "below" };
@@ -53,9 +54,14 @@ struct CenterlineOptions
   std::string outputAccumulation;
   std::string outputConfidence;
   std::string outputRadius;
+  std::string labelmapOut;  // --labelmap-out: branch label map (volumes)
   std::string returnParameterFile;
   std::string processInformationAddress;
   bool        slicerProgress{ false };
+  // --png: a picture of the input and the centerline (tvRender.h).
+  std::string png;
+  std::string pngView{ "auto" };
+  std::string pngSize;
 };
 
 /** Declares the options on the `centerline` subcommand. */

@@ -2,12 +2,14 @@
  *  TubeVote command line.
  *
  *  tubevote centerline INPUT --rmax R [options]   centerline graph and maps
+ *  tubevote render [SURFACE] CENTERLINE -o out.png   picture (tvRenderCommand.h)
  *  tubevote --version
  *
  *  Exit codes: 0 success; 2 bad usage or bad input (one line on stderr);
  *  1 any other failure; 130 interrupted.
  *=========================================================================*/
 #include "tvCenterlineCommand.h"
+#include "tvRenderCommand.h"
 #include "tvInputError.h"
 #include "tvInterrupt.h"
 #include "tvVersion.h"
@@ -34,7 +36,22 @@ OneLine(std::string message)
   {
     message.pop_back();
   }
-  return message;
+  // itk::ExceptionObject descriptions start with "ITK ERROR: Class(0x...): ",
+  // which names no problem: drop it, and squeeze the runs of spaces left by
+  // the flattened multi-line parts.
+  if (message.rfind("ITK ERROR: ", 0) == 0)
+  {
+    const auto close = message.find("): ");
+    if (close != std::string::npos && message.find('(') < close)
+      message = message.substr(close + 3);
+  }
+  std::string squeezed;
+  for (char c : message)
+  {
+    if (!(c == ' ' && !squeezed.empty() && squeezed.back() == ' '))
+      squeezed += c;
+  }
+  return squeezed;
 }
 
 int
@@ -65,6 +82,8 @@ main(int argc, char ** argv)
                                      "thickness maps");
   centerline->add_flag("--xml", xml, "Print the 3D Slicer Execution Model description and exit");
   tubevote::AddCenterlineOptions(*centerline, options);
+  tubevote::RenderCommandOptions renderOptions;
+  CLI::App *                     render = tubevote::AddRenderCommand(app, renderOptions);
 
   try
   {
@@ -92,13 +111,15 @@ main(int argc, char ** argv)
     std::cout << tubevote::SlicerModuleDescription();
     return 0;
   }
-  if (!centerline->parsed())
+  if (!centerline->parsed() && !render->parsed())
   {
     std::cerr << app.help() << std::flush;
     return Fail(2, "no command given: use `tubevote centerline INPUT --rmax R`");
   }
   try
   {
+    if (render->parsed())
+      return tubevote::RunRender(renderOptions);
     return tubevote::RunCenterline(options);
   }
   catch (const tubevote::UsageError & e)

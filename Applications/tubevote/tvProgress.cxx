@@ -103,6 +103,9 @@ StepReporter::End()
   }
   else if (m_Style == ProgressStyle::Slicer)
   {
+    // The step is done: its share of the whole run (the last step ends at 1).
+    std::cout << "<filter-progress>" << static_cast<double>(m_Step) / static_cast<double>(m_NumberOfSteps)
+              << "</filter-progress>\n";
     std::cout << "<filter-end>\n<filter-name>" << m_Name << "</filter-name>\n<filter-time>" << seconds
               << "</filter-time>\n</filter-end>" << std::endl;
   }

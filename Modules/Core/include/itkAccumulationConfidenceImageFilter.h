@@ -6,6 +6,7 @@
 #define itkAccumulationConfidenceImageFilter_h
 
 #include "itkImageToImageFilter.h"
+#include "itkLazyZeroImageContainer.h"
 #include "itkNormalRayGeometry.h"
 #include "itkOrientedPointSet.h"
 #include "itkSimpleDataObjectDecorator.h"
@@ -91,7 +92,9 @@ public:
   using AccumulationImageType = TAccumulationImage;
   using VoteImageType = TAccumulationImage;
   using OutputImageType = TOutputImage;
-  using RayMaximumContainer = std::vector<RayMaximum>;
+  /** One entry per point. The allocator maps large arrays as lazily zeroed
+   * huge pages (LazyZeroAllocator); otherwise a plain std::vector. */
+  using RayMaximumContainer = std::vector<RayMaximum, LazyZeroAllocator<RayMaximum>>;
   using RayMaximumObjectType = SimpleDataObjectDecorator<RayMaximumContainer>;
   using DataObjectPointerArraySizeType = typename Superclass::DataObjectPointerArraySizeType;
 

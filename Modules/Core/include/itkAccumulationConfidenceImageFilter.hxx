@@ -6,6 +6,7 @@
 #define itkAccumulationConfidenceImageFilter_hxx
 
 #include "itkDigitalRayTraversal.h"
+#include "itkLazyZeroImageContainer.h"
 #include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
 
@@ -15,6 +16,19 @@
 
 namespace itk
 {
+namespace TubeVoteDetail
+{
+/** Stores the zero that is already at `p` (relaxed atomic, so concurrent
+ * touches of one voxel are well defined): faults its page in this thread. */
+template <typename T>
+inline void
+TouchZero(T * p)
+{
+  T zero{};
+  __atomic_store(p, &zero, __ATOMIC_RELAXED);
+}
+} // namespace TubeVoteDetail
+
 template <typename TInputPointSet, typename TAccumulationImage, typename TOutputImage>
 AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputImage>::
   AccumulationConfidenceImageFilter()
@@ -153,9 +167,12 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
   allocate(confidence);
   allocate(votes);
   allocate(radius);
-  confidence->Allocate(true);
-  votes->Allocate(true);
-  radius->Allocate(true);
+  // All three start at zero and are written only where a ray has its
+  // maximum (at most one voxel per point): lazily mapped zero pages, so only
+  // the pages that receive a vote are ever faulted.
+  AllocateLazyZero(confidence);
+  AllocateLazyZero(votes);
+  AllocateLazyZero(radius);
 
   const auto *        accBuffer = accumulation->GetBufferPointer();
   auto *              voteBuffer = votes->GetBufferPointer();
@@ -211,6 +228,12 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
             d2 += dk * dk;
           }
           maxima[i] = RayMaximum{ best, static_cast<float>(std::sqrt(d2)), bestValue };
+          // First touch of the voxel's pages in the three outputs, here in
+          // the worker threads rather than in the sequential pass 2 (the
+          // stored value is the zero already there).
+          TubeVoteDetail::TouchZero(voteBuffer + best);
+          TubeVoteDetail::TouchZero(radiusBuffer + best);
+          TubeVoteDetail::TouchZero(confBuffer + best);
         }
       }
     },
@@ -219,6 +242,9 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
 
   // Pass 2, sequential in point order: votes and radii (deterministic sums).
   const RadiusEstimatorEnum estimator = m_RadiusEstimator;
+  // owner[i]: point i is the first (in point order) to vote for its voxel,
+  // so that pass 3 finalises each voted voxel exactly once (1 bit per point).
+  std::vector<bool> owner(n, false);
   if (estimator == RadiusEstimatorEnum::Median)
   {
     std::vector<uint32_t> order;
@@ -246,6 +272,7 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
       const float       hi = maxima[order[s + count / 2]].Distance;
       voteBuffer[maxima[order[s]].Offset] = static_cast<typename VoteImageType::PixelType>(count);
       radiusBuffer[maxima[order[s]].Offset] = 0.5f * (lo + hi);
+      owner[order[s]] = true;
       s = e;
     }
   }
@@ -259,6 +286,10 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
         continue;
       }
       const auto previous = voteBuffer[m.Offset]++;
+      if (previous == 0)
+      {
+        owner[i] = true;
+      }
       auto &     r = radiusBuffer[m.Offset];
       switch (estimator)
       {
@@ -275,21 +306,28 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
   }
   this->UpdateProgress(0.9f);
 
-  // Pass 3: confidence, and the mean radius. Per-voxel, independent.
-  const auto          minimum = std::max<uint32_t>(1, m_MinimumAccumulation);
-  const SizeValueType voxels = region.GetNumberOfPixels();
-  const bool          mean = estimator == RadiusEstimatorEnum::Mean;
+  // Pass 3: confidence, and the mean radius, at the voted voxels only (each
+  // once, through the point that owns it): every other voxel has no vote,
+  // hence confidence 0 and radius 0, which the zero buffers already hold.
+  // Per-voxel, independent.
+  const auto minimum = std::max<uint32_t>(1, m_MinimumAccumulation);
+  const bool mean = estimator == RadiusEstimatorEnum::Mean;
   threader->ParallelizeArray(
     0,
-    (voxels + 65535) / 65536,
+    chunks,
     [&](SizeValueType chunk) {
-      const SizeValueType end = std::min(voxels, (chunk + 1) * 65536);
-      for (SizeValueType v = chunk * 65536; v < end; ++v)
+      const SizeValueType end = std::min(n, (chunk + 1) * chunkSize);
+      for (SizeValueType i = chunk * chunkSize; i < end; ++i)
       {
-        const auto a = static_cast<uint32_t>(accBuffer[v]);
-        const auto k = static_cast<uint32_t>(voteBuffer[v]);
-        confBuffer[v] = (a >= minimum && k > 0) ? static_cast<float>(static_cast<double>(k) / a) : 0.0f;
-        if (mean && k > 0)
+        if (!owner[i])
+        {
+          continue;
+        }
+        const OffsetValueType v = maxima[i].Offset;
+        const auto            a = static_cast<uint32_t>(accBuffer[v]);
+        const auto            k = static_cast<uint32_t>(voteBuffer[v]);
+        confBuffer[v] = a >= minimum ? static_cast<float>(static_cast<double>(k) / a) : 0.0f;
+        if (mean)
         {
           radiusBuffer[v] = static_cast<float>(static_cast<double>(radiusBuffer[v]) / k);
         }

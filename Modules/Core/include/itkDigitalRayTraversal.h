@@ -67,6 +67,23 @@ public:
   SizeValueType
   Traverse(const ContinuousIndexType & a, const ContinuousIndexType & b, TVisitor && visitor) const
   {
+    if constexpr (VDimension == 3)
+    {
+      return Traverse3(a, b, visitor);
+    }
+    else
+    {
+      return TraverseGeneric(a, b, visitor);
+    }
+  }
+
+  /** The dimension-generic traversal. Traverse() uses it for VDimension != 3;
+   * for 3D it is the reference the specialised walk must match voxel for
+   * voxel (same clipping, same tie rules, same floating-point decisions). */
+  template <typename TVisitor>
+  SizeValueType
+  TraverseGeneric(const ContinuousIndexType & a, const ContinuousIndexType & b, TVisitor && visitor) const
+  {
     double d[VDimension];
     double t0 = 0.0;
     double t1 = 1.0;
@@ -176,6 +193,145 @@ public:
   }
 
 private:
+  /** 3D walk: the same decisions as TraverseGeneric, in the same order and
+   * in the same double arithmetic, so it visits the same voxels with the same
+   * entry parameters; only the bookkeeping differs. The per-axis state
+   * (tMax, signed buffer offset, remaining in-domain steps) lives in scalars
+   * that the compiler keeps in registers, the axis choice is a two-compare
+   * branch, and the domain test is a countdown (no index arithmetic, no
+   * stride multiplication per step). */
+  template <typename TVisitor>
+  SizeValueType
+  Traverse3(const ContinuousIndexType & a, const ContinuousIndexType & b, TVisitor & visitor) const
+  {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double           d[3];
+    double           t0 = 0.0;
+    double           t1 = 1.0;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      if (!std::isfinite(a[k]) || !std::isfinite(b[k]))
+      {
+        return 0;
+      }
+      d[k] = b[k] - a[k];
+      const double lo = -0.5;
+      const double hi = static_cast<double>(m_Size[k]) - 0.5;
+      if (d[k] == 0.0)
+      {
+        if (!(a[k] >= lo && a[k] < hi))
+        {
+          return 0;
+        }
+      }
+      else
+      {
+        double ta = (lo - a[k]) / d[k];
+        double tb = (hi - a[k]) / d[k];
+        if (ta > tb)
+        {
+          std::swap(ta, tb);
+        }
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+      }
+    }
+    if (!(t0 <= t1)) // also rejects NaN
+    {
+      return 0;
+    }
+
+    OffsetValueType offset = 0;
+    double          tMax[3];
+    double          tDelta[3];
+    OffsetValueType move[3];   // signed buffer offset of one step
+    OffsetValueType remain[3]; // steps left before leaving the domain
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      const double p = a[k] + t0 * d[k];
+      double       c = std::floor(p + 0.5);
+      if (d[k] < 0.0 && c == p + 0.5)
+      {
+        c -= 1.0;
+      }
+      const auto            last = static_cast<OffsetValueType>(m_Size[k]) - 1;
+      const OffsetValueType index =
+        std::min<OffsetValueType>(std::max<OffsetValueType>(static_cast<OffsetValueType>(c), 0), last);
+      offset += index * m_Stride[k];
+      if (d[k] > 0.0)
+      {
+        move[k] = m_Stride[k];
+        remain[k] = last - index;
+        tDelta[k] = 1.0 / d[k];
+        tMax[k] = (static_cast<double>(index) + 0.5 - a[k]) / d[k];
+      }
+      else if (d[k] < 0.0)
+      {
+        move[k] = -m_Stride[k];
+        remain[k] = index;
+        tDelta[k] = -1.0 / d[k];
+        tMax[k] = (static_cast<double>(index) - 0.5 - a[k]) / d[k];
+      }
+      else
+      {
+        move[k] = 0;
+        remain[k] = 0;
+        tDelta[k] = inf;
+        tMax[k] = inf;
+      }
+    }
+
+    double                tx = tMax[0], ty = tMax[1], tz = tMax[2];
+    const double          dx = tDelta[0], dy = tDelta[1], dz = tDelta[2];
+    const OffsetValueType mx = move[0], my = move[1], mz = move[2];
+    OffsetValueType       rx = remain[0], ry = remain[1], rz = remain[2];
+    SizeValueType         count = 0;
+    double                tEnter = t0;
+    for (;;)
+    {
+      ++count;
+      if (!Call(visitor, offset, tEnter))
+      {
+        break;
+      }
+      // TraverseGeneric's choice: the first axis of smallest tMax.
+      if (tx <= ty && tx <= tz)
+      {
+        if (tx >= t1 || rx == 0) // end point reached, or rounding at the clipped border
+        {
+          break;
+        }
+        --rx;
+        offset += mx;
+        tEnter = tx;
+        tx += dx;
+      }
+      else if (ty <= tz)
+      {
+        if (ty >= t1 || ry == 0)
+        {
+          break;
+        }
+        --ry;
+        offset += my;
+        tEnter = ty;
+        ty += dy;
+      }
+      else
+      {
+        if (tz >= t1 || rz == 0)
+        {
+          break;
+        }
+        --rz;
+        offset += mz;
+        tEnter = tz;
+        tz += dz;
+      }
+    }
+    return count;
+  }
+
   template <typename TVisitor>
   static bool
   Call(TVisitor & visitor, OffsetValueType offset, double t)

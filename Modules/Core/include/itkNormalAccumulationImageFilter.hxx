@@ -6,6 +6,7 @@
 #define itkNormalAccumulationImageFilter_hxx
 
 #include "itkDigitalRayTraversal.h"
+#include "itkLazyZeroImageContainer.h"
 #include "itkMultiThreaderBase.h"
 
 #include <cmath>
@@ -189,7 +190,7 @@ NormalAccumulationImageFilter<TInputPointSet, TOutputImage>::GenerateData()
 
   OutputImageType * output = this->GetOutput();
   output->SetBufferedRegion(output->GetLargestPossibleRegion());
-  output->Allocate(true);
+  AllocateLazyZero(output); // zero pages, faulted lazily by the ray walkers
   OutputPixelType * buffer = output->GetBufferPointer();
 
   const NormalRayGeometry<ImageDimension> geometry(output, this->GetEffectiveAccumulationDistance());

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
 namespace
@@ -155,4 +156,51 @@ TEST(DigitalRayTraversal, DegenerateSegmentVisitsItsVoxel)
   EXPECT_EQ(v[0], 1 + 4 * 2 + 16 * 1);
   double nan = std::nan("");
   EXPECT_TRUE(Visit(t, MakeIndex(nan, 1.0, 1.0), MakeIndex(2.0, 1.0, 1.0)).empty());
+}
+
+// The 3D walk (Traverse) must match the dimension-generic reference
+// (TraverseGeneric) voxel for voxel, with the same entry parameters: random
+// segments, segments on voxel boundaries and centres (ties), axis-aligned
+// ones, and segments that leave or miss the domain.
+TEST(DigitalRayTraversal, SpecialisedWalkMatchesGenericReference)
+{
+  const itk::Size<3> size{ { 23, 17, 19 } };
+  const Traversal    t(size);
+  std::mt19937       rng(7);
+  std::uniform_real_distribution<double> u(-6.0, 28.0);
+  std::uniform_int_distribution<int>     half(-12, 56);
+  using Hit = std::pair<itk::OffsetValueType, double>;
+  for (int trial = 0; trial < 20000; ++trial)
+  {
+    CI a;
+    CI b;
+    for (int k = 0; k < 3; ++k)
+    {
+      switch (trial % 4)
+      {
+        case 0: // general position
+          a[k] = u(rng);
+          b[k] = u(rng);
+          break;
+        case 1: // on voxel boundaries and centres: exact ties
+          a[k] = 0.5 * half(rng);
+          b[k] = 0.5 * half(rng);
+          break;
+        case 2: // axis-aligned along a random axis
+          a[k] = u(rng);
+          b[k] = (k == trial % 3) ? u(rng) : a[k];
+          break;
+        default: // short rays
+          a[k] = u(rng);
+          b[k] = a[k] + 0.25 * (u(rng) - 11.0);
+      }
+    }
+    std::vector<Hit> fast;
+    std::vector<Hit> reference;
+    const auto       n1 = t.Traverse(a, b, [&fast](itk::OffsetValueType o, double s) { fast.emplace_back(o, s); });
+    const auto       n2 =
+      t.TraverseGeneric(a, b, [&reference](itk::OffsetValueType o, double s) { reference.emplace_back(o, s); });
+    ASSERT_EQ(n1, n2) << "trial " << trial;
+    ASSERT_EQ(fast, reference) << "trial " << trial;
+  }
 }

@@ -32,6 +32,7 @@ struct BranchMeasurement
 {
   std::size_t                   Id{ 0 };          ///< index in GetBranches() order
   std::size_t                   ComponentId{ 0 }; ///< as GetConnectedComponents()
+  int                           Label{ 0 };       ///< the Label of its component (ComponentSummary::Label)
   CenterlineGraph::VertexIdType StartVertex{ 0 };
   CenterlineGraph::VertexIdType EndVertex{ 0 };
   BranchEndType                 StartType{ BranchEndType::Endpoint };

@@ -11,6 +11,8 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
+#include "itkLazyZeroImageContainer.h"
+#include "itkMultiThreaderBase.h"
 #include "itkScalarConnectedComponentImageFilter.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 
@@ -150,6 +152,11 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   const RadiusImageType *       radius = this->GetRadiusImage();
   GraphType *                   graph = this->GetOutput();
   graph->Initialize();
+  // Every image made below, here or inside the ITK filters, gets a lazily
+  // mapped zero buffer with huge pages: the working images span the
+  // centerline's bounding box, most of the grid for a 3D tree, and faulting
+  // them 4 KiB at a time cost more than the work itself.
+  const ScopedLazyZeroImageContainers lazyZeroImages;
 
   const RegionType region = confidence->GetLargestPossibleRegion();
   if (accumulation->GetLargestPossibleRegion() != region || radius->GetLargestPossibleRegion() != region)
@@ -172,24 +179,72 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   hi.Fill(NumericTraits<IndexValueType>::NonpositiveMin());
   m_NumberOfCenterlineVoxels = 0;
   double largestConfidence = 0.0;
+  // Parallel over z slabs; each keeps its own bounding box, count, largest
+  // confidence and the in-slab offsets (x fastest) of its centerline voxels.
+  // Merged in slab order: the list is in raster order, as a serial scan.
+  std::vector<SizeValueType> centerOffsets; // full-image offsets, raster order
   {
-    ImageRegionConstIteratorWithIndex<ConfidenceImageType> cit(confidence, region);
-    ImageRegionConstIterator<AccumulationImageType>        ait(accumulation, region);
-    for (; !cit.IsAtEnd(); ++cit, ++ait)
+    const auto          fullSize = region.GetSize();
+    const SizeValueType slice = fullSize[0] * fullSize[1];
+    const SizeValueType slabs = fullSize[2];
+    struct Slab
     {
-      const double c = cit.Get();
-      largestConfidence = std::max(largestConfidence, c);
-      if (isCenter(c, ait.Get()))
+      IndexType                  lo;
+      IndexType                  hi;
+      double                     largest{ 0.0 };
+      std::vector<SizeValueType> offsets;
+    };
+    std::vector<Slab>   slab(slabs);
+    const auto *        cbuf = confidence->GetBufferPointer();
+    const auto *        abuf = accumulation->GetBufferPointer();
+    MultiThreaderBase * threader = this->GetMultiThreader();
+    threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    threader->ParallelizeArray(
+      0,
+      slabs,
+      [&](SizeValueType z) {
+        Slab & out = slab[z];
+        out.lo.Fill(NumericTraits<IndexValueType>::max());
+        out.hi.Fill(NumericTraits<IndexValueType>::NonpositiveMin());
+        const SizeValueType base = z * slice;
+        for (SizeValueType v = base; v < base + slice; ++v)
+        {
+          const double c = cbuf[v];
+          if (!(c > 0.0)) // most voxels: no vote, and not a centerline voxel
+          {
+            continue;
+          }
+          out.largest = std::max(out.largest, c);
+          if (isCenter(c, abuf[v]))
+          {
+            out.offsets.push_back(v);
+            const IndexValueType x = static_cast<IndexValueType>((v - base) % fullSize[0]);
+            const IndexValueType y = static_cast<IndexValueType>((v - base) / fullSize[0]);
+            const IndexValueType zz = static_cast<IndexValueType>(z);
+            const IndexValueType idx[3] = { x, y, zz };
+            for (unsigned int k = 0; k < ImageDimension; ++k)
+            {
+              out.lo[k] = std::min(out.lo[k], idx[k] + region.GetIndex()[k]);
+              out.hi[k] = std::max(out.hi[k], idx[k] + region.GetIndex()[k]);
+            }
+          }
+        }
+      },
+      nullptr);
+    for (const Slab & sl : slab)
+    {
+      largestConfidence = std::max(largestConfidence, sl.largest);
+      centerOffsets.insert(centerOffsets.end(), sl.offsets.begin(), sl.offsets.end());
+      if (!sl.offsets.empty())
       {
-        ++m_NumberOfCenterlineVoxels;
-        const IndexType & idx = cit.GetIndex();
         for (unsigned int k = 0; k < ImageDimension; ++k)
         {
-          lo[k] = std::min(lo[k], idx[k]);
-          hi[k] = std::max(hi[k], idx[k]);
+          lo[k] = std::min(lo[k], sl.lo[k]);
+          hi[k] = std::max(hi[k], sl.hi[k]);
         }
       }
     }
+    m_NumberOfCenterlineVoxels = centerOffsets.size();
   }
   if (m_NumberOfCenterlineVoxels == 0)
   {
@@ -224,14 +279,18 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     image->Allocate(true);
     return image;
   };
-  auto mask = makeImage(MaskImageType::New());
+  auto mask = makeImage(MaskImageType::New()); // zero
   {
-    ImageRegionConstIterator<ConfidenceImageType>   cit(confidence, crop);
-    ImageRegionConstIterator<AccumulationImageType> ait(accumulation, crop);
-    ImageRegionIterator<MaskImageType>              mit(mask, mask->GetLargestPossibleRegion());
-    for (; !cit.IsAtEnd(); ++cit, ++ait, ++mit)
+    // Only the centerline voxels are set (the rest is the zero fill).
+    uint8_t *  maskData = mask->GetBufferPointer();
+    const auto cs = crop.GetSize();
+    const auto fs = region.GetSize();
+    for (const SizeValueType f : centerOffsets)
     {
-      mit.Set(isCenter(cit.Get(), ait.Get()) ? 1 : 0);
+      const SizeValueType x = f % fs[0] + region.GetIndex()[0] - crop.GetIndex()[0];
+      const SizeValueType y = (f / fs[0]) % fs[1] + region.GetIndex()[1] - crop.GetIndex()[1];
+      const SizeValueType z = f / (fs[0] * fs[1]) + region.GetIndex()[2] - crop.GetIndex()[2];
+      maskData[x + cs[0] * (y + cs[1] * z)] = 1;
     }
   }
 

@@ -256,6 +256,10 @@ CenterlineGraphMeasurements::Compute()
       }
     }
   }
+  for (auto & m : m_BranchMeasurements)
+  {
+    m.Label = m_ComponentSummaries[m.ComponentId].Label;
+  }
 }
 
 void

@@ -25,6 +25,12 @@ struct GraphFileMetadata
   std::string                                      coordinateSystem{ "LPS" };
   std::vector<std::pair<std::string, double>>      numericParameters;
   std::vector<std::pair<std::string, std::string>> textParameters;
+  /** Axis of the "angleToReferenceAxis" of "branchMeasurements" (any
+   * non-zero length). Default +z. Not read back. */
+  double referenceAxis[3]{ 0.0, 0.0, 1.0 };
+  /** What the extraction kept and dropped, and its limits (counts, mm),
+   * written in this order under "extraction"; read back. */
+  std::vector<std::pair<std::string, double>> extraction;
 };
 
 /** VTK XML polydata (.vtp).
@@ -39,8 +45,13 @@ WriteCenterlineGraphVTP(const itk::CenterlineGraph & graph, const std::string & 
 
 /** centerline.json: {"format", "units", "coordinateSystem", "vertices":
  * [{"id","position","radius","accumulation","confidence","label"}],
- * "edges": [[i,j]], "branches": [[ids]], "parameters": {...}, "summary":
- * {...}}. Keys in a fixed order, doubles in shortest round-trip form, so the
+ * "edges": [[i,j]], "branches": [[ids]], "branchMeasurements": [{...}],
+ * "components": [{...}], "parameters": {...}, "extraction": {...},
+ * "summary": {...}}. "branches" lists the vertex ids of each branch;
+ * "branchMeasurements" has one object per branch, same order (the rows of
+ * branches.csv, see tvBranchTableIO.h), "components" one per connected
+ * component (the rows of components.csv, with its "label"); "extraction"
+ * only when metadata.extraction is not empty. Keys in a fixed order, doubles in shortest round-trip form, so the
  * same graph and metadata give byte-identical files.
  * - graph, path: as above; metadata: see GraphFileMetadata. */
 void

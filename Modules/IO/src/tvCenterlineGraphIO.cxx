@@ -4,6 +4,9 @@
  *=========================================================================*/
 #include "tvCenterlineGraphIO.h"
 
+#include "itkCenterlineGraphMeasurements.h"
+#include "tvBranchTableJSON.h"
+
 #include "tvFileUtilities.h"
 #include "tvInputError.h"
 #include "tvVTKErrorCapture.h"
@@ -206,6 +209,14 @@ WriteCenterlineGraphJSON(const GraphType & graph, const std::string & path, cons
     branchList.push_back(b);
   }
   root["branches"] = std::move(branchList);
+  {
+    auto measurements = itk::CenterlineGraphMeasurements::New();
+    measurements->SetGraph(&graph);
+    measurements->SetReferenceAxis(itk::Vector<double, 3>(metadata.referenceAxis));
+    measurements->Compute();
+    root["branchMeasurements"] = detail::BranchMeasurementsToJSON(measurements->GetBranchMeasurements());
+    root["components"] = detail::ComponentSummariesToJSON(measurements->GetComponentSummaries());
+  }
   Json parameters = Json::object();
   for (const auto & p : metadata.numericParameters)
   {
@@ -216,6 +227,15 @@ WriteCenterlineGraphJSON(const GraphType & graph, const std::string & path, cons
     parameters[p.first] = p.second;
   }
   root["parameters"] = std::move(parameters);
+  if (!metadata.extraction.empty())
+  {
+    Json extraction = Json::object();
+    for (const auto & p : metadata.extraction)
+    {
+      extraction[p.first] = p.second;
+    }
+    root["extraction"] = std::move(extraction);
+  }
   Json summary;
   summary["numberOfVertices"] = graph.GetNumberOfVertices();
   summary["numberOfEdges"] = graph.GetNumberOfEdges();
@@ -321,6 +341,16 @@ ReadCenterlineGraphJSON(const std::string & path, GraphFileMetadata * metadata)
         else if (item.value().is_string())
         {
           metadata->textParameters.emplace_back(item.key(), item.value().get<std::string>());
+        }
+      }
+    }
+    if (root.contains("extraction") && root["extraction"].is_object())
+    {
+      for (const auto & item : root["extraction"].items())
+      {
+        if (item.value().is_number())
+        {
+          metadata->extraction.emplace_back(item.key(), item.value().get<double>());
         }
       }
     }

@@ -18,12 +18,13 @@
 #include <vtkPLYReader.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataReader.h>
-#include <vtkSTLReader.h>
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -44,12 +45,9 @@ FormatCoordinate(double v)
 }
 
 // ---------------------------------------------------------------------------
-// OFF. Read with ITK's OFFMeshIO, after a structural check: OFFMeshIO does
-// not detect truncation (it reads past the end and keeps garbage), reads
-// "nan" as a stream failure, and would misread extra per-vertex values. The
-// check below walks the file line by line exactly as OFFMeshIO does, so a
-// file that passes it is read correctly by ITK, and every other file gets a
-// one-line InputError.
+// OFF (ASCII). Parsed here, line by line, with a one-line InputError on
+// truncation, "nan", extra per-vertex values or bad ids (ITK's OFFMeshIO
+// does not detect these and misplaces the faces after a blank line).
 
 /** Splits \a line into whitespace-separated tokens. */
 std::vector<std::string>
@@ -83,7 +81,7 @@ ParseInteger(const std::string & token, long long & value)
 }
 
 void
-CheckOFFStructure(const std::string & path)
+CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceList & faces)
 {
   std::ifstream in(path, std::ios::binary);
   std::string   line;
@@ -126,15 +124,25 @@ CheckOFFStructure(const std::string & path)
   {
     throw InputError(path, "the mesh has no faces");
   }
+  // Blank lines between records are allowed (CGAL's knot1.off has one
+  // after the counts).
+  auto nextRecord = [&](std::string & record) {
+    while (std::getline(in, record))
+    {
+      ++lineNumber;
+      if (record.find_first_not_of(" \t\r") != std::string::npos)
+        return true;
+    }
+    return false;
+  };
   for (long long v = 0; v < numberOfVertices; ++v)
   {
-    if (!std::getline(in, line))
+    if (!nextRecord(line))
     {
       throw InputError(path,
                        "truncated OFF file: the header announces " + std::to_string(numberOfVertices) +
                          " vertices but the file ends after " + std::to_string(v));
     }
-    ++lineNumber;
     const auto tokens = Tokens(line);
     if (tokens.size() != 3)
     {
@@ -155,17 +163,17 @@ CheckOFFStructure(const std::string & path)
       {
         throw InputError(path, "vertex " + std::to_string(v) + " has a non-finite coordinate (" + t + ")");
       }
+      points.push_back(value);
     }
   }
   for (long long f = 0; f < numberOfFaces; ++f)
   {
-    if (!std::getline(in, line))
+    if (!nextRecord(line))
     {
       throw InputError(path,
                        "truncated OFF file: the header announces " + std::to_string(numberOfFaces) +
                          " faces but the file ends after " + std::to_string(f));
     }
-    ++lineNumber;
     const auto tokens = Tokens(line);
     long long  size = -1;
     if (tokens.empty() || !ParseInteger(tokens[0], size) || size < 0)
@@ -180,6 +188,7 @@ CheckOFFStructure(const std::string & path)
                        "line " + std::to_string(lineNumber) + ": face " + std::to_string(f) + " announces " +
                          std::to_string(size) + " vertices but lists " + std::to_string(tokens.size() - 1));
     }
+    faces.emplace_back();
     for (long long k = 1; k <= size; ++k)
     {
       long long id = -1;
@@ -195,6 +204,7 @@ CheckOFFStructure(const std::string & path)
                          "face " + std::to_string(f) + " references vertex " + std::to_string(id) +
                            " but the mesh has " + std::to_string(numberOfVertices) + " vertices");
       }
+      faces.back().push_back(id);
     }
   }
 }
@@ -202,40 +212,13 @@ CheckOFFStructure(const std::string & path)
 TriangleMeshType::Pointer
 ReadOFF(const std::string & path, MeshReadReport * report)
 {
-  CheckOFFStructure(path);
-  using PolygonMeshType = itk::Mesh<float, 3>;
-  using ReaderType = itk::MeshFileReader<PolygonMeshType>;
-  auto reader = ReaderType::New();
-  reader->SetFileName(path);
-  reader->SetMeshIO(itk::OFFMeshIO::New());
-  try
-  {
-    reader->Update();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw InputError(path, detail::OneLine(e.GetDescription()));
-  }
-  const PolygonMeshType * mesh = reader->GetOutput();
-  std::vector<double>     points;
-  points.reserve(3 * mesh->GetNumberOfPoints());
-  for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
-  {
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      points.push_back(it.Value()[d]);
-    }
-  }
-  FaceList faces;
-  if (mesh->GetCells() != nullptr)
-  {
-    faces.reserve(mesh->GetNumberOfCells());
-    for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
-    {
-      const auto * cell = it.Value();
-      faces.emplace_back(cell->PointIdsBegin(), cell->PointIdsEnd());
-    }
-  }
+  // The structural check parses every record, so its arrays are the mesh.
+  // ITK's OFFMeshIO is not used: it locates the faces by skipping one line
+  // per vertex, which goes wrong on a blank line between records (CGAL's
+  // knot1.off has one after the counts).
+  std::vector<double> points;
+  FaceList            faces;
+  CheckOFFStructure(path, points, faces);
   if (report != nullptr)
   {
     report->format = "OFF";
@@ -244,7 +227,7 @@ ReadOFF(const std::string & path, MeshReadReport * report)
 }
 
 // ---------------------------------------------------------------------------
-// VTK readers (PLY, OBJ, legacy VTK, VTP, ASCII STL).
+// VTK readers (PLY, OBJ, VTP).
 
 /** Points and polygons (and triangle strips, split into triangles) of a
  * vtkPolyData; vertex and line cells are ignored. Indices are not touched
@@ -420,6 +403,654 @@ ReadBinarySTL(const std::string & path, std::uint32_t numberOfTriangles, MeshRea
   return BuildTriangleMesh(points, faces, path, report);
 }
 
+/** \a token for an error message: at most 40 bytes, control bytes as '?'. */
+std::string
+Shown(const std::string & token)
+{
+  std::string shown = token.substr(0, 40);
+  for (char & c : shown)
+  {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+    {
+      c = '?';
+    }
+  }
+  return token.size() > 40 ? shown + "..." : shown;
+}
+
+std::string
+Lower(std::string text)
+{
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text;
+}
+
+// ASCII STL is parsed here, not by vtkSTLReader: VTK 9.1's ASCII STL reader
+// loops for ever on some malformed files (found by fuzzing: a "facet" glued
+// to other letters, then a broken "vertex" line, kept tvFuzzMeshReader
+// busy for more than 27 s). The format is a short token stream:
+//   solid [name]
+//     facet normal ni nj nk
+//       outer loop
+//         vertex x y z      (3 or more)
+//       endloop
+//     endfacet
+//     ...
+//   endsolid [name]
+// Keywords are matched case-insensitively, several solids may follow each
+// other, and anything else gives a one-line InputError with its line. The
+// work is linear in the file size. Corners with equal float coordinates are
+// merged, like the binary reader and vtkSTLReader do.
+class STLTokenizer
+{
+public:
+  STLTokenizer(const std::string & path, const std::string & text)
+    : m_Path(path)
+    , m_Text(text)
+  {}
+
+  /** Next whitespace-separated token, "" at the end of the text. */
+  std::string
+  Next()
+  {
+    SkipSpace();
+    const std::size_t start = m_Pos;
+    while (m_Pos < m_Text.size() && !IsSpace(m_Text[m_Pos]))
+    {
+      ++m_Pos;
+    }
+    m_TokenLine = m_Line;
+    return m_Text.substr(start, m_Pos - start);
+  }
+
+  /** Skips the rest of the current line (a solid's name). */
+  void
+  SkipLine()
+  {
+    while (m_Pos < m_Text.size() && m_Text[m_Pos] != '\n')
+    {
+      ++m_Pos;
+    }
+  }
+
+  /** True when only whitespace (or NUL padding) is left. */
+  bool
+  AtEnd()
+  {
+    SkipSpace();
+    return m_Pos >= m_Text.size();
+  }
+
+  void
+  Expect(const char * keyword)
+  {
+    const std::string token = Next();
+    if (Lower(token) != keyword)
+    {
+      Fail(std::string("expected '") + keyword + "'", token);
+    }
+  }
+
+  double
+  Number(bool requireFinite)
+  {
+    const std::string token = Next();
+    double            value = 0.0;
+    if (token.empty() || !ParseDouble(token, value))
+    {
+      Fail("expected a number", token);
+    }
+    if (requireFinite && !std::isfinite(value))
+    {
+      throw InputError(m_Path, "ASCII STL line " + std::to_string(m_TokenLine) + ": non-finite coordinate (" +
+                                 Shown(token) + ")");
+    }
+    return value;
+  }
+
+  [[noreturn]] void
+  Fail(const std::string & what, const std::string & token) const
+  {
+    throw InputError(m_Path, "ASCII STL line " + std::to_string(m_TokenLine) + ": " + what + ", found " +
+                               (token.empty() ? std::string("the end of the file") : "'" + Shown(token) + "'"));
+  }
+
+  std::size_t
+  TokenLine() const
+  {
+    return m_TokenLine;
+  }
+
+private:
+  static bool
+  IsSpace(char c)
+  {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f' || c == '\0';
+  }
+
+  void
+  SkipSpace()
+  {
+    while (m_Pos < m_Text.size() && IsSpace(m_Text[m_Pos]))
+    {
+      if (m_Text[m_Pos] == '\n')
+      {
+        ++m_Line;
+      }
+      ++m_Pos;
+    }
+  }
+
+  const std::string & m_Path;
+  const std::string & m_Text;
+  std::size_t         m_Pos{ 0 };
+  std::size_t         m_Line{ 1 };
+  std::size_t         m_TokenLine{ 1 };
+};
+
+void
+ParseASCIISTL(const std::string & path, const std::string & text, std::vector<double> & points, FaceList & faces)
+{
+  STLTokenizer                              tokens(path, text);
+  std::map<std::array<float, 3>, long long> index; // merges the repeated corners of adjacent facets
+  do
+  {
+    tokens.Expect("solid");
+    tokens.SkipLine(); // the solid's name, if any
+    for (;;)
+    {
+      const std::string token = tokens.Next();
+      const std::string keyword = Lower(token);
+      if (keyword == "endsolid")
+      {
+        tokens.SkipLine();
+        break;
+      }
+      if (keyword != "facet")
+      {
+        tokens.Fail("expected 'facet' or 'endsolid'", token);
+      }
+      tokens.Expect("normal");
+      for (int d = 0; d < 3; ++d)
+      {
+        tokens.Number(false); // the normal is not used (some writers put nan on degenerate facets)
+      }
+      tokens.Expect("outer");
+      tokens.Expect("loop");
+      std::vector<long long> face;
+      for (;;)
+      {
+        const std::string token = tokens.Next();
+        const std::string word = Lower(token);
+        if (word == "endloop")
+        {
+          break;
+        }
+        if (word != "vertex")
+        {
+          tokens.Fail("expected 'vertex' or 'endloop'", token);
+        }
+        std::array<float, 3> p;
+        for (int d = 0; d < 3; ++d)
+        {
+          p[d] = static_cast<float>(tokens.Number(true));
+          if (!std::isfinite(p[d]))
+          {
+            throw InputError(path, "ASCII STL line " + std::to_string(tokens.TokenLine()) +
+                                     ": coordinate out of the float range");
+          }
+        }
+        const auto inserted = index.emplace(p, static_cast<long long>(points.size() / 3));
+        if (inserted.second)
+        {
+          points.insert(points.end(), p.begin(), p.end());
+        }
+        face.push_back(inserted.first->second);
+      }
+      if (face.size() < 3)
+      {
+        throw InputError(path, "ASCII STL line " + std::to_string(tokens.TokenLine()) + ": facet " +
+                                 std::to_string(faces.size()) + " has " + std::to_string(face.size()) +
+                                 " vertices, expected 3");
+      }
+      tokens.Expect("endfacet");
+      faces.push_back(std::move(face));
+    }
+  } while (!tokens.AtEnd());
+}
+
+// ---------------------------------------------------------------------------
+// Legacy VTK POLYDATA, parsed here (geometry only) rather than by
+// vtkPolyDataReader: VTK 9.1's legacy reader closes the file when a cell
+// section does not parse and then goes on reading from the closed stream
+// (segfault in vtkDataReader::ReadString; found by fuzzing, e.g.
+// "POLYGONS\xe11 4" or a cell list cut by a stray byte). Reads ASCII and
+// BINARY (big-endian), version < 5 cell lists ("POLYGONS n size") and
+// version >= 5 ones (OFFSETS / CONNECTIVITY); skips FIELD and METADATA
+// blocks and stops at POINT_DATA / CELL_DATA (attributes are not used).
+class LegacyVTKParser
+{
+public:
+  LegacyVTKParser(const std::string & path, const std::string & text)
+    : m_Path(path)
+    , m_Text(text)
+  {}
+
+  void
+  Parse(std::vector<double> & points, FaceList & faces)
+  {
+    const std::string first = Line();
+    if (first.compare(0, 14, "# vtk DataFile") != 0)
+    {
+      throw InputError(m_Path, "not a legacy VTK file (it does not start with '# vtk DataFile')");
+    }
+    const auto version = first.find("Version");
+    m_Major = version == std::string::npos ? 0 : std::atoi(first.c_str() + version + 7);
+    Line(); // title
+    const std::string mode = Lower(Trim(Line()));
+    if (mode != "ascii" && mode != "binary")
+    {
+      throw InputError(m_Path, "legacy VTK line 3 must be ASCII or BINARY, found '" + Shown(mode) + "'");
+    }
+    m_Binary = mode == "binary";
+    if (Lower(Token()) != "dataset")
+    {
+      Fail("expected 'DATASET'");
+    }
+    if (Lower(Token()) != "polydata")
+    {
+      throw InputError(m_Path, "legacy VTK file does not hold POLYDATA (a surface mesh is required)");
+    }
+    bool havePoints = false;
+    for (;;)
+    {
+      const std::string keyword = Lower(Token());
+      if (keyword.empty() || keyword == "point_data" || keyword == "cell_data")
+      {
+        break;
+      }
+      if (keyword == "points")
+      {
+        const long long n = Count();
+        const int       size = TypeSize(Token());
+        StartData();
+        points.clear();
+        for (long long i = 0; i < 3 * n; ++i)
+        {
+          points.push_back(Value(size, true));
+        }
+        EndData();
+        havePoints = true;
+      }
+      else if (keyword == "polygons" || keyword == "triangle_strips" || keyword == "vertices" || keyword == "lines")
+      {
+        ReadCells(keyword, faces);
+      }
+      else if (keyword == "field")
+      {
+        SkipField();
+      }
+      else if (keyword == "metadata")
+      {
+        SkipMetadata();
+      }
+      else
+      {
+        Fail("unknown keyword '" + Shown(keyword) + "'");
+      }
+    }
+    if (!havePoints)
+    {
+      throw InputError(m_Path, "legacy VTK file has no POINTS");
+    }
+  }
+
+private:
+  static std::string
+  Trim(const std::string & t)
+  {
+    const auto b = t.find_first_not_of(" \t\r");
+    const auto e = t.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+  }
+
+  [[noreturn]] void
+  Fail(const std::string & what) const
+  {
+    throw InputError(m_Path, "legacy VTK line " + std::to_string(m_Line) + ": " + what);
+  }
+
+  std::string
+  Line()
+  {
+    if (m_Pos >= m_Text.size())
+    {
+      throw InputError(m_Path, "truncated legacy VTK header");
+    }
+    auto end = m_Text.find('\n', m_Pos);
+    end = end == std::string::npos ? m_Text.size() : end;
+    std::string line = m_Text.substr(m_Pos, end - m_Pos);
+    m_Pos = std::min(end + 1, m_Text.size());
+    ++m_Line;
+    return line;
+  }
+
+  static bool
+  IsSpace(char c)
+  {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+  }
+
+  /** Next whitespace-separated token, "" at the end. */
+  std::string
+  Token()
+  {
+    while (m_Pos < m_Text.size() && IsSpace(m_Text[m_Pos]))
+    {
+      m_Line += m_Text[m_Pos] == '\n';
+      ++m_Pos;
+    }
+    const std::size_t start = m_Pos;
+    while (m_Pos < m_Text.size() && !IsSpace(m_Text[m_Pos]))
+    {
+      ++m_Pos;
+    }
+    return m_Text.substr(start, m_Pos - start);
+  }
+
+  long long
+  Count()
+  {
+    const std::string t = Token();
+    long long         n = -1;
+    if (!ParseInteger(t, n) || n < 0 || static_cast<std::size_t>(n) > m_Text.size())
+    {
+      Fail("bad count '" + Shown(t) + "'");
+    }
+    return n;
+  }
+
+  int
+  TypeSize(const std::string & type)
+  {
+    const std::string t = Lower(type);
+    m_Float = t == "float" || t == "double";
+    m_Signed = t.compare(0, 8, "unsigned") != 0 && t != "vtktypeuint64";
+    if (t == "char" || t == "unsigned_char")
+      return 1;
+    if (t == "short" || t == "unsigned_short")
+      return 2;
+    if (t == "int" || t == "unsigned_int" || t == "float")
+      return 4;
+    if (t == "long" || t == "unsigned_long" || t == "double" || t == "vtktypeint64" || t == "vtktypeuint64" ||
+        t == "vtkidtype")
+      return 8;
+    Fail("unsupported data type '" + Shown(type) + "'");
+  }
+
+  /** Binary data starts after the end of the keyword line. */
+  void
+  StartData()
+  {
+    if (!m_Binary)
+    {
+      return;
+    }
+    const auto end = m_Text.find('\n', m_Pos);
+    if (end == std::string::npos)
+    {
+      Fail("the file ends before the binary data");
+    }
+    m_Pos = end + 1;
+    ++m_Line;
+  }
+
+  void
+  EndData()
+  {}
+
+  double
+  Value(int size, bool requireNumber)
+  {
+    if (!m_Binary)
+    {
+      const std::string t = Token();
+      double            v = 0.0;
+      if (t.empty())
+      {
+        Fail("the file ends in a data block (truncated)");
+      }
+      if (!ParseDouble(t, v) && requireNumber)
+      {
+        Fail("cannot parse '" + Shown(t) + "' as a number");
+      }
+      if (!m_Float && v != std::floor(v))
+      {
+        Fail("'" + Shown(t) + "' is not an integer");
+      }
+      return v;
+    }
+    if (m_Pos + static_cast<std::size_t>(size) > m_Text.size())
+    {
+      Fail("the file ends in a binary data block (truncated)");
+    }
+    unsigned long long u = 0;
+    for (int b = 0; b < size; ++b)
+    {
+      u = (u << 8) | static_cast<unsigned char>(m_Text[m_Pos + b]);
+    }
+    m_Pos += static_cast<std::size_t>(size);
+    if (m_Float)
+    {
+      if (size == 4)
+      {
+        const auto u32 = static_cast<std::uint32_t>(u);
+        float      f;
+        std::memcpy(&f, &u32, 4);
+        return f;
+      }
+      double d;
+      std::memcpy(&d, &u, 8);
+      return d;
+    }
+    if (m_Signed && size < 8 && (u >> (8 * size - 1)) != 0)
+    {
+      return static_cast<double>(static_cast<long long>(u) - (1LL << (8 * size)));
+    }
+    return m_Signed ? static_cast<double>(static_cast<long long>(u)) : static_cast<double>(u);
+  }
+
+  long long
+  Id(int size)
+  {
+    const double v = Value(size, true);
+    if (!(v >= -9.0e15 && v <= 9.0e15))
+    {
+      Fail("cell id out of range");
+    }
+    return static_cast<long long>(v);
+  }
+
+  void
+  AddCell(const std::string & keyword, std::vector<long long> && ids, FaceList & faces)
+  {
+    if (keyword == "polygons")
+    {
+      faces.push_back(std::move(ids));
+    }
+    else if (keyword == "triangle_strips")
+    {
+      for (std::size_t k = 0; k + 2 < ids.size(); ++k)
+      {
+        if (k % 2 == 0)
+          faces.push_back({ ids[k], ids[k + 1], ids[k + 2] });
+        else
+          faces.push_back({ ids[k + 1], ids[k], ids[k + 2] });
+      }
+    }
+  }
+
+  void
+  ReadCells(const std::string & keyword, FaceList & faces)
+  {
+    const long long a = Count();
+    const long long b = Count();
+    if (m_Major < 5)
+    {
+      // "POLYGONS n size", then size ints: count, ids, count, ids, ...
+      m_Float = false;
+      m_Signed = true;
+      StartData();
+      long long used = 0;
+      for (long long c = 0; c < a; ++c)
+      {
+        const long long n = Id(4);
+        if (n < 0 || used + 1 + n > b)
+        {
+          Fail(keyword + " cell " + std::to_string(c) + " does not fit the announced size " + std::to_string(b));
+        }
+        std::vector<long long> ids;
+        for (long long k = 0; k < n; ++k)
+        {
+          ids.push_back(Id(4));
+        }
+        used += 1 + n;
+        AddCell(keyword, std::move(ids), faces);
+      }
+      if (used != b)
+      {
+        Fail(keyword + ": the cells hold " + std::to_string(used) + " values but the header announces " +
+             std::to_string(b));
+      }
+      return;
+    }
+    // "POLYGONS nOffsets nConnectivity", then OFFSETS and CONNECTIVITY arrays.
+    if (a == 0 && b == 0)
+    {
+      return;
+    }
+    if (Lower(Token()) != "offsets")
+    {
+      Fail("expected 'OFFSETS' after " + keyword);
+    }
+    int size = TypeSize(Token());
+    if (m_Float)
+    {
+      Fail("OFFSETS must be integers");
+    }
+    StartData();
+    std::vector<long long> offsets;
+    for (long long i = 0; i < a; ++i)
+    {
+      offsets.push_back(Id(size));
+      if (offsets.back() < (i == 0 ? 0 : offsets[i - 1]) || (i == 0 && offsets.back() != 0) || offsets.back() > b)
+      {
+        Fail(keyword + " OFFSETS are not increasing from 0 up to " + std::to_string(b));
+      }
+    }
+    if (!offsets.empty() && offsets.back() != b)
+    {
+      Fail(keyword + " OFFSETS end at " + std::to_string(offsets.back()) + " but CONNECTIVITY has " +
+           std::to_string(b) + " values");
+    }
+    if (Lower(Token()) != "connectivity")
+    {
+      Fail("expected 'CONNECTIVITY' after " + keyword + " OFFSETS");
+    }
+    size = TypeSize(Token());
+    if (m_Float)
+    {
+      Fail("CONNECTIVITY must be integers");
+    }
+    StartData();
+    std::vector<long long> connectivity;
+    for (long long i = 0; i < b; ++i)
+    {
+      connectivity.push_back(Id(size));
+    }
+    for (std::size_t c = 0; c + 1 < offsets.size(); ++c)
+    {
+      AddCell(keyword,
+              std::vector<long long>(connectivity.begin() + offsets[c], connectivity.begin() + offsets[c + 1]), faces);
+    }
+  }
+
+  void
+  SkipField()
+  {
+    Token(); // the field's name
+    const long long arrays = Count();
+    for (long long k = 0; k < arrays; ++k)
+    {
+      std::string name = Token();
+      if (Lower(name) == "metadata")
+      {
+        SkipMetadata();
+        name = Token();
+      }
+      const long long components = Count();
+      const long long tuples = Count();
+      const std::string type = Token();
+      if (Lower(type) == "string" || Lower(type) == "utf8_string")
+      {
+        Fail("FIELD arrays of strings are not supported (array '" + Shown(name) + "')");
+      }
+      const int size = TypeSize(type);
+      if (components > 0 && tuples > static_cast<long long>(m_Text.size()) / components)
+      {
+        Fail("FIELD array '" + Shown(name) + "' is larger than the file");
+      }
+      StartData();
+      for (long long i = 0; i < components * tuples; ++i)
+      {
+        Value(size, true);
+      }
+    }
+  }
+
+  /** METADATA blocks end at an empty line. */
+  void
+  SkipMetadata()
+  {
+    auto end = m_Text.find('\n', m_Pos);
+    while (end != std::string::npos)
+    {
+      m_Pos = end + 1;
+      ++m_Line;
+      end = m_Text.find('\n', m_Pos);
+      const std::string line = Trim(m_Text.substr(m_Pos, (end == std::string::npos ? m_Text.size() : end) - m_Pos));
+      if (line.empty())
+      {
+        break;
+      }
+    }
+    m_Pos = end == std::string::npos ? m_Text.size() : end + 1;
+  }
+
+  const std::string & m_Path;
+  const std::string & m_Text;
+  std::size_t         m_Pos{ 0 };
+  std::size_t         m_Line{ 0 };
+  int                 m_Major{ 0 };
+  bool                m_Binary{ false };
+  bool                m_Float{ false };
+  bool                m_Signed{ true };
+};
+
+TriangleMeshType::Pointer
+ReadLegacyVTK(const std::string & path, MeshReadReport * report)
+{
+  const std::string   text = detail::ReadWholeFile(path);
+  std::vector<double> points;
+  FaceList            faces;
+  LegacyVTKParser(path, text).Parse(points, faces);
+  if (report != nullptr)
+  {
+    report->format = "VTK legacy";
+  }
+  return BuildTriangleMesh(points, faces, path, report);
+}
+
 TriangleMeshType::Pointer
 ReadSTL(const std::string & path, std::uintmax_t fileSize, MeshReadReport * report)
 {
@@ -431,7 +1062,7 @@ ReadSTL(const std::string & path, std::uintmax_t fileSize, MeshReadReport * repo
   std::ifstream in(path, std::ios::binary);
   std::string   first;
   in >> first;
-  if (first != "solid")
+  if (Lower(first) != "solid")
   {
     if (fileSize < 84)
     {
@@ -445,12 +1076,18 @@ ReadSTL(const std::string & path, std::uintmax_t fileSize, MeshReadReport * repo
   // An ASCII STL must have facets; a "solid" file without "facet" that
   // failed the binary size rule is a truncated binary file.
   const std::string text = detail::ReadWholeFile(path);
-  if (text.find("facet") == std::string::npos)
+  if (Lower(text).find("facet") == std::string::npos)
   {
     throw InputError(path, "not a valid STL file: starts with 'solid' but has no 'facet' and the wrong size for binary STL");
   }
-  auto reader = vtkSmartPointer<vtkSTLReader>::New();
-  return ReadWithVTK(path, reader, "STL (ASCII)", report);
+  std::vector<double> points;
+  FaceList            faces;
+  ParseASCIISTL(path, text, points, faces);
+  if (report != nullptr)
+  {
+    report->format = "STL (ASCII)";
+  }
+  return BuildTriangleMesh(points, faces, path, report);
 }
 
 // Sanity of a face fan triangle: twice its area, relative to its longest edge.
@@ -519,6 +1156,11 @@ BuildTriangleMeshImpl(const std::vector<double> & points, const FaceList & faces
     for (unsigned int d = 0; d < 3; ++d)
     {
       p[d] = static_cast<float>(points[3 * i + d]);
+      if (!std::isfinite(p[d])) // e.g. 1e300: a finite double but not a float
+      {
+        throw InputError(path, "vertex " + std::to_string(i) + " has a coordinate out of the float range (" +
+                                 FormatCoordinate(points[3 * i + d]) + ")");
+      }
     }
     pointContainer->SetElement(i, p);
   }
@@ -615,16 +1257,7 @@ ReadTriangleMesh(const std::string & path, MeshReadReport * report)
   if (ext == ".vtk")
   {
     CheckMagic(path, "# vtk DataFile", "legacy VTK");
-    auto reader = vtkSmartPointer<vtkPolyDataReader>::New();
-    {
-      detail::VTKErrorCapture capture;
-      reader->SetFileName(path.c_str());
-      if (!reader->IsFilePolyData())
-      {
-        throw InputError(path, "legacy VTK file does not hold POLYDATA (a surface mesh is required)");
-      }
-    }
-    return ReadWithVTK(path, reader, "VTK legacy", out);
+    return ReadLegacyVTK(path, out);
   }
   if (ext == ".vtp")
   {

@@ -100,6 +100,13 @@ OutputTransaction::Commit()
       Abort();
       throw InputError(e.Final, "was never written (no temporary file), nothing was committed");
     }
+    // A rename onto a folder (or any non-file) fails; find it before the
+    // first rename so that the previous files stay untouched.
+    if (fs::exists(fs::symlink_status(e.Final, ec)) && !fs::is_regular_file(e.Final, ec))
+    {
+      Abort();
+      throw InputError(e.Final, "exists and is not a file, nothing was committed");
+    }
   }
   for (const auto & e : m_Entries)
   {

@@ -27,6 +27,7 @@ struct PLYProperty
   bool        CountIsSigned{ false };
   int         Size{ 0 }; // bytes of the scalar, or of one list item
   bool        IsSigned{ false };
+  bool        IsFloat{ false }; // float or double scalar, or list item
 };
 
 struct PLYElement
@@ -48,14 +49,20 @@ struct PLYHeader
 };
 
 /** Parses the header; throws InputError on a wrong magic, an unknown format
- * or type, or a header without "end_header". */
+ * or type, or a header without "end_header", and on a layout vtkPLYReader
+ * cannot read safely: no "vertex" element or no x, y, z property in it,
+ * only some of nx, ny, nz, a face element (with faces) without a
+ * "vertex_indices"/"vertex_index" integer list, a list where VTK expects
+ * one value (or the reverse), or a repeated element or property name. */
 PLYHeader
 ReadPLYHeader(const std::string & path);
 
 /** Walks the body and throws InputError when it is shorter than the header
  * announces (truncated), a list count is negative, or a face vertex index
  * (face list property "vertex_indices"/"vertex_index") is out of range:
- * vtkPLYReader would read out of bounds (segfault) on such an index. */
+ * vtkPLYReader would read out of bounds (segfault) on such an index. Also
+ * refuses a face of more than 255 vertices (VTK keeps an 8-bit count) and a
+ * face "texcoord" list whose length is not twice the vertex count. */
 void
 CheckPLYBody(const std::string & path, const PLYHeader & header);
 

@@ -16,6 +16,7 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -240,7 +241,7 @@ ReadPointCloud(const std::string & path, PointCloudReadReport * report)
   {
     PointSetType::PointType     p;
     PointSetType::PixelType     n;
-    double                      length2 = 0.0;
+    double                      largest = 0.0;
     for (unsigned int d = 0; d < 3; ++d)
     {
       if (!std::isfinite(data.Points[i][d]))
@@ -248,21 +249,33 @@ ReadPointCloud(const std::string & path, PointCloudReadReport * report)
         throw InputError(path, "point " + std::to_string(i) + " has a non-finite coordinate");
       }
       p[d] = static_cast<float>(data.Points[i][d]);
+      if (!std::isfinite(p[d])) // found by fuzzing: 1e80 is a finite double but not a float
+      {
+        throw InputError(path, "point " + std::to_string(i) + " has a coordinate out of the float range");
+      }
       const double nd = hasNormals ? data.Normals[i][d] : 0.0;
       if (!std::isfinite(nd))
       {
         throw InputError(path, "point " + std::to_string(i) + " has a non-finite normal");
       }
-      length2 += nd * nd;
+      largest = std::max(largest, std::abs(nd));
     }
-    if (hasNormals && length2 == 0.0)
+    if (hasNormals && largest == 0.0)
     {
       throw InputError(path, "point " + std::to_string(i) + " has a zero-length normal");
     }
-    const double scale = hasNormals ? 1.0 / std::sqrt(length2) : 0.0;
+    // Scale by the largest component first: squaring 1e200 (or 1e-200)
+    // would overflow (or underflow) the length.
+    double length2 = 0.0;
     for (unsigned int d = 0; d < 3; ++d)
     {
-      n[d] = static_cast<float>(hasNormals ? data.Normals[i][d] * scale : 0.0);
+      const double nd = hasNormals ? data.Normals[i][d] / largest : 0.0;
+      length2 += nd * nd;
+    }
+    const double length = std::sqrt(length2); // in [1, sqrt(3)] when there are normals
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      n[d] = static_cast<float>(hasNormals ? data.Normals[i][d] / largest / length : 0.0);
     }
     points->SetElement(i, p);
     normals->SetElement(i, n);

@@ -17,6 +17,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -616,4 +617,268 @@ TEST(MeshIO, DamagedFilesNeverCrash)
       EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << name << " variant " << v;
     }
   }
+}
+
+// --- regressions found by fuzzing (Testing/Fuzz/tvFuzzMeshReader) ----------
+
+// timeout-50071d84: VTK 9.1's vtkSTLReader looped for more than 27 s on this
+// malformed ASCII STL ("facet" glued to other letters, a broken vertex line).
+// ASCII STL is now parsed by TubeVote, in time linear in the file size.
+TEST(MeshIO, RegressionFuzzAsciiSTLHang)
+{
+  static const char bytes[] = "solid t\n"
+                              "facetQQQQQQQQQQQQQQQQQQ normal 0 0 1\n"
+                              "outer loop\n"
+                              "vertex 0QQQQQQQQQ norm 0 0\n"
+                              "ver\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c"
+                              "\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9c"
+                              "\x9c\x9c\x9c\x9c\x9c\x9c\x9c\x9ctexsolid t\n";
+  TempDir    dir;
+  WriteFile(dir / "hang.stl", std::string(bytes, sizeof(bytes) - 1));
+  const auto start = std::chrono::steady_clock::now();
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "hang.stl"); },
+                   { "hang.stl", "line 2", "expected 'facet' or 'endsolid'", "facetQQQ" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+
+  // Each later error of that file, once the earlier one is repaired.
+  WriteFile(dir / "vertex.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0QQQQ norm 0 0\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "vertex.stl"); },
+                   { "vertex.stl", "line 4", "expected a number", "0QQQQ" });
+  WriteFile(dir / "word.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nver\x9ctexsolid t\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "word.stl"); },
+                   { "word.stl", "line 5", "expected 'vertex' or 'endloop'" });
+}
+
+// The hand-written ASCII STL parser: accepted variants and one-line errors.
+TEST(MeshIO, ASCIISTLParser)
+{
+  TempDir           dir;
+  const std::string facet1 = " facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n"
+                             "  endloop\n endfacet\n";
+  const std::string facet2 = " FACET NORMAL nan nan nan\n  OUTER LOOP\n   VERTEX 1 0 0\n   VERTEX 1 1 0\n"
+                             "   VERTEX 0 1 0\n  ENDLOOP\n ENDFACET\n";
+  // Upper-case keywords, a nan normal (ignored), two solids, CRLF, trailing NULs.
+  WriteFile(dir / "two.stl", "solid first part\r\n" + facet1 + "endsolid first part\r\nSOLID\n" + facet2 +
+                               "ENDSOLID\n" + std::string(3, '\0'));
+  tubevote::MeshReadReport report;
+  tubevote::ReadTriangleMesh(dir / "two.stl", &report);
+  EXPECT_EQ(report.format, "STL (ASCII)");
+  EXPECT_EQ(report.numberOfTriangles, 2u);
+  EXPECT_EQ(report.numberOfPoints, 4u); // shared corners merged
+
+  WriteFile(dir / "noend.stl", "solid a\n" + facet1);
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "noend.stl"); },
+                   { "noend.stl", "expected 'facet' or 'endsolid', found the end of the file" });
+  WriteFile(dir / "cut.stl", "solid a\n" + facet1.substr(0, 60));
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "cut.stl"); }, { "cut.stl", "ASCII STL line" });
+  WriteFile(dir / "nan.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\n"
+                             "endloop\nendfacet\nendsolid a\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "nan.stl"); }, { "nan.stl", "line 5", "non-finite" });
+  WriteFile(dir / "big.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e300 0 0\nvertex 0 1 0\n"
+                             "endloop\nendfacet\nendsolid a\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "big.stl"); }, { "big.stl", "line 5", "float range" });
+  WriteFile(dir / "twovertices.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n"
+                             "endfacet\nendsolid a\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "twovertices.stl"); }, { "twovertices.stl", "2 vertices, expected 3" });
+  WriteFile(dir / "empty.stl", "solid a\nfacet normal 0 0 1\nouter loop\nendloop\nendfacet\nendsolid a\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "empty.stl"); }, { "empty.stl", "0 vertices" });
+  WriteFile(dir / "junk.stl", "solid a\n" + facet1 + "endsolid a\nsomething else\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "junk.stl"); },
+                   { "junk.stl", "line 10", "expected 'solid'", "something" });
+}
+
+// crash-e43fbc35: a binary PLY whose face list is named "vertex_i&ndices".
+// vtkPLYReader never set the face's vertex pointer and freed stack garbage
+// (AddressSanitizer: bad-free). The header check now requires the list.
+TEST(MeshIO, RegressionFuzzPLYFaceWithoutVertexIndices)
+{
+  static const char bytes[] = "ply\n"
+                              "format binary_little_endian 1.0\n"
+                              "element vertex 3\n"
+                              "property float x\n"
+                              "property float y\n"
+                              "property float z\n"
+                              "element face 1\n"
+                              "property list uchar int vertex_i&ndices\n"
+                              "end_header\n"
+                              "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x80?\x00\x00\x00\x00\x00\x00"
+                              "\x00\x00\x00\x00\x00\x00\x00\x00\x80?\x00\x00\x00\x00\x03\x00\x00\x00\x00\x01\x00\x00"
+                              "\x00\x02\x00\x00\x00";
+  TempDir dir;
+  WriteFile(dir / "noindices.ply", std::string(bytes, sizeof(bytes) - 1));
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "noindices.ply"); },
+                   { "noindices.ply", "face element has no 'vertex_indices' property" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+// The other PLY layouts vtkPLYReader cannot read safely (see CheckPLYLayout).
+TEST(MeshIO, PLYLayoutChecks)
+{
+  TempDir     dir;
+  const auto  vertexHeader = [](const std::string & properties) {
+    return "ply\nformat ascii 1.0\nelement vertex 3\n" + properties;
+  };
+  const char * xyz = "property float x\nproperty float y\nproperty float z\n";
+  const char * face = "element face 1\nproperty list uchar int vertex_indices\n";
+  const char * body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  struct Case
+  {
+    std::string Name;
+    std::string Text;
+    std::string Message;
+  };
+  const std::vector<Case> cases = {
+    { "noy.ply", vertexHeader("property float x\nproperty float z\n") + face + body, "no 'y' property" },
+    { "novertex.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n3 0 1 2\n",
+      "no 'vertex' element" },
+    { "listx.ply",
+      vertexHeader("property list uchar float x\nproperty float y\nproperty float z\n") + face +
+        "end_header\n1 0 0 0\n1 1 0 0\n1 0 1 0\n3 0 1 2\n",
+      "vertex property 'x' is a list" },
+    { "scalarindices.ply", vertexHeader(xyz) + "element face 1\nproperty int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n2\n",
+      "'vertex_indices' is not a list" },
+    { "floatindices.ply", vertexHeader(xyz) + "element face 1\nproperty list uchar float vertex_indices\n" + body,
+      "floating-point type" },
+    { "twovertex.ply", vertexHeader(xyz) + "element vertex 3\n" + xyz + face + body, "element 'vertex' twice" },
+    { "twox.ply", vertexHeader(std::string(xyz) + "property float x\n") + face + body, "property 'x' twice" },
+    { "partialnormals.ply", vertexHeader(std::string(xyz) + "property float nx\nproperty float ny\n") + face +
+                              "end_header\n0 0 0 0 0\n1 0 0 0 0\n0 1 0 0 0\n3 0 1 2\n",
+      "nx, ny but not all of nx, ny, nz" },
+    { "texcoord.ply", vertexHeader(xyz) + face + "property list uchar float texcoord\n" +
+                        "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n",
+      "4 texcoord values" },
+  };
+  for (const auto & c : cases)
+  {
+    WriteFile(dir / c.Name, c.Text);
+    ::testing::internal::CaptureStderr();
+    ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / c.Name); }, { c.Name, c.Message });
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << c.Name;
+  }
+  // A face of more than 255 vertices (VTK keeps an 8-bit count).
+  std::ostringstream big;
+  big << "ply\nformat ascii 1.0\nelement vertex 300\n" << xyz
+      << "element face 1\nproperty list ushort int vertex_indices\nend_header\n";
+  for (int k = 0; k < 300; ++k)
+  {
+    big << std::cos(k * 2 * M_PI / 300) << " " << std::sin(k * 2 * M_PI / 300) << " 0\n";
+  }
+  big << 300;
+  for (int k = 0; k < 300; ++k)
+  {
+    big << " " << k;
+  }
+  big << "\n";
+  WriteFile(dir / "bigface.ply", big.str());
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "bigface.ply"); }, { "bigface.ply", "300 vertices", "255" });
+  // Still accepted: vertex_index instead of vertex_indices, and texcoord with 2 values per vertex.
+  WriteFile(dir / "vertexindex.ply", vertexHeader(xyz) + "element face 1\nproperty list uchar int vertex_index\n" + body);
+  EXPECT_EQ(tubevote::ReadTriangleMesh(dir / "vertexindex.ply")->GetNumberOfCells(), 1u);
+  WriteFile(dir / "texcoordok.ply", vertexHeader(xyz) + face + "property list uchar float texcoord\n" +
+                                      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 6 0 0 1 0 0 1\n");
+  EXPECT_EQ(tubevote::ReadTriangleMesh(dir / "texcoordok.ply")->GetNumberOfCells(), 1u);
+}
+
+// crash-17a39c2b / crash-a72fa1fb: legacy VTK 3.0 files whose POLYGONS
+// section does not parse ("POLYGONS\xe11 4", or an id replaced by stray
+// bytes). vtkPolyDataReader closed the file on the error and read on from
+// the closed stream (segfault in vtkDataReader::ReadString). Legacy VTK is
+// now parsed by TubeVote.
+TEST(MeshIO, RegressionFuzzLegacyVTKBadCells)
+{
+  const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n";
+  TempDir           dir;
+  WriteFile(dir / "keyword.vtk", head + "POLYGONS\xe1" "1 4\n3 \x1e" "0 1 2\n");
+  WriteFile(dir / "stray.vtk", head + "POLYGONS 1 4\n3 0 1\x01\x07\n");
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "keyword.vtk"); }, { "keyword.vtk", "unknown keyword" });
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "stray.vtk"); },
+                   { "stray.vtk", "line 7", "cannot parse '1?\?' as a number" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  // The same file, repaired, is read (version 3 cell lists).
+  WriteFile(dir / "good.vtk", head + "POLYGONS 1 4\n3 0 1 2\n");
+  EXPECT_EQ(tubevote::ReadTriangleMesh(dir / "good.vtk")->GetNumberOfCells(), 1u);
+  WriteFile(dir / "size.vtk", head + "POLYGONS 1 5\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "size.vtk"); }, { "size.vtk", "announces 5" });
+}
+
+TEST(MeshIO, ReadsBinaryLegacyVTK)
+{
+  TempDir dir;
+  auto    writer = vtkSmartPointer<vtkPolyDataWriter>::New();
+  writer->SetInputData(MakePolyData(Faces));
+  writer->SetFileTypeToBinary();
+  writer->SetFileName((dir / "pyramid.vtk").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  tubevote::MeshReadReport report;
+  auto                     mesh = tubevote::ReadTriangleMesh(dir / "pyramid.vtk", &report);
+  EXPECT_EQ(report.format, "VTK legacy");
+  ExpectPyramidCounts(report, mesh);
+  // Triangle strips, and a version 4.2 binary file with FIELD data.
+  std::string bytes = "# vtk DataFile Version 4.2\nstrip\nBINARY\nDATASET POLYDATA\nFIELD FieldData 1\nTime 1 1 double\n";
+  const unsigned char time[8] = { 0x3f, 0xf0, 0, 0, 0, 0, 0, 0 };
+  bytes.append(reinterpret_cast<const char *>(time), 8);
+  bytes += "\nPOINTS 4 float\n";
+  for (const float v : { 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 1.f, 1.f, 0.f })
+  {
+    std::uint32_t u;
+    std::memcpy(&u, &v, 4);
+    for (int b = 3; b >= 0; --b)
+      bytes.push_back(static_cast<char>((u >> (8 * b)) & 0xFF));
+  }
+  bytes += "\nTRIANGLE_STRIPS 1 5\n";
+  for (const std::uint32_t v : { 4u, 0u, 1u, 2u, 3u })
+  {
+    for (int b = 3; b >= 0; --b)
+      bytes.push_back(static_cast<char>((v >> (8 * b)) & 0xFF));
+  }
+  bytes += "\nCELL_DATA 1\nSCALARS s float\nLOOKUP_TABLE default\n";
+  WriteFile(dir / "strip.vtk", bytes);
+  EXPECT_EQ(tubevote::ReadTriangleMesh(dir / "strip.vtk")->GetNumberOfCells(), 2u);
+}
+
+// Found by fuzzing the fixed reader: a NUL byte inside an ASCII PLY vertex
+// line. vtkPLY reads lines with fgets, so the NUL ends the line, the vertex
+// has one word instead of three and vtkPLY calls strtod on a null word
+// (segfault). The body check now splits lines the way vtkPLY does.
+TEST(MeshIO, RegressionFuzzPLYAsciiNulByte)
+{
+  static const char bytes[] = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                              "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                              "0 \x00\x00\x00\x00\x00\x00\x00\x00\x00\x00"
+                              "0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n";
+  TempDir dir;
+  WriteFile(dir / "nul.ply", std::string(bytes, sizeof(bytes) - 1));
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "nul.ply"); }, { "nul.ply", "NUL byte in vertex 0 of 4" });
+  // The same family: separators vtkPLY does not know, a blank line, a
+  // control byte in the header.
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  WriteFile(dir / "vtab.ply", head + "0\v0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "vtab.ply"); }, { "vtab.ply", "missing values in vertex 0" });
+  WriteFile(dir / "blank.ply", head + "0 0 0\n\n1 0 0\n0 1 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "blank.ply"); }, { "blank.ply", "blank line" });
+  // vtkPLY rewrites "vertex_index" inside any line it reads, data included.
+  WriteFile(dir / "word.ply", head + "0 0 0\n1 0 0\n0 vertex_index1 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "word.ply"); }, { "word.ply", "'vertex_index' in vertex 2" });
+  WriteFile(dir / "header.ply", "ply\nformat ascii 1.0\nelement\vvertex 3\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "header.ply"); }, { "header.ply", "line 3", "control character" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  // Tabs and CRLF line ends are fine.
+  WriteFile(dir / "crlf.ply", "ply\r\nformat ascii 1.0\r\nelement vertex 3\r\nproperty float x\r\nproperty float y\r\n"
+                              "property float z\r\nelement face 1\r\nproperty list uchar int vertex_indices\r\n"
+                              "end_header\r\n0\t0 0\r\n1 0 0\r\n0 1 0\r\n3 0 1 2\r\n");
+  EXPECT_EQ(tubevote::ReadTriangleMesh(dir / "crlf.ply")->GetNumberOfCells(), 1u);
+}
+
+TEST(MeshIO, CoordinateBeyondFloat)
+{
+  TempDir dir;
+  WriteFile(dir / "big.off", "OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 1 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "big.off"); },
+                   { "big.off", "vertex 1 has a coordinate out of the float range" });
 }

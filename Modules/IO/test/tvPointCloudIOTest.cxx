@@ -15,6 +15,7 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
+#include <cmath>
 #include <sstream>
 
 using tubevote::testing::ExpectInputError;
@@ -213,4 +214,71 @@ TEST(PointCloudIO, DamagedFilesNeverCrash)
       EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << name << " variant " << v;
     }
   }
+}
+
+// --- regressions found by fuzzing (Testing/Fuzz/tvFuzzPointCloudReader) ----
+
+// crash-1d4afd89: a PLY cloud whose vertex element has x, q, z (no y).
+// vtkPLYReader logged "Cannot read geometry", closed the file and went on
+// with the freed PlyFile (segfault in vtkPLY::find_element). The header
+// check now requires x, y and z before VTK runs.
+TEST(PointCloudIO, RegressionFuzzPLYMissingY)
+{
+  static const char bytes[] = "ply\n"
+                              "format ascii 1.0\n"
+                              "element vertex 3\n"
+                              "property float x\n"
+                              "property float q\n"
+                              "property float z\n"
+                              "property float nx\n"
+                              "property float ny\n"
+                              "property float nz\n"
+                              "end_header\n"
+                              "0 0 0 0 0 1\n"
+                              "1 0 0 0 0 1\n"
+                              "0 1 0 0 0 1\n";
+  TempDir dir;
+  WriteFile(dir / "noy.ply", std::string(bytes, sizeof(bytes) - 1));
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadPointCloud(dir / "noy.ply"); },
+                   { "noy.ply", "PLY vertex element has no 'y' property (x, y and z are required)" });
+  ExpectInputError([&] { tubevote::IsPointCloudFile(dir / "noy.ply"); }, { "noy.ply", "no 'y' property" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+// Normals must be all of nx, ny, nz or none: VTK silently drops a partial
+// set, and the cloud would then be read as unoriented.
+TEST(PointCloudIO, PLYPartialNormals)
+{
+  TempDir dir;
+  WriteFile(dir / "nxnz.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                              "property float z\nproperty float nx\nproperty float nz\nend_header\n0 0 0 1 0\n1 0 0 0 1\n");
+  ExpectInputError([&] { tubevote::ReadPointCloud(dir / "nxnz.ply"); },
+                   { "nxnz.ply", "normal properties nx, nz but not all of nx, ny, nz" });
+  WriteFile(dir / "ny.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty float ny\nend_header\n0 0 0 1\n");
+  ExpectInputError([&] { tubevote::ReadPointCloud(dir / "ny.ply"); }, { "ny.ply", "normal property ny but not all" });
+  WriteFile(dir / "noxyz.ply", "ply\nformat ascii 1.0\nelement point 1\nproperty float x\nend_header\n0\n");
+  ExpectInputError([&] { tubevote::ReadPointCloud(dir / "noxyz.ply"); }, { "noxyz.ply", "no 'vertex' element" });
+}
+
+// Found by fuzzing the fixed reader: a text cloud coordinate of 68 digits is
+// a finite double but becomes inf as a float (the fuzz target checks the
+// cloud it gets back). Now an InputError; huge or tiny normals are scaled
+// without overflow.
+TEST(PointCloudIO, RegressionFuzzCoordinateBeyondFloat)
+{
+  TempDir dir;
+  WriteFile(dir / "big.xyz", "66666666666 66666666666666 " + std::string(68, '6') + "\n");
+  ExpectInputError([&] { tubevote::ReadPointCloud(dir / "big.xyz"); },
+                   { "big.xyz", "point 0 has a coordinate out of the float range" });
+  WriteFile(dir / "normals.xyz", "0 0 0 1e200 1e200 0\n1 0 0 0 3e-200 4e-200\n");
+  auto                              cloud = tubevote::ReadPointCloud(dir / "normals.xyz");
+  itk::OrientedPointSet3::PixelType n;
+  ASSERT_TRUE(cloud->GetPointData(0, &n));
+  EXPECT_NEAR(n[0], std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(n[1], std::sqrt(0.5), 1e-6);
+  ASSERT_TRUE(cloud->GetPointData(1, &n));
+  EXPECT_NEAR(n[1], 0.6, 1e-6);
+  EXPECT_NEAR(n[2], 0.8, 1e-6);
 }

@@ -59,6 +59,17 @@ operator<<(std::ostream & os, const MeshToOrientedPointsFilterEnums::Orientation
  * winding is unknown, set NormalSmoothingRadius to 0, orient the raw normals
  * with NormalOrientationVoteFilter, then smooth them with that filter.
  *
+ * Default radius, by measurement (itkNoisyNormalsTest,
+ * DISABLED_MeasureMeshSmoothingRadius; Documentation/Method.md, "Robust
+ * normals"): one-sided Y-branch (r = 1.5-2 mm) and cylinder (r = 2 mm)
+ * meshes, edge 0.5 mm, vertex noise 0.3 edge, grid 0.3 mm; fraction of the
+ * confident voxels within r/2 of the axis (Y / cylinder): raw 0.35 / 0.32,
+ * 1 edge 0.99 / 0.98, 1.5 edges 0.99 / 0.99, 2 edges 0.97 / 1.00, 3 edges
+ * 0.79 / 1.00, 4 edges 0.31 / 0.83. From noise 0.1 to 0.4, one-sided or
+ * full, 2 edges keeps >= 0.95 and graph precision / recall >= 0.92. Larger
+ * radii tilt the normals of a one-sided scan near its rim towards the
+ * scanner: keep the radius below about 0.7 x the smallest tube radius.
+ *
  * Per output point i, GetFaceIds()[i] is the id of its cell and
  * GetFaceAreas()[i] its area (mm^2). GetMeanEdgeLength() is the mean length
  * of the face edges of the kept faces, each face counting its own edges (an

@@ -49,6 +49,21 @@ struct IsThreeVector<T, std::void_t<decltype(T::Dimension), decltype(std::declva
  * oriented into the object; the accumulation-vote orientation of the Core
  * module (compare the accumulation met along +n and -n) fixes the sign.
  *
+ * Default neighbourhood, by measurement (itkNoisyNormalsTest,
+ * DISABLED_MeasurePointCloudNeighbourhood; Documentation/Method.md, "Robust
+ * normals"): one-sided clouds of the Y-branch and the cylinder sampled every
+ * 0.5 mm with position noise 0.1 / 0.2 / 0.3 x the spacing, normals oriented
+ * by the automatic vote, grid = mean nearest-neighbour spacing (0.37-0.44 mm).
+ * Mean angular error (degrees) and confident voxels near the axis, worst of
+ * the six cases: k = 8: 5.4-14.1 deg, 0.91; k = 16: 5.0-10.3 deg, 0.94;
+ * k = 32: 8.1-13.4 deg, 0.67; radius 1 x spacing: 20-44 deg, 0.0 (too few
+ * points); 2 x spacing: 4.9-20.7 deg, 0.70 (noise shrinks the spacing, so
+ * the ball empties); 3 x spacing: 5.0-9.8 deg, 0.94. k = 16 is within 1.2
+ * degrees of the best choice in every case and shares the best worst case
+ * with 3 x spacing; a count adapts to the local density by itself where a
+ * radius needs the spacing, so k = 16 is the default (and the CLI's, unless
+ * --normal-smoothing gives a radius).
+ *
  * \sa MeshToOrientedPointsFilter, SegmentationToOrientedPointsFilter
  * \ingroup TubeVoteSources
  */

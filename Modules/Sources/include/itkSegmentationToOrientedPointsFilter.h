@@ -72,6 +72,19 @@ operator<<(std::ostream & os, const SegmentationToOrientedPointsFilterEnums::For
  * work units. Spacing, origin and direction are honoured: all output is in
  * physical space (mm).
  *
+ * Default Sigma, by measurement (itkNoisyNormalsTest,
+ * DISABLED_MeasureGradientSigma; Documentation/Method.md, "Robust normals"):
+ * Y-branch and cylinder masks at 0.4 mm (r = 3.75-5 voxels), clean, with 35%
+ * of the boundary layer flipped, with enclosed off-axis cavities, and both;
+ * FillHoles on; fraction of the confident voxels within r/2 of the axis,
+ * worst of the eight masks: sigma 0.5 voxel 0.49, 1 voxel 0.94, 1.5 voxels
+ * 0.99, one voxel diagonal (1.73 voxels, the default) 0.99, 2 voxels 0.99,
+ * 3 voxels 0.99; graph precision / recall >= 0.92 from 1.5 to 3 voxels
+ * (the lowest figures are on the Y-branch, clean masks included: its
+ * junction, not the boundary). Mean angular
+ * error on 35% flips: 34, 13, 6.7, 5.8, 5.2, 5.7 degrees. Below 1.5 voxels
+ * the flips leak into the normals; the default keeps a margin from there.
+ *
  * \sa MeshToOrientedPointsFilter, PointCloudNormalEstimationFilter,
  * BinaryFillholeImageFilter, GradientRecursiveGaussianImageFilter
  * \ingroup TubeVoteSources

@@ -1,0 +1,291 @@
+/*=========================================================================
+ *  TubeVote command line: many labels per input (issue 8).
+ *
+ *  `--label all` runs the whole volume pipeline once per non-zero label and
+ *  merges the graphs, each vertex tagged with its label. Separate runs are
+ *  simple and exact: no ray, dilation or bridge of one label can reach
+ *  another, and each label gets its own automatic r_max.
+ *=========================================================================*/
+#include "tvLabels.h"
+
+#include "itkCenterlineGraphMeasurements.h"
+#include "itkImageFileReader.h"
+#include "itkImageRegionConstIterator.h"
+#include "tvBranchTableIO.h"
+#include "tvCenterlineGraphIO.h"
+#include "tvInputError.h"
+#include "tvOutputTransaction.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+namespace tubevote
+{
+namespace fs = std::filesystem;
+
+itk::Vector<double, 3>
+ParseReferenceAxis(const std::string & text)
+{
+  itk::Vector<double, 3> axis;
+  axis.Fill(0.0);
+  std::string lower = text;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (lower == "x" || lower == "y" || lower == "z")
+  {
+    axis[lower[0] - 'x'] = 1.0;
+    return axis;
+  }
+  std::string spaced = text;
+  std::replace_if(spaced.begin(), spaced.end(), [](char c) { return c == ',' || c == ';'; }, ' ');
+  std::istringstream in(spaced);
+  in.imbue(std::locale::classic());
+  double      v[3];
+  std::string rest;
+  if (!(in >> v[0] >> v[1] >> v[2]) || (in >> rest))
+  {
+    throw UsageError("--reference-axis: expected X,Y,Z (three numbers) or x|y|z, got '" + text + "'");
+  }
+  for (unsigned int k = 0; k < 3; ++k)
+    axis[k] = v[k];
+  const double norm = axis.GetNorm();
+  if (!(norm > 0.0) || !std::isfinite(norm))
+  {
+    throw UsageError("--reference-axis must be a non-zero finite vector, got '" + text + "'");
+  }
+  return axis;
+}
+
+std::vector<int>
+FindLabels(const itk::Image<float, 3> * image)
+{
+  std::set<float>                             values;
+  itk::ImageRegionConstIterator<itk::Image<float, 3>> it(image, image->GetBufferedRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() != 0.0f)
+      values.insert(it.Get());
+  }
+  std::vector<int> labels;
+  for (const float v : values)
+  {
+    if (!std::isfinite(v) || v != std::round(v))
+    {
+      std::ostringstream s;
+      s << "--label all needs an integer label map, found the value " << v;
+      throw UsageError(s.str());
+    }
+    labels.push_back(static_cast<int>(v));
+  }
+  return labels;
+}
+
+itk::CenterlineGraph::Pointer
+TagGraphLabel(const itk::CenterlineGraph & graph, int label)
+{
+  auto tagged = itk::CenterlineGraph::New();
+  tagged->DeepCopy(&graph);
+  for (std::size_t v = 0; v < tagged->GetNumberOfVertices(); ++v)
+  {
+    auto vertex = tagged->GetVertex(v);
+    vertex.Label = label;
+    tagged->SetVertex(v, vertex);
+  }
+  return tagged;
+}
+
+void
+AppendGraph(itk::CenterlineGraph & target, const itk::CenterlineGraph & source)
+{
+  const std::size_t offset = target.GetNumberOfVertices();
+  for (const auto & v : source.GetVertices())
+    target.AddVertex(v);
+  for (const auto & e : source.GetEdges())
+    target.AddEdge(e.first + offset, e.second + offset);
+}
+
+int
+RunCenterlineAllLabels(const CenterlineOptions & o)
+{
+  std::string input = !o.input.empty() ? o.input : o.inputVolume;
+  if (input.empty() || (!o.input.empty() && !o.inputVolume.empty()) || !o.inputModel.empty())
+  {
+    throw UsageError("--label all needs one label map input (INPUT or --input-volume)");
+  }
+  if (!std::isnan(o.threshold))
+  {
+    throw UsageError("--label all and --threshold exclude each other");
+  }
+  if (!fs::exists(input))
+  {
+    throw InputError(input, "no such file");
+  }
+  const auto referenceAxis = ParseReferenceAxis(o.referenceAxis);
+  itk::Image<float, 3>::Pointer image;
+  try
+  {
+    auto reader = itk::ImageFileReader<itk::Image<float, 3>>::New();
+    reader->SetFileName(input);
+    reader->Update();
+    image = reader->GetOutput();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw InputError(input, std::string("--label all needs a label map volume: ") + e.GetDescription());
+  }
+  const auto labels = FindLabels(image);
+  if (labels.empty())
+  {
+    throw InputError(input, "the label map has no non-zero label");
+  }
+  image = nullptr;
+
+  std::string outputDir = o.outputDir;
+  if (outputDir.empty())
+  {
+    std::string stem = fs::path(input).filename().string();
+    for (const std::string ext : { ".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd" })
+    {
+      if (stem.size() > ext.size() && stem.compare(stem.size() - ext.size(), ext.size(), ext) == 0)
+      {
+        stem = stem.substr(0, stem.size() - ext.size());
+        break;
+      }
+    }
+    outputDir = stem + "_tubevote";
+  }
+  const bool quiet = o.quiet || o.slicerProgress || !o.returnParameterFile.empty();
+
+  auto                                        merged = itk::CenterlineGraph::New();
+  std::vector<std::pair<std::string, double>> extraction;
+  std::vector<std::string>                    lines;
+  GraphFileMetadata                           meta;
+  for (const int label : labels)
+  {
+    CenterlineOptions sub = o;
+    sub.input = input;
+    sub.inputVolume.clear();
+    sub.label = std::to_string(label);
+    sub.outputDir = (fs::path(outputDir) / ("label-" + std::to_string(label))).string();
+    sub.quiet = true;
+    sub.slicerProgress = false;
+    sub.returnParameterFile.clear();
+    sub.processInformationAddress.clear();
+    sub.outputCurve.clear();
+    sub.outputModel.clear();
+    sub.outputAccumulation.clear();
+    sub.outputConfidence.clear();
+    sub.outputRadius.clear();
+    sub.labelmapOut.clear();
+    std::ostringstream line;
+    try
+    {
+      RunCenterline(sub);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      // e.g. no voxel passes the confidence threshold: a label too small to
+      // have a centerline. Reported, the other labels go on.
+      line << "  label " << label << ": no centerline (" << e.GetDescription() << ")";
+      lines.push_back(line.str());
+      extraction.emplace_back("labelsWithoutCenterline", 0.0);
+      continue;
+    }
+    GraphFileMetadata labelMeta;
+    const auto        graph = ReadCenterlineGraphJSON((fs::path(sub.outputDir) / "centerline.json").string(), &labelMeta);
+    AppendGraph(*merged, *graph);
+    if (meta.numericParameters.empty())
+      meta = labelMeta;
+    for (const auto & p : labelMeta.numericParameters)
+      if (p.first == "rmax")
+        meta.numericParameters.emplace_back("rmax.label" + std::to_string(label), p.second);
+    for (const auto & p : labelMeta.extraction)
+    {
+      // Counts add up; limits (the same for every label) are kept once.
+      const bool isLimit = p.first.rfind("minimum", 0) == 0 || p.first.rfind("maximum", 0) == 0;
+      auto it = std::find_if(extraction.begin(), extraction.end(), [&](const auto & q) { return q.first == p.first; });
+      if (it == extraction.end())
+        extraction.push_back(p);
+      else if (!isLimit)
+        it->second += p.second;
+    }
+    line << "  label " << label << ": " << graph->GetNumberOfComponents() << " components, "
+         << graph->GetBranches().size() << " branches, " << std::fixed << std::setprecision(3)
+         << graph->GetTotalLength() << " mm";
+    lines.push_back(line.str());
+  }
+  // Count the labels that failed (the placeholder entries above).
+  std::size_t failed = 0;
+  extraction.erase(std::remove_if(extraction.begin(), extraction.end(),
+                                  [&](const auto & p) {
+                                    failed += p.first == "labelsWithoutCenterline";
+                                    return p.first == "labelsWithoutCenterline";
+                                  }),
+                   extraction.end());
+  if (failed == labels.size())
+  {
+    throw InputError(input, "no label has a centerline");
+  }
+  extraction.insert(extraction.begin(), { { "labels", static_cast<double>(labels.size()) },
+                                          { "labelsWithoutCenterline", static_cast<double>(failed) } });
+  meta.extraction = extraction;
+  meta.textParameters.emplace_back("label", "all");
+  for (unsigned int k = 0; k < 3; ++k)
+    meta.referenceAxis[k] = referenceAxis[k];
+
+  const auto branches = itk::MeasureBranches(merged, referenceAxis);
+  {
+    OutputTransaction tx(outputDir);
+    WriteCenterlineGraphJSON(*merged, tx.TemporaryPath("centerline.json"), meta);
+    WriteCenterlineGraphVTP(*merged, tx.TemporaryPath("centerline.vtp"));
+    WriteCenterlineGraphMarkups(*merged, tx.TemporaryPath("centerline.mrk.json"), "LPS");
+    WriteCenterlineGraphSWC(*merged, tx.TemporaryPath("centerline.swc"));
+    WriteBranchTableCSV(branches, tx.TemporaryPath("branches.csv"));
+    WriteComponentTableCSV(itk::SummarizeComponents(merged), tx.TemporaryPath("components.csv"));
+    tx.Commit();
+  }
+  for (const auto * path : { &o.outputCurve, &o.outputModel })
+  {
+    if (path->empty())
+      continue;
+    const fs::path    target(*path);
+    OutputTransaction tx(target.parent_path().empty() ? "." : target.parent_path().string());
+    if (path == &o.outputCurve)
+      WriteCenterlineGraphMarkups(*merged, tx.TemporaryPath(target.filename().string()), "LPS");
+    else
+      WriteCenterlineGraphVTP(*merged, tx.TemporaryPath(target.filename().string()));
+    tx.Commit();
+  }
+  if (!o.returnParameterFile.empty())
+  {
+    std::ofstream ret(o.returnParameterFile);
+    ret << "vertexCount = " << merged->GetNumberOfVertices() << "\n";
+    ret << "branchCount = " << branches.size() << "\n";
+    ret << "totalLength = " << merged->GetTotalLength() << "\n";
+  }
+  if (!quiet)
+  {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(3);
+    s << "TubeVote centerline of " << input << ", every label (" << labels.size() << " labels, one run each)\n";
+    for (const auto & l : lines)
+      s << l << "\n";
+    s << "  graph:       " << merged->GetNumberOfVertices() << " vertices, " << merged->GetNumberOfEdges()
+      << " edges, " << branches.size() << " branches, " << merged->GetJunctions().size() << " junctions, "
+      << merged->GetEndpoints().size() << " endpoints, " << merged->GetNumberOfComponents() << " components\n";
+    s << "  length:      " << merged->GetTotalLength() << " mm\n";
+    s << "  extraction: ";
+    for (const auto & p : extraction)
+      s << " " << p.first << " " << std::setprecision(0) << p.second << std::setprecision(3) << ";";
+    s << "\n  outputs in " << fs::absolute(outputDir).lexically_normal().string() << "/ (per label: label-<L>/)\n";
+    std::cout << s.str() << std::flush;
+  }
+  return 0;
+}
+} // namespace tubevote

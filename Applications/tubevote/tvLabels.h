@@ -1,0 +1,45 @@
+/*=========================================================================
+ *  TubeVote command line: many labels per input (issue 8).
+ *=========================================================================*/
+#ifndef tvLabels_h
+#define tvLabels_h
+
+#include "itkCenterlineGraph.h"
+#include "itkImage.h"
+#include "itkVector.h"
+#include "tvCenterlineCommand.h"
+
+#include <string>
+#include <vector>
+
+namespace tubevote
+{
+/** "X,Y,Z" (also space or semicolon separated) -> a non-zero finite vector;
+ * also "x", "y", "z". Throws UsageError otherwise. */
+itk::Vector<double, 3>
+ParseReferenceAxis(const std::string & text);
+
+/** The distinct non-zero voxel values of a label map, increasing. Throws
+ * UsageError when a value is not an integer. */
+std::vector<int>
+FindLabels(const itk::Image<float, 3> * image);
+
+/** A copy of `graph` with every vertex Label set to `label`. */
+itk::CenterlineGraph::Pointer
+TagGraphLabel(const itk::CenterlineGraph & graph, int label);
+
+/** Appends the vertices and edges of `source` to `target` (ids shifted by the
+ * number of vertices already in target; Labels kept). */
+void
+AppendGraph(itk::CenterlineGraph & target, const itk::CenterlineGraph & source);
+
+/** `tubevote centerline MAP --label all`: one full run per non-zero label
+ * (its own boundary points, r_max, vote, graph and clean-up, so nothing is
+ * shared or bridged across labels), each in <output>/label-<L>/; then the
+ * merged graph (vertex Label = L) in <output>/: centerline.json/.vtp/.mrk.json
+ * /.swc, branches.csv, components.csv. Returns 0. */
+int
+RunCenterlineAllLabels(const CenterlineOptions & options);
+} // namespace tubevote
+
+#endif

@@ -1,0 +1,398 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkLazyZeroImageContainer_h
+#define itkLazyZeroImageContainer_h
+
+#include "itkImportImageContainer.h"
+#include "itkIntTypes.h"
+#include "itkMacro.h"
+#include "itkObjectFactory.h"
+#include "itkObjectFactoryBase.h"
+#include "itkVersion.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <new>
+#include <type_traits>
+
+#if defined(__linux__)
+#  include <sys/mman.h>
+#  include <unistd.h>
+#  define ITK_TUBEVOTE_LAZY_ZERO 1
+#else
+#  define ITK_TUBEVOTE_LAZY_ZERO 0
+#endif
+
+namespace itk
+{
+/** \class LazyZeroImageContainer
+ * \brief Pixel container whose large buffers are zero pages mapped on demand.
+ *
+ * itk::Image value-initialises its buffer with `new T[n]()`: the calling
+ * thread writes every byte, so every 4 KiB page faults in that one thread
+ * before any work starts (about 15 us per fault on the project's VMs, 180 ms
+ * for a 47 MiB image). Anonymous memory from mmap is already zero, so this
+ * container maps large buffers directly instead:
+ *
+ * - allocating and "zeroing" costs one system call, whatever the size;
+ * - pages are faulted lazily, by whichever thread touches them first, so the
+ *   faults of the parallel passes are spread over the worker threads, and
+ *   pages that are never touched are never resident (sparse maps, such as the
+ *   votes and the radius, cost only the pages that hold a value);
+ * - the mapping is 2 MiB aligned and advised MADV_HUGEPAGE, so that with
+ *   transparent huge pages in "madvise" mode one fault maps 2 MiB.
+ *
+ * Buffers below LazyZeroThreshold bytes, non-trivial pixel types and
+ * non-Linux systems use ImportImageContainer's own allocation. The contents
+ * are identical in every case: zero, when initialisation is asked for, and
+ * the mapped buffers are zero even when it is not.
+ *
+ * Use AllocateLazyZero(image) rather than Image::Allocate(true).
+ *
+ * \ingroup TubeVoteCore
+ */
+template <typename TElementIdentifier, typename TElement>
+class LazyZeroImageContainer : public ImportImageContainer<TElementIdentifier, TElement>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(LazyZeroImageContainer);
+
+  using Self = LazyZeroImageContainer;
+  using Superclass = ImportImageContainer<TElementIdentifier, TElement>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+  using ElementIdentifier = TElementIdentifier;
+  using Element = TElement;
+
+  itkNewMacro(Self);
+  itkTypeMacro(LazyZeroImageContainer, ImportImageContainer);
+
+  /** Buffers of at least this many bytes are mapped (4 MiB). */
+  static constexpr std::size_t LazyZeroThreshold = std::size_t{ 4 } << 20;
+
+protected:
+  LazyZeroImageContainer() = default;
+  ~LazyZeroImageContainer() override
+  {
+    // The base destructor would call the base DeallocateManagedMemory(),
+    // which cannot unmap: release here, while this override is still live.
+    this->DeallocateManagedMemory();
+  }
+
+  TElement *
+  AllocateElements(ElementIdentifier size, bool useDefaultConstructor = false) const override
+  {
+#if ITK_TUBEVOTE_LAZY_ZERO
+    if (std::is_trivially_default_constructible<TElement>::value && std::is_trivially_destructible<TElement>::value &&
+        static_cast<std::size_t>(size) >= LazyZeroThreshold / sizeof(TElement))
+    {
+      constexpr std::size_t huge = std::size_t{ 2 } << 20;
+      const std::size_t     bytes = (static_cast<std::size_t>(size) * sizeof(TElement) + huge - 1) / huge * huge;
+      void * raw = mmap(nullptr, bytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (raw != MAP_FAILED)
+      {
+        // Trim to a 2 MiB aligned window, so huge pages can back all of it.
+        const auto        base = reinterpret_cast<std::uintptr_t>(raw);
+        const auto        aligned = (base + huge - 1) / huge * huge;
+        const std::size_t head = aligned - base;
+        if (head > 0)
+        {
+          munmap(raw, head);
+        }
+        if (huge - head > 0)
+        {
+          munmap(reinterpret_cast<void *>(aligned + bytes), huge - head);
+        }
+        void * p = reinterpret_cast<void *>(aligned);
+#  ifdef MADV_HUGEPAGE
+        madvise(p, bytes, MADV_HUGEPAGE);
+#  endif
+        // Two slots: Reserve() allocates the new buffer before it releases
+        // the old one.
+        const int slot = m_Mapped[0] == nullptr || m_Mapped[0] != static_cast<void *>(const_cast<LazyZeroImageContainer *>(this)->GetBufferPointer()) ? 0 : 1;
+        m_Mapped[slot] = p;
+        m_MappedBytes[slot] = bytes;
+        return static_cast<TElement *>(p); // fresh anonymous pages are zero
+      }
+    }
+#endif
+    return Superclass::AllocateElements(size, useDefaultConstructor);
+  }
+
+  void
+  DeallocateManagedMemory() override
+  {
+#if ITK_TUBEVOTE_LAZY_ZERO
+    void * pointer = static_cast<void *>(this->GetBufferPointer());
+    for (int slot = 0; slot < 2; ++slot)
+    {
+      if (pointer != nullptr && pointer == m_Mapped[slot])
+      {
+        if (this->GetContainerManageMemory())
+        {
+          munmap(m_Mapped[slot], m_MappedBytes[slot]);
+        }
+        m_Mapped[slot] = nullptr;
+        m_MappedBytes[slot] = 0;
+        this->SetImportPointer(nullptr);
+        this->SetCapacity(0);
+        this->SetSize(0);
+        return;
+      }
+    }
+#endif
+    Superclass::DeallocateManagedMemory();
+  }
+
+private:
+  // Set by the (logically const) allocation, which ITK declares const.
+  mutable void *      m_Mapped[2]{ nullptr, nullptr };
+  mutable std::size_t m_MappedBytes[2]{ 0, 0 };
+};
+
+namespace TubeVoteDetail
+{
+/** Maps `bytes` (rounded up to 2 MiB) of zero pages, 2 MiB aligned and
+ * advised MADV_HUGEPAGE; nullptr on failure or where unsupported. */
+inline void *
+MapLazyZero(std::size_t bytes, std::size_t & mappedBytes)
+{
+#if ITK_TUBEVOTE_LAZY_ZERO
+  constexpr std::size_t huge = std::size_t{ 2 } << 20;
+  mappedBytes = (bytes + huge - 1) / huge * huge;
+  void * raw = mmap(nullptr, mappedBytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED)
+  {
+    return nullptr;
+  }
+  const auto        base = reinterpret_cast<std::uintptr_t>(raw);
+  const auto        aligned = (base + huge - 1) / huge * huge;
+  const std::size_t head = aligned - base;
+  if (head > 0)
+  {
+    munmap(raw, head);
+  }
+  if (huge - head > 0)
+  {
+    munmap(reinterpret_cast<void *>(aligned + mappedBytes), huge - head);
+  }
+  void * p = reinterpret_cast<void *>(aligned);
+#  ifdef MADV_HUGEPAGE
+  madvise(p, mappedBytes, MADV_HUGEPAGE);
+#  endif
+  return p;
+#else
+  (void)bytes;
+  mappedBytes = 0;
+  return nullptr;
+#endif
+}
+
+inline void
+UnmapLazyZero(void * p, std::size_t mappedBytes)
+{
+#if ITK_TUBEVOTE_LAZY_ZERO
+  munmap(p, mappedBytes);
+#else
+  (void)p;
+  (void)mappedBytes;
+#endif
+}
+} // namespace TubeVoteDetail
+
+/** \class LazyZeroAllocator
+ * \brief std::allocator replacement: blocks of at least 4 MiB are lazily
+ * mapped zero pages (2 MiB aligned, MADV_HUGEPAGE), as in
+ * LazyZeroImageContainer; smaller blocks come from operator new. Used for the
+ * per-point arrays of the vote, so that their first touch costs one fault per
+ * 2 MiB instead of one per 4 KiB.
+ * \ingroup TubeVoteCore */
+template <typename T>
+struct LazyZeroAllocator
+{
+  using value_type = T;
+  LazyZeroAllocator() noexcept = default;
+  template <typename U>
+  LazyZeroAllocator(const LazyZeroAllocator<U> &) noexcept
+  {}
+
+  static constexpr std::size_t Threshold = std::size_t{ 4 } << 20;
+  static constexpr std::size_t Huge = std::size_t{ 2 } << 20;
+
+  T *
+  allocate(std::size_t n)
+  {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes >= Threshold)
+    {
+      std::size_t mapped = 0;
+      if (void * p = TubeVoteDetail::MapLazyZero(bytes, mapped))
+      {
+        return static_cast<T *>(p);
+      }
+    }
+    return static_cast<T *>(::operator new(bytes));
+  }
+  void
+  deallocate(T * p, std::size_t n) noexcept
+  {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes >= Threshold && ITK_TUBEVOTE_LAZY_ZERO)
+    {
+      // allocate() maps every block of this size; the mapping length follows
+      // from the size. (A failed mapping fell back to operator new: then
+      // reinterpret nothing, see MappedFlag below.)
+      if (IsMapped(p))
+      {
+        TubeVoteDetail::UnmapLazyZero(p, (bytes + Huge - 1) / Huge * Huge);
+        return;
+      }
+    }
+    ::operator delete(p);
+  }
+  template <typename U>
+  bool
+  operator==(const LazyZeroAllocator<U> &) const noexcept
+  {
+    return true;
+  }
+  template <typename U>
+  bool
+  operator!=(const LazyZeroAllocator<U> &) const noexcept
+  {
+    return false;
+  }
+
+private:
+  // Mapped blocks are 2 MiB aligned; operator new never returns 2 MiB aligned
+  // blocks of this size from glibc (its large blocks start 16 bytes into a
+  // page), so the alignment tells the two apart.
+  static bool
+  IsMapped(const T * p) noexcept
+  {
+    return reinterpret_cast<std::uintptr_t>(p) % Huge == 0;
+  }
+};
+
+/** \class LazyZeroImageContainerFactory
+ * \brief Object factory override: ImportImageContainer<SizeValueType, T>
+ * becomes LazyZeroImageContainer for the common pixel types, so that the
+ * images made inside ITK filters (distance maps, labels, fast marching) get
+ * lazily mapped huge-page buffers too. Install it for a scope with
+ * ScopedLazyZeroImageContainers.
+ * \ingroup TubeVoteCore */
+class LazyZeroImageContainerFactory : public ObjectFactoryBase
+{
+public:
+  using Self = LazyZeroImageContainerFactory;
+  using Superclass = ObjectFactoryBase;
+  using Pointer = SmartPointer<Self>;
+  itkFactorylessNewMacro(Self);
+  itkTypeMacro(LazyZeroImageContainerFactory, ObjectFactoryBase);
+
+  const char *
+  GetITKSourceVersion() const override
+  {
+    return ITK_SOURCE_VERSION;
+  }
+  const char *
+  GetDescription() const override
+  {
+    return "TubeVote: lazily mapped zero pages (huge pages) for large image buffers";
+  }
+
+protected:
+  LazyZeroImageContainerFactory()
+  {
+    Add<uint8_t>();
+    Add<int8_t>();
+    Add<uint16_t>();
+    Add<int16_t>();
+    Add<uint32_t>();
+    Add<int32_t>();
+    Add<uint64_t>();
+    Add<int64_t>();
+    Add<float>();
+    Add<double>();
+  }
+
+private:
+  template <typename T>
+  void
+  Add()
+  {
+    using Base = ImportImageContainer<SizeValueType, T>;
+    using Lazy = LazyZeroImageContainer<SizeValueType, T>;
+    this->RegisterOverride(
+      typeid(Base).name(), typeid(Lazy).name(), "lazy zero pages", true, CreateObjectFunction<Lazy>::New());
+  }
+};
+
+/** While an instance lives, ITK's image buffers of the common pixel types are
+ * LazyZeroImageContainer (process-wide: the factory list is global).
+ * Reference counted, so nested or concurrent scopes are fine. */
+class ScopedLazyZeroImageContainers
+{
+public:
+  ScopedLazyZeroImageContainers()
+  {
+    std::lock_guard<std::mutex> lock(Mutex());
+    if (Count()++ == 0)
+    {
+      Factory() = LazyZeroImageContainerFactory::New();
+      ObjectFactoryBase::RegisterFactory(Factory(), ObjectFactoryBase::INSERT_AT_FRONT);
+    }
+  }
+  ~ScopedLazyZeroImageContainers()
+  {
+    std::lock_guard<std::mutex> lock(Mutex());
+    if (--Count() == 0)
+    {
+      ObjectFactoryBase::UnRegisterFactory(Factory());
+      Factory() = nullptr;
+    }
+  }
+  ScopedLazyZeroImageContainers(const ScopedLazyZeroImageContainers &) = delete;
+  ScopedLazyZeroImageContainers &
+  operator=(const ScopedLazyZeroImageContainers &) = delete;
+
+private:
+  static std::mutex &
+  Mutex()
+  {
+    static std::mutex m;
+    return m;
+  }
+  static int &
+  Count()
+  {
+    static int c = 0;
+    return c;
+  }
+  static LazyZeroImageContainerFactory::Pointer &
+  Factory()
+  {
+    static LazyZeroImageContainerFactory::Pointer f;
+    return f;
+  }
+};
+
+/** Allocates `image` over its buffered region with all pixels zero, through a
+ * LazyZeroImageContainer (see there: no serial zero-fill, lazy huge pages). */
+template <typename TImage>
+void
+AllocateLazyZero(TImage * image)
+{
+  using ContainerType =
+    LazyZeroImageContainer<typename TImage::PixelContainer::ElementIdentifier, typename TImage::PixelContainer::Element>;
+  auto container = ContainerType::New();
+  image->SetPixelContainer(container);
+  image->Allocate(true);
+}
+} // namespace itk
+
+#endif

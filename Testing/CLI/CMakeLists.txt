@@ -1,0 +1,27 @@
+# End-to-end tests of `tubevote centerline` (issues 4 and 6): they run the
+# real binary (through coreutils `timeout`, so a hang fails instead of
+# blocking) on the bad-input corpus in Testing/Data/bad and on phantoms made
+# by tvMakePhantom.
+#
+# Added from Applications/CMakeLists.txt, not from Testing/CMakeLists.txt:
+# the top-level CMakeLists adds Testing before Applications, so the tubevote
+# target (and VTK) do not exist yet when Testing/ is processed.
+if(NOT TubeVote_BUILD_TESTING OR NOT TARGET tubevote OR NOT TARGET tvMakePhantom)
+  return()
+endif()
+find_package(nlohmann_json REQUIRED)
+
+add_executable(tvCenterlineCLITest tvCenterlineCLITest.cxx)
+target_link_libraries(tvCenterlineCLITest PRIVATE TubeVoteIO TubeVoteTesting nlohmann_json::nlohmann_json
+  ${VTK_LIBRARIES} ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
+target_compile_definitions(tvCenterlineCLITest PRIVATE
+  TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"
+  TVMAKEPHANTOM_EXECUTABLE="$<TARGET_FILE:tvMakePhantom>"
+  TUBEVOTE_VERSION_STRING="${PROJECT_VERSION}"
+  TUBEVOTE_BAD_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../Data/bad"
+  TUBEVOTE_CLI_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+add_dependencies(tvCenterlineCLITest tubevote tvMakePhantom)
+gtest_discover_tests(tvCenterlineCLITest
+  TEST_PREFIX "CLI."
+  DISCOVERY_TIMEOUT 120
+  PROPERTIES TIMEOUT 300 LABELS "cli")

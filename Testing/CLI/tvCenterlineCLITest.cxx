@@ -1,0 +1,853 @@
+/*=========================================================================
+ *  End-to-end tests of `tubevote centerline` (issues 4 and 6).
+ *
+ *  Every test runs the real binary, through coreutils `timeout` (a hang
+ *  exits 124 and fails the test; the wrapper also keeps this test process's
+ *  own memory out of the child's peak RSS), capturing stdout, stderr, the
+ *  exit code or signal, the wall time and the peak RSS (wait4 rusage).
+ *
+ *  stderr rule (the choice documented here): with --quiet, a failing run
+ *  prints exactly one line on stderr, "tubevote: error: <problem>", and
+ *  nothing on stdout. Without --quiet, a non-tty stderr also gets the step
+ *  lines "[i/N] step ..." before it; the error is then the last line and
+ *  every other line is a step line (BadInput.ProgressLinesPrecedeTheError).
+ *
+ *  Inputs: the bad-input corpus Testing/Data/bad (make_corpus.sh) and
+ *  phantoms written by tvMakePhantom into a cache folder of the build tree,
+ *  made once (atomically, by rename) and shared by the tests.
+ *=========================================================================*/
+#include "tvCenterlineGraphIO.h"
+#include "tvGraphMetrics.h"
+#include "tvTubeTree.h"
+
+#include "itkImageFileReader.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using tubevote::testing::TubeTree;
+
+namespace
+{
+// ---------------------------------------------------------------- running
+struct RunResult
+{
+  int         exitCode{ -1 }; ///< -1 when killed by a signal
+  int         signal{ 0 };    ///< the signal that killed it, 0 if none
+  bool        timedOut{ false };
+  std::string out;
+  std::string err;
+  double      seconds{ 0.0 };
+  double      secondsAfterInterrupt{ -1.0 }; ///< from SIGINT to exit
+  double      peakRSSBytes{ 0.0 };
+};
+
+struct RunOptions
+{
+  double timeout{ 60.0 };         ///< seconds, then `timeout` kills it
+  double interruptAfter{ -1.0 };  ///< seconds; >= 0: send SIGINT then
+  /** If set, interruptAfter counts from the moment stderr first contains
+   * this text (so that the program is really running, past its start-up). */
+  std::string interruptMarker;
+  std::string workingDirectory;   ///< empty: this process's
+};
+
+std::ostream &
+operator<<(std::ostream & os, const RunResult & r)
+{
+  return os << "exit " << r.exitCode << ", signal " << r.signal << (r.timedOut ? ", TIMED OUT" : "") << ", "
+            << r.seconds << " s\n--- stdout:\n"
+            << r.out << "--- stderr:\n"
+            << r.err << "---";
+}
+
+RunResult
+Run(const std::vector<std::string> & arguments, const RunOptions & options = RunOptions())
+{
+  std::vector<std::string> argv = { "timeout", "-k", "5", std::to_string(options.timeout) };
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  std::vector<char *> cargv;
+  for (auto & a : argv)
+    cargv.push_back(const_cast<char *>(a.c_str()));
+  cargv.push_back(nullptr);
+
+  int outPipe[2], errPipe[2];
+  if (::pipe(outPipe) != 0 || ::pipe(errPipe) != 0)
+    throw std::runtime_error("pipe failed");
+  const auto  start = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw std::runtime_error("fork failed");
+  if (pid == 0)
+  {
+    ::dup2(outPipe[1], STDOUT_FILENO);
+    ::dup2(errPipe[1], STDERR_FILENO);
+    ::close(outPipe[0]);
+    ::close(errPipe[0]);
+    ::close(outPipe[1]);
+    ::close(errPipe[1]);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    ::dup2(devnull, STDIN_FILENO);
+    if (!options.workingDirectory.empty() && ::chdir(options.workingDirectory.c_str()) != 0)
+      ::_exit(126);
+    ::execvp("timeout", cargv.data());
+    ::_exit(127);
+  }
+  ::close(outPipe[1]);
+  ::close(errPipe[1]);
+
+  RunResult r;
+  bool      interrupted = false;
+  auto      interruptTime = start;
+  double    markerSeen = options.interruptMarker.empty() ? 0.0 : -1.0;
+  pollfd    fds[2] = { { outPipe[0], POLLIN, 0 }, { errPipe[0], POLLIN, 0 } };
+  int       open = 2;
+  auto      elapsed = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  while (open > 0)
+  {
+    if (markerSeen < 0.0 && r.err.find(options.interruptMarker) != std::string::npos)
+      markerSeen = elapsed();
+    if (options.interruptAfter >= 0.0 && !interrupted && markerSeen >= 0.0 &&
+        elapsed() >= markerSeen + options.interruptAfter)
+    {
+      ::kill(pid, SIGINT); // `timeout` passes it on to tubevote
+      interrupted = true;
+      interruptTime = std::chrono::steady_clock::now();
+    }
+    if (elapsed() > options.timeout + 15.0) // backstop if `timeout` itself hangs
+      ::kill(pid, SIGKILL);
+    if (::poll(fds, 2, 20) < 0 && errno != EINTR)
+      break;
+    for (int i = 0; i < 2; ++i)
+    {
+      if (fds[i].fd >= 0 && (fds[i].revents & (POLLIN | POLLHUP | POLLERR)))
+      {
+        char          buffer[4096];
+        const ssize_t n = ::read(fds[i].fd, buffer, sizeof(buffer));
+        if (n > 0)
+          (i == 0 ? r.out : r.err).append(buffer, static_cast<std::size_t>(n));
+        else
+        {
+          ::close(fds[i].fd);
+          fds[i].fd = -1;
+          --open;
+        }
+      }
+    }
+  }
+  int    status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  const auto end = std::chrono::steady_clock::now();
+  r.seconds = std::chrono::duration<double>(end - start).count();
+  if (interrupted)
+    r.secondsAfterInterrupt = std::chrono::duration<double>(end - interruptTime).count();
+  r.peakRSSBytes = 1024.0 * static_cast<double>(usage.ru_maxrss);
+  if (WIFEXITED(status))
+  {
+    r.exitCode = WEXITSTATUS(status);
+    r.timedOut = r.exitCode == 124 || r.exitCode == 137;
+  }
+  else if (WIFSIGNALED(status))
+  {
+    r.signal = WTERMSIG(status);
+    r.timedOut = r.signal == SIGKILL;
+  }
+  return r;
+}
+
+RunResult
+RunTubeVote(std::vector<std::string> arguments, const RunOptions & options = RunOptions())
+{
+  arguments.insert(arguments.begin(), TUBEVOTE_EXECUTABLE);
+  return Run(arguments, options);
+}
+
+std::vector<std::string>
+Lines(const std::string & text)
+{
+  std::vector<std::string> lines;
+  std::istringstream       in(text);
+  std::string              line;
+  while (std::getline(in, line))
+  {
+    if (!line.empty())
+      lines.push_back(line);
+  }
+  return lines;
+}
+
+std::string
+Lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+std::string
+ReadBytes(const fs::path & path)
+{
+  std::ifstream      in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/** Every regular file under `dir` (relative name -> bytes). */
+std::map<std::string, std::string>
+Snapshot(const fs::path & dir)
+{
+  std::map<std::string, std::string> files;
+  for (const auto & e : fs::recursive_directory_iterator(dir))
+  {
+    if (e.is_regular_file())
+      files[fs::relative(e.path(), dir).string()] = ReadBytes(e.path());
+  }
+  return files;
+}
+
+/** Names of leftover temporaries (".tvtmp-*") under `dir`. */
+std::vector<std::string>
+Temporaries(const fs::path & dir)
+{
+  std::vector<std::string> found;
+  if (!fs::exists(dir))
+    return found;
+  for (const auto & e : fs::recursive_directory_iterator(dir))
+  {
+    if (e.path().filename().string().rfind(".tvtmp-", 0) == 0)
+      found.push_back(e.path().string());
+  }
+  return found;
+}
+
+// ---------------------------------------------------------------- folders
+fs::path
+WorkDir()
+{
+  static const fs::path dir = [] {
+    fs::path d(TUBEVOTE_CLI_WORK_DIR);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+/** A fresh, empty folder for one test. */
+fs::path
+FreshDir(const std::string & name)
+{
+  const auto * info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = WorkDir() / "runs" / (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path
+Corpus(const std::string & name)
+{
+  return fs::path(TUBEVOTE_BAD_CORPUS_DIR) / name;
+}
+
+/** A phantom file made by tvMakePhantom (cached: made once, atomically). */
+std::string
+Phantom(const std::string & name, const std::vector<std::string> & arguments)
+{
+  const fs::path dir = WorkDir() / "phantoms";
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  if (fs::exists(path))
+    return path.string();
+  const fs::path           tmp = dir / ("tmp-" + std::to_string(::getpid()) + "-" + name);
+  std::vector<std::string> a = { TVMAKEPHANTOM_EXECUTABLE };
+  a.insert(a.end(), arguments.begin(), arguments.begin() + 1); // shape
+  a.push_back(tmp.string());
+  a.insert(a.end(), arguments.begin() + 1, arguments.end());
+  const RunResult r = Run(a, RunOptions{ 120.0 });
+  if (r.exitCode != 0)
+    throw std::runtime_error("tvMakePhantom failed: " + r.err);
+  fs::rename(tmp.string() + ".truth.json", path.string() + ".truth.json");
+  fs::rename(tmp, path);
+  return path.string();
+}
+
+// The phantoms (tvMakePhantom defaults: scale 1, edge 0.5 mm).
+TubeTree
+YBranch()
+{
+  return TubeTree::MakeYBranch(TubeTree::YBranchParameters());
+}
+TubeTree
+Torus()
+{
+  return TubeTree::MakeTorus(12.0, 2.0);
+}
+std::string
+YBranchNoisyMesh()
+{
+  return Phantom("ybranch_onesided_noisy.off", { "ybranch", "--one-sided", "--noise", "0.05" });
+}
+std::string
+YBranchMesh()
+{
+  return Phantom("ybranch.off", { "ybranch" });
+}
+std::string
+TorusMesh()
+{
+  return Phantom("torus.off", { "torus" });
+}
+
+/** The outputs of a good run in `dir` (the default names). */
+const std::vector<std::string> &
+DefaultOutputs()
+{
+  static const std::vector<std::string> names = { "centerline.json",   "centerline.vtp",    "centerline.mrk.json",
+                                                  "centerline.swc",    "accumulation.nrrd", "confidence.nrrd",
+                                                  "radius.nrrd",       "thickness.vtp" };
+  return names;
+}
+
+struct GoodRun
+{
+  RunResult                     run;
+  itk::CenterlineGraph::Pointer graph;
+  tubevote::GraphFileMetadata   meta;
+};
+
+/** Runs a good case, checks exit 0 and that every output exists, and reads
+ * the graph back. */
+GoodRun
+RunGood(const std::string & input, const fs::path & out, std::vector<std::string> extra)
+{
+  GoodRun g;
+  std::vector<std::string> a = { "centerline", input, "-o", out.string() };
+  a.insert(a.end(), extra.begin(), extra.end());
+  g.run = RunTubeVote(a);
+  EXPECT_EQ(g.run.exitCode, 0) << g.run;
+  EXPECT_EQ(g.run.signal, 0) << g.run;
+  for (const auto & name : DefaultOutputs())
+  {
+    EXPECT_TRUE(fs::is_regular_file(out / name)) << name << " missing in " << out;
+    if (fs::is_regular_file(out / name))
+      EXPECT_GT(fs::file_size(out / name), 0u) << name;
+  }
+  EXPECT_TRUE(Temporaries(out).empty());
+  if (fs::is_regular_file(out / "centerline.json"))
+    g.graph = tubevote::ReadCenterlineGraphJSON((out / "centerline.json").string(), &g.meta);
+  return g;
+}
+
+double
+NumericParameter(const tubevote::GraphFileMetadata & meta, const std::string & name)
+{
+  for (const auto & p : meta.numericParameters)
+  {
+    if (p.first == name)
+      return p.second;
+  }
+  ADD_FAILURE() << "no parameter " << name << " in centerline.json";
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/** Topology against the phantom truth, and precision / recall. */
+void
+ExpectMatchesTruth(const itk::CenterlineGraph & graph, const TubeTree & truth, double minimumPrecision,
+                   double minimumRecall)
+{
+  tubevote::testing::MetricOptions m;
+  m.EndMargin = truth.GetMaximumRadius();
+  const auto metrics = tubevote::testing::EvaluateGraph(graph, truth, m);
+  EXPECT_EQ(graph.GetJunctions().size(), truth.GetExpectedNumberOfJunctions()) << metrics;
+  EXPECT_EQ(graph.GetEndpoints().size(), truth.GetExpectedNumberOfEndpoints()) << metrics;
+  EXPECT_EQ(graph.GetNumberOfComponents(), 1u) << metrics;
+  EXPECT_GE(metrics.Precision, minimumPrecision) << metrics;
+  EXPECT_GE(metrics.Recall, minimumRecall) << metrics;
+}
+
+using FloatImage = itk::Image<float, 3>;
+FloatImage::Pointer
+ReadMap(const fs::path & path)
+{
+  auto reader = itk::ImageFileReader<FloatImage>::New();
+  reader->SetFileName(path.string());
+  reader->Update();
+  return reader->GetOutput();
+}
+
+// =============================================================== bad input
+struct BadCase
+{
+  std::string              name;
+  std::vector<std::string> arguments; ///< after `centerline`; "@x" = corpus file x, "@@" = an output dir
+  std::string              keyword;   ///< must appear (case-insensitive) in the error line
+};
+
+std::ostream &
+operator<<(std::ostream & os, const BadCase & c)
+{
+  return os << c.name;
+}
+
+const std::vector<BadCase> &
+BadCases()
+{
+  static const std::vector<BadCase> cases = {
+    { "EmptyOFF", { "@empty.off", "--rmax", "2" }, "empty" },
+    { "EmptyXYZ", { "@empty.xyz", "--rmax", "2" }, "empty" },
+    { "TruncatedOFF", { "@truncated.off", "--rmax", "2" }, "truncated" },
+    { "TruncatedPLY", { "@truncated.ply", "--rmax", "2" }, "ply" },
+    { "TruncatedSTL", { "@truncated.stl", "--rmax", "2" }, "truncated" },
+    { "WrongMagicOFF", { "@wrong_magic.off", "--rmax", "2" }, "not an off" },
+    { "WrongMagicPLY", { "@wrong_magic.ply", "--rmax", "2" }, "ply" },
+    { "NaNCoordinateOFF", { "@nan.off", "--rmax", "2" }, "non-finite" },
+    { "InfCoordinateOFF", { "@inf.off", "--rmax", "2" }, "non-finite" },
+    { "NaNCoordinateXYZ", { "@nan.xyz", "--rmax", "2" }, "finite" },
+    { "InfCoordinateXYZ", { "@inf.xyz", "--rmax", "2" }, "finite" },
+    { "FaceIndexOutOfRange", { "@face_out_of_range.off", "--rmax", "2" }, "range" },
+    { "AllFacesDegenerate", { "@degenerate.off", "--rmax", "2" }, "degenerate" },
+    { "SinglePointCloud", { "@one_point.xyz", "--rmax", "2" }, "point" },
+    { "SingleVertexOFF", { "@one_vertex.off", "--rmax", "2" }, "face" },
+    { "HugeExtent", { "@huge_extent.off", "--rmax", "1" }, "budget" },
+    { "NegativeRmax", { "@cube.off", "--rmax", "-1" }, "--rmax" },
+    { "ZeroRmax", { "@cube.off", "--rmax", "0" }, "--rmax" },
+    { "AbsurdRmax", { "@cube.off", "--rmax", "1e9" }, "--rmax" },
+    { "EmptyMask", { "@empty_mask.nrrd" }, "foreground" },
+    { "FullMask", { "@full_mask.nrrd" }, "foreground" },
+    { "Image2D", { "@image2d.nrrd" }, "3-d" },
+    { "Image4D", { "@image4d.nrrd" }, "3-d" },
+    { "FloatImageWithoutThreshold", { "@float_image.nrrd" }, "--threshold" },
+    { "NonExistentPath", { "/nonexistent/tubevote/input.off", "--rmax", "2" }, "no such file" },
+    { "OutputDirIsAFile", { "@cube.off", "--rmax", "1", "-o", "@output_is_a_file" }, "not a folder" },
+    { "OutputDirUnderAFile", { "@cube.off", "--rmax", "1", "-o", "@output_is_a_file/out" }, "output" },
+    { "RmaxNotANumber", { "@cube.off", "--rmax", "abc" }, "--rmax" },
+    { "NegativeThreads", { "@cube.off", "--rmax", "1", "--threads", "-3" }, "--threads" },
+    { "UnknownOption", { "@cube.off", "--rmax", "1", "--frobnicate" }, "--frobnicate" },
+    { "MaxMemoryNotANumber", { "@cube.off", "--rmax", "1", "--max-memory", "lots" }, "--max-memory" },
+    { "TinyMemoryBudget", { "@cube.off", "--rmax", "1", "--max-memory", "1k" }, "budget" },
+  };
+  return cases;
+}
+
+class BadInput : public ::testing::TestWithParam<BadCase>
+{};
+
+std::vector<std::string>
+Expand(const std::vector<std::string> & arguments, const fs::path & out)
+{
+  std::vector<std::string> a = { "centerline" };
+  bool                     hasOutput = false;
+  for (const auto & x : arguments)
+  {
+    if (x == "-o")
+      hasOutput = true;
+    a.push_back(x.rfind("@", 0) == 0 ? Corpus(x.substr(1)).string() : x);
+  }
+  if (!hasOutput)
+  {
+    a.push_back("-o");
+    a.push_back(out.string());
+  }
+  return a;
+}
+
+TEST_P(BadInput, ExitsTwoWithOneLine)
+{
+  const BadCase & c = GetParam();
+  const fs::path  out = FreshDir("out");
+  fs::remove(out); // a failed run must not even need it
+  std::vector<std::string> a = Expand(c.arguments, out);
+  a.push_back("--quiet");
+  const RunResult r = RunTubeVote(a, RunOptions{ 30.0 });
+  EXPECT_FALSE(r.timedOut) << r;
+  EXPECT_EQ(r.signal, 0) << r;
+  EXPECT_EQ(r.exitCode, 2) << r;
+  const auto lines = Lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r;
+  EXPECT_EQ(lines[0].rfind("tubevote: error: ", 0), 0u) << lines[0];
+  EXPECT_NE(Lower(lines[0]).find(Lower(c.keyword)), std::string::npos)
+    << "keyword '" << c.keyword << "' not in: " << lines[0];
+  EXPECT_TRUE(r.out.empty()) << r;
+  EXPECT_LT(r.seconds, 5.0) << r;
+  EXPECT_TRUE(Temporaries(out).empty());
+  if (fs::exists(out))
+    EXPECT_TRUE(fs::is_empty(out)) << "a failed run left files in " << out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(BadCases()),
+                         [](const ::testing::TestParamInfo<BadCase> & info) { return info.param.name; });
+
+TEST(BadInputCorpus, EveryCorpusFileIsUsed)
+{
+  // The corpus in the repository and the table above stay in step.
+  std::string used;
+  for (const auto & c : BadCases())
+    for (const auto & a : c.arguments)
+      used += a + "\n";
+  for (const auto & e : fs::directory_iterator(TUBEVOTE_BAD_CORPUS_DIR))
+  {
+    const std::string name = e.path().filename().string();
+    if (name == "make_corpus.sh")
+      continue;
+    EXPECT_NE(used.find("@" + name), std::string::npos) << name << " is in the corpus but no case uses it";
+  }
+}
+
+TEST(BadInputCorpus, ProgressLinesPrecedeTheError)
+{
+  // Without --quiet (stderr is a pipe, not a tty): step lines, then the error
+  // as the last line.
+  const fs::path  out = FreshDir("out");
+  const RunResult r = RunTubeVote({ "centerline", Corpus("degenerate.off").string(), "--rmax", "2", "-o", out.string() });
+  EXPECT_EQ(r.exitCode, 2) << r;
+  const auto lines = Lines(r.err);
+  ASSERT_FALSE(lines.empty()) << r;
+  EXPECT_EQ(lines.back().rfind("tubevote: error: ", 0), 0u) << r;
+  const std::regex step(R"(^(\[\d+/\d+\] .*|\s+done in .*))");
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i)
+    EXPECT_TRUE(std::regex_match(lines[i], step)) << "not a step line: '" << lines[i] << "'";
+}
+
+TEST(BadInputCorpus, NoCommand)
+{
+  const RunResult r = RunTubeVote({});
+  EXPECT_EQ(r.exitCode, 2) << r;
+  const auto lines = Lines(r.err);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back().rfind("tubevote: error: ", 0), 0u) << r;
+}
+
+// =============================================================== good runs
+TEST(GoodRun, YBranchOneSidedNoisyMesh)
+{
+  const fs::path out = FreshDir("out");
+  const GoodRun  g = RunGood(YBranchNoisyMesh(), out, { "--rmax", "3", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+  EXPECT_LT(g.run.seconds, 10.0);
+
+  // The maps share one grid, of the step written in centerline.json, and it
+  // holds the whole phantom.
+  const double h = NumericParameter(g.meta, "gridStep");
+  auto         acc = ReadMap(out / "accumulation.nrrd");
+  auto         conf = ReadMap(out / "confidence.nrrd");
+  auto         rad = ReadMap(out / "radius.nrrd");
+  for (auto * map : { conf.GetPointer(), rad.GetPointer() })
+  {
+    EXPECT_EQ(map->GetLargestPossibleRegion().GetSize(), acc->GetLargestPossibleRegion().GetSize());
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(map->GetOrigin()[k], acc->GetOrigin()[k], 1e-4);
+  }
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(acc->GetSpacing()[k], h, 1e-5 * h);
+  tubevote::testing::Point3 lo, hi;
+  YBranch().GetBounds(lo, hi);
+  itk::Point<double, 3> plo, phi;
+  for (int k = 0; k < 3; ++k)
+  {
+    plo[k] = lo[k];
+    phi[k] = hi[k];
+  }
+  itk::Index<3> ilo, ihi;
+  EXPECT_TRUE(acc->TransformPhysicalPointToIndex(plo, ilo));
+  EXPECT_TRUE(acc->TransformPhysicalPointToIndex(phi, ihi));
+  // Confidence in [0, 1].
+  const float * c = conf->GetBufferPointer();
+  const auto    n = conf->GetLargestPossibleRegion().GetNumberOfPixels();
+  EXPECT_TRUE(std::all_of(c, c + n, [](float v) { return v >= 0.0f && v <= 1.0f; }));
+}
+
+TEST(GoodRun, TorusMeshAndThickness)
+{
+  const fs::path out = FreshDir("out");
+  const GoodRun  g = RunGood(TorusMesh(), out, { "--rmax", "3", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  ExpectMatchesTruth(*g.graph, Torus(), 0.9, 0.85);
+  EXPECT_EQ(g.graph->GetNumberOfCycles(), 1u);
+
+  // thickness.vtp: one Thickness value per face, ~ the tube radius (2 mm).
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((out / "thickness.vtp").string().c_str());
+  reader->Update();
+  vtkPolyData * mesh = reader->GetOutput();
+  ASSERT_GT(mesh->GetNumberOfCells(), 1000);
+  vtkDataArray * thickness = mesh->GetCellData()->GetArray("Thickness");
+  ASSERT_NE(thickness, nullptr);
+  ASSERT_EQ(thickness->GetNumberOfTuples(), mesh->GetNumberOfCells());
+  vtkIdType close = 0;
+  for (vtkIdType i = 0; i < thickness->GetNumberOfTuples(); ++i)
+  {
+    const double t = thickness->GetTuple1(i);
+    close += std::isfinite(t) && std::abs(t - 2.0) <= 0.5;
+  }
+  EXPECT_GE(static_cast<double>(close) / mesh->GetNumberOfCells(), 0.8)
+    << close << " of " << mesh->GetNumberOfCells() << " faces have a thickness within 0.5 mm of 2 mm";
+}
+
+TEST(GoodRun, PointCloudWithNormals)
+{
+  const std::string cloud = Phantom("ybranch.xyz", { "ybranch" });
+  const fs::path    out = FreshDir("out");
+  const GoodRun     g = RunGood(cloud, out, { "--rmax", "3", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+}
+
+TEST(GoodRun, PointCloudWithoutNormals)
+{
+  // x y z only: the normals are estimated (PCA), their sign voted.
+  const std::string withNormals = Phantom("ybranch.xyz", { "ybranch" });
+  const fs::path    dir = FreshDir("in");
+  const fs::path    cloud = dir / "ybranch_xyz_only.xyz";
+  {
+    std::ifstream in(withNormals);
+    std::ofstream o(cloud);
+    std::string   line;
+    while (std::getline(in, line))
+    {
+      if (line.empty() || line[0] == '#')
+        continue;
+      std::istringstream s(line);
+      double             x, y, z;
+      s >> x >> y >> z;
+      o << x << " " << y << " " << z << "\n";
+    }
+  }
+  const fs::path out = FreshDir("out");
+  const GoodRun  g = RunGood(cloud.string(), out, { "--rmax", "3", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+}
+
+TEST(GoodRun, MaskVolume)
+{
+  const std::string mask = Phantom("ybranch_mask.nrrd", { "ybranch", "--edge", "0.4" });
+  const fs::path    out = FreshDir("out");
+  const GoodRun     g = RunGood(mask, out, { "--rmax", "3", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+  // The maps overlay the input volume: its own grid.
+  auto input = ReadMap(mask);
+  for (const char * name : { "accumulation.nrrd", "confidence.nrrd", "radius.nrrd" })
+  {
+    auto map = ReadMap(out / name);
+    EXPECT_EQ(map->GetLargestPossibleRegion().GetSize(), input->GetLargestPossibleRegion().GetSize()) << name;
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_NEAR(map->GetSpacing()[k], input->GetSpacing()[k], 1e-6) << name;
+      EXPECT_NEAR(map->GetOrigin()[k], input->GetOrigin()[k], 1e-4) << name;
+    }
+  }
+}
+
+TEST(GoodRun, HelpNamesEveryOptionWithItsUnit)
+{
+  const RunResult r = RunTubeVote({ "centerline", "--help" });
+  EXPECT_EQ(r.exitCode, 0) << r;
+  // option -> a unit (or the kind of value) its help line must name.
+  const std::vector<std::pair<std::string, std::string>> options = {
+    { "--rmax", "mm" },          { "--output-dir", "folder" },      { "--grid-step", "mm" },
+    { "--confidence-threshold", "[0, 1]" }, { "--min-accumulation", "rays" }, { "--orientation", "auto" },
+    { "--normal-smoothing", "mm" }, { "--dilation", "mm" },         { "--geodesic-interval", "mm" },
+    { "--start-rule", "accumulation" }, { "--no-cleanup", "" },      { "--spur-length", "radii" },
+    { "--bridge-gap", "radii" },   { "--bridge-angle", "degrees" }, { "--min-length", "mm" },
+    { "--label", "label" },        { "--threshold", "value" },      { "--inside", "below" },
+    { "--sigma", "mm" },           { "--threads", "threads" },      { "--max-memory", "512M" },
+    { "--quiet", "" },             { "--output-curve", ".mrk.json" }, { "--output-model", ".vtp" },
+    { "--output-accumulation", "image" }, { "--output-confidence", "image" }, { "--output-radius", "image" },
+  };
+  const auto lines = Lines(r.out);
+  for (const auto & o : options)
+  {
+    const std::regex name("(^|[ ,])" + std::regex_replace(o.first, std::regex("-"), "\\-") + "($|[ ,=])");
+    auto             it = std::find_if(lines.begin(), lines.end(), [&](const std::string & l) {
+      return std::regex_search(l, name);
+    });
+    ASSERT_NE(it, lines.end()) << o.first << " missing from --help:\n" << r.out;
+    // The description may wrap onto the next line.
+    std::string text = *it;
+    if (it + 1 != lines.end() && (it + 1)->find("--") == std::string::npos)
+      text += " " + *(it + 1);
+    EXPECT_NE(text.find(o.second), std::string::npos) << o.first << " help does not name '" << o.second << "': " << text;
+  }
+}
+
+TEST(GoodRun, Version)
+{
+  const RunResult r = RunTubeVote({ "--version" });
+  EXPECT_EQ(r.exitCode, 0) << r;
+  EXPECT_NE(r.out.find(std::string("tubevote ") + TUBEVOTE_VERSION_STRING), std::string::npos) << r;
+}
+
+// ============================================================= orientation
+TEST(Orientation, WindingDoesNotChangeTheTopology)
+{
+  const std::vector<std::pair<std::string, std::string>> meshes = {
+    { "wound", YBranchMesh() },
+    { "inverted", Phantom("ybranch_flip_all.off", { "ybranch", "--flip", "all" }) },
+    { "random", Phantom("ybranch_flip_random.off", { "ybranch", "--flip", "random", "--seed", "7" }) },
+  };
+  std::vector<std::string> summaries;
+  for (const auto & m : meshes)
+  {
+    SCOPED_TRACE(m.first);
+    const fs::path out = FreshDir(m.first);
+    const GoodRun  g = RunGood(m.second, out, { "--rmax", "3", "--quiet" }); // --orientation auto: the default
+    ASSERT_TRUE(g.graph);
+    ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+    std::ostringstream s;
+    s << g.graph->GetJunctions().size() << " junctions, " << g.graph->GetEndpoints().size() << " endpoints, "
+      << g.graph->GetNumberOfComponents() << " components, " << g.graph->GetNumberOfCycles() << " cycles";
+    summaries.push_back(s.str());
+  }
+  EXPECT_EQ(summaries[1], summaries[0]);
+  EXPECT_EQ(summaries[2], summaries[0]);
+}
+
+// ====================================================== no partial output
+TEST(NoPartialOutput, FailingLateWriterLeavesThePreviousRunUntouched)
+{
+  // A good run, then a run with other parameters whose last output cannot
+  // be written (--output-radius under a path whose parent is a file): it
+  // fails after the other outputs were written to temporaries.
+  const fs::path out = FreshDir("out");
+  RunGood(YBranchMesh(), out, { "--rmax", "3", "--quiet" });
+  const auto before = Snapshot(out);
+  ASSERT_GE(before.size(), DefaultOutputs().size()); // other outputs may be added
+  const fs::path blocker = FreshDir("blocker") / "a_file";
+  std::ofstream(blocker) << "x\n";
+  const RunResult r = RunTubeVote({ "centerline", YBranchMesh(), "--rmax", "3", "--confidence-threshold", "0.7",
+                                    "-o", out.string(), "--output-radius", (blocker / "radius.nrrd").string(),
+                                    "--quiet" });
+  EXPECT_EQ(r.exitCode, 2) << r;
+  EXPECT_EQ(Lines(r.err).size(), 1u) << r;
+  EXPECT_TRUE(Temporaries(out).empty());
+  EXPECT_TRUE(Snapshot(out) == before) << "the failed run changed the previous outputs";
+}
+
+TEST(NoPartialOutput, FailingCommitLeavesThePreviousRunUntouched)
+{
+  // A folder where a final file goes: every temporary is written, and the
+  // commit (the renames) must fail before touching any previous file.
+  const fs::path out = FreshDir("out");
+  RunGood(YBranchMesh(), out, { "--rmax", "3", "--quiet" });
+  fs::remove(out / "thickness.vtp");
+  fs::create_directory(out / "thickness.vtp");
+  const auto      before = Snapshot(out);
+  const RunResult r = RunTubeVote(
+    { "centerline", YBranchMesh(), "--rmax", "3", "--confidence-threshold", "0.7", "-o", out.string(), "--quiet" });
+  EXPECT_EQ(r.exitCode, 2) << r;
+  ASSERT_EQ(Lines(r.err).size(), 1u) << r;
+  EXPECT_NE(r.err.find("thickness.vtp"), std::string::npos) << r;
+  EXPECT_TRUE(Temporaries(out).empty());
+  EXPECT_TRUE(fs::is_directory(out / "thickness.vtp"));
+  EXPECT_TRUE(Snapshot(out) == before) << "the failed commit changed the previous outputs";
+}
+
+// ============================================================ determinism
+TEST(Determinism, SameJSONAcrossRunsAndThreadCounts)
+{
+  std::vector<std::string> json;
+  for (const char * threads : { "2", "2", "1" })
+  {
+    const fs::path out = FreshDir(std::string("threads") + threads + "_" + std::to_string(json.size()));
+    RunGood(YBranchNoisyMesh(), out, { "--rmax", "3", "--threads", threads, "--quiet" });
+    json.push_back(ReadBytes(out / "centerline.json"));
+  }
+  ASSERT_FALSE(json[0].empty());
+  EXPECT_TRUE(json[1] == json[0]) << "two runs with --threads 2 differ";
+  EXPECT_TRUE(json[2] == json[0]) << "--threads 1 and --threads 2 differ";
+}
+
+// =========================================================== interruption
+TEST(Interruption, SigintStopsPromptlyWithoutTemporaries)
+{
+  // A fine cylinder on a fine grid: the whole run takes several seconds. SIGINT
+  // early (reading / orientation) and later (the vote or the writing),
+  // counted from the first step line (the start-up, loading ITK and VTK,
+  // can take 0.5 s on a loaded machine, before the handler is installed).
+  const std::string mesh = Phantom("cylinder_fine.off", { "cylinder", "--edge", "0.15" });
+  for (const double after : { 0.5, 1.5 })
+  {
+    SCOPED_TRACE("SIGINT after " + std::to_string(after) + " s");
+    const fs::path out = FreshDir("out" + std::to_string(static_cast<int>(10 * after)));
+    fs::remove(out);
+    RunOptions ro;
+    ro.timeout = 120.0;
+    ro.interruptAfter = after;
+    ro.interruptMarker = "[1/"; // after the first step line: past the start-up
+    const RunResult r =
+      RunTubeVote({ "centerline", mesh, "--rmax", "3", "--grid-step", "0.05", "-o", out.string() }, ro);
+    EXPECT_EQ(r.signal, 0) << r;
+    EXPECT_EQ(r.exitCode, 130) << r;
+    EXPECT_GE(r.secondsAfterInterrupt, 0.0);
+    EXPECT_LT(r.secondsAfterInterrupt, 2.0) << r;
+    EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r;
+    EXPECT_TRUE(Temporaries(out).empty());
+    EXPECT_FALSE(fs::exists(out / "centerline.json"));
+  }
+}
+
+// ========================================================== memory budget
+TEST(MemoryBudget, EstimateWithinFactorTwoOfMeasuredPeak)
+{
+  // A mid-size run (a few hundred MB): the estimate printed in the summary
+  // against the child's peak RSS (wait4 ru_maxrss, through `timeout`, so
+  // this test process's own memory is not counted).
+  const fs::path  out = FreshDir("out");
+  const RunResult r = RunTubeVote(
+    { "centerline", YBranchMesh(), "--rmax", "3", "--grid-step", "0.15", "-o", out.string() }, RunOptions{ 120.0 });
+  ASSERT_EQ(r.exitCode, 0) << r;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(estimated peak (\d+) bytes)"))) << r;
+  const double estimate = std::stod(m[1].str());
+  const double measured = r.peakRSSBytes;
+  ASSERT_GT(measured, 50e6) << "not a mid-size run";
+  EXPECT_GE(estimate, 0.5 * measured) << "estimate " << estimate << " B, measured peak " << measured << " B";
+  EXPECT_LE(estimate, 2.0 * measured) << "estimate " << estimate << " B, measured peak " << measured << " B";
+  std::cout << "estimated peak " << estimate / 1e6 << " MB, measured " << measured / 1e6 << " MB\n";
+}
+
+TEST(MemoryBudget, SmallBudgetRefuses)
+{
+  const fs::path  out = FreshDir("out");
+  const RunResult r = RunTubeVote(
+    { "centerline", YBranchMesh(), "--rmax", "3", "--max-memory", "10M", "-o", out.string(), "--quiet" });
+  EXPECT_EQ(r.exitCode, 2) << r;
+  const auto lines = Lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r;
+  EXPECT_NE(lines[0].find("bytes"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("budget of 10485760 bytes"), std::string::npos) << lines[0];
+  EXPECT_FALSE(fs::exists(out / "centerline.json"));
+}
+} // namespace

@@ -1,0 +1,46 @@
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DBUILD_TYPE=...] -P RunConsumerTest.cmake
+# Installs the TubeVote build tree into WORK_DIR/prefix, then configures,
+# builds and runs the consumer project against that prefix only.
+foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
+  if(NOT ${var})
+    message(FATAL_ERROR "${var} is not set")
+  endif()
+endforeach()
+if(NOT BUILD_TYPE)
+  set(BUILD_TYPE Release)
+endif()
+set(prefix ${WORK_DIR}/prefix)
+set(consumer_build ${WORK_DIR}/consumer-build)
+file(REMOVE_RECURSE ${prefix} ${consumer_build})
+
+function(run step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${step} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "${step}: ok")
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${BUILD_TYPE})
+foreach(file include/TubeVote/itkNormalAccumulationImageFilter.hxx include/TubeVote/itkCenterlineGraph.h
+             include/TubeVote/tvCenterlineGraphIO.h bin/tubevote)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "not installed: ${file}")
+  endif()
+endforeach()
+file(GLOB_RECURSE config ${prefix}/*/TubeVoteConfig.cmake)
+file(GLOB_RECURSE config_version ${prefix}/*/TubeVoteConfigVersion.cmake)
+if(NOT config OR NOT config_version)
+  message(FATAL_ERROR "TubeVoteConfig.cmake or TubeVoteConfigVersion.cmake not installed")
+endif()
+
+# Only the temporary prefix may provide TubeVote (not the build tree).
+run("configure consumer" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/consumer -B ${consumer_build}
+  -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON)
+run("build consumer" ${CMAKE_COMMAND} --build ${consumer_build} --config ${BUILD_TYPE})
+find_program(consumer tubevote_consumer PATHS ${consumer_build} ${consumer_build}/${BUILD_TYPE} NO_DEFAULT_PATH)
+run("run consumer" ${consumer})
+message(STATUS "${last_output}")
+run("installed tubevote --version" ${prefix}/bin/tubevote --version)
+message(STATUS "${last_output}")

@@ -1,0 +1,307 @@
+/*=========================================================================
+ *  The 3D Slicer CLI module (issue 5): the --xml description, the wrapper,
+ *  the return-parameter file and the progress tags, on the real binary.
+ *
+ *  What Slicer relies on (see Applications/tubevote/tvSlicerModule.cxx):
+ *  `EXE --xml` prints a description its ModuleDescriptionParser accepts;
+ *  Slicer then runs `EXE --returnparameterfile F --<longflag> value ...`,
+ *  reads `name = value` lines from F and the last <filter-progress> of stdout.
+ *=========================================================================*/
+#include "itkCenterlineGraph.h"
+#include "itkImage.h"
+#include "tvCenterlineGraphIO.h"
+#include "tvSlicerTestUtilities.h"
+#include "tvTubeTree.h"
+#include "tvVoxelize.h"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <set>
+
+using namespace tvtest;
+using tubevote::testing::TubeTree;
+
+namespace
+{
+std::string
+Xml(const std::string & arguments, const fs::path & folder)
+{
+  const auto r = RunCommand(Tubevote() + " " + arguments, folder);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  return r.out;
+}
+
+/** One parameter of the description. */
+struct Parameter
+{
+  std::string tag, attributes, name, flag, longflag, channel, body;
+};
+
+std::vector<Parameter>
+Parameters(const std::string & xml)
+{
+  static const std::regex block(
+    R"(<(integer|float|double|boolean|string|directory|file|image|geometry|pointfile|transform|table|point|region|)"
+    R"(integer-vector|float-vector|double-vector|string-vector|string-enumeration|integer-enumeration|)"
+    R"(float-enumeration|double-enumeration)(\s[^>]*)?>([\s\S]*?)</\1>)");
+  auto field = [](const std::string & body, const std::string & tag) {
+    const std::regex f("<" + tag + R"((?:\s[^>]*)?>\s*([^<]*?)\s*</)" + tag + ">");
+    std::smatch      m;
+    return std::regex_search(body, m, f) ? m[1].str() : std::string();
+  };
+  std::vector<Parameter> list;
+  for (std::sregex_iterator it(xml.begin(), xml.end(), block), end; it != end; ++it)
+  {
+    Parameter p;
+    p.tag = (*it)[1];
+    p.attributes = (*it)[2];
+    p.body = (*it)[3];
+    p.name = field(p.body, "name");
+    p.flag = field(p.body, "flag");
+    p.longflag = field(p.body, "longflag");
+    p.channel = field(p.body, "channel");
+    list.push_back(p);
+  }
+  return list;
+}
+
+bool
+IsReturnParameter(const Parameter & p)
+{
+  return p.channel == "output" && p.flag.empty() && p.longflag.empty() &&
+         p.body.find("<index>") == std::string::npos;
+}
+
+/** A small Y-branch mask (0.5 mm voxels) written to `path`. */
+void
+WriteYMask(const fs::path & path)
+{
+  const auto mask = tubevote::testing::Voxelize(TubeTree::MakeYBranch(), itk::Vector<double, 3>(0.5));
+  WriteImageFile(mask.GetPointer(), path);
+}
+
+double
+EdgeLengthSum(const itk::CenterlineGraph & g)
+{
+  double sum = 0.0;
+  for (const auto & e : g.GetEdges())
+    sum += g.GetVertex(e.first).Position.EuclideanDistanceTo(g.GetVertex(e.second).Position);
+  return sum;
+}
+} // namespace
+
+TEST(SlicerModule, XmlFromBothEntryPointsIsIdenticalAndWellFormed)
+{
+  const auto dir = TestFolder();
+  const auto top = Xml("--xml", dir);
+  const auto sub = Xml("centerline --xml", dir);
+  EXPECT_EQ(top, sub);
+  ASSERT_EQ(top.rfind("<?xml", 0), 0u) << "stdout must be the XML only";
+  EXPECT_NE(top.find("<executable>"), std::string::npos);
+  // Raw strings keep no HTML entities: CDATA is not decoded by Slicer.
+  EXPECT_EQ(top.find("&auml;"), std::string::npos);
+  EXPECT_EQ(top.find("&uuml;"), std::string::npos);
+}
+
+TEST(SlicerModule, XmlValidatesAgainstTheSubsetSchema)
+{
+  if (std::string(TUBEVOTE_XMLLINT).empty() || !fs::exists(TUBEVOTE_XMLLINT))
+    GTEST_SKIP() << "xmllint not found";
+  const auto dir = TestFolder();
+  for (const char * arguments : { "--xml", "centerline --xml" })
+  {
+    const fs::path file = dir / "module.xml";
+    std::ofstream(file) << Xml(arguments, dir);
+    const auto r = RunCommand(Quote(TUBEVOTE_XMLLINT) + " --noout --schema " + Quote(TUBEVOTE_SLICER_XSD) + " " +
+                         Quote(file.string()),
+                       dir);
+    EXPECT_EQ(r.exitCode, 0) << arguments << ":\n" << r.err;
+  }
+}
+
+TEST(SlicerModule, SchemaRejectsWhatSlicersParserRejects)
+{
+  if (std::string(TUBEVOTE_XMLLINT).empty() || !fs::exists(TUBEVOTE_XMLLINT))
+    GTEST_SKIP() << "xmllint not found";
+  const auto        dir = TestFolder();
+  const std::string good = Xml("--xml", dir);
+  auto replaced = [&](const std::string & from, const std::string & to) {
+    std::string s = good;
+    const auto  at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos)
+      s.replace(at, from.size(), to);
+    return s;
+  };
+  const std::vector<std::pair<std::string, std::string>> broken = {
+    { "hyphen in a long flag", replaced("<longflag>inputVolume</longflag>", "<longflag>input-volume</longflag>") },
+    { "upper-case coordinate system", replaced("coordinateSystem=\"lps\"", "coordinateSystem=\"LPS\"") },
+    { "image type model", replaced("<image type=\"label\"", "<image type=\"model\"") },
+    { "duplicate name", replaced("<name>outputRadius</name>", "<name>outputConfidence</name>") },
+    { "unknown element", replaced("<label>Input model</label>", "<label>Input model</label><help>x</help>") },
+    { "image without channel", replaced("<label>Radius map</label>\n      <channel>output</channel>",
+                                        "<label>Radius map</label>") },
+  };
+  for (const auto & b : broken)
+  {
+    const fs::path file = dir / "broken.xml";
+    std::ofstream(file) << b.second;
+    const auto r = RunCommand(Quote(TUBEVOTE_XMLLINT) + " --noout --schema " + Quote(TUBEVOTE_SLICER_XSD) + " " +
+                         Quote(file.string()),
+                       dir);
+    EXPECT_NE(r.exitCode, 0) << "schema accepted: " << b.first;
+  }
+}
+
+TEST(SlicerModule, ParametersFollowTheExecutionModelRules)
+{
+  const auto dir = TestFolder();
+  const auto xml = Xml("--xml", dir);
+  const auto parameters = Parameters(xml);
+  ASSERT_GE(parameters.size(), 10u);
+  const auto help = RunCommand(Tubevote() + " centerline --help", dir);
+  ASSERT_EQ(help.exitCode, 0);
+
+  const std::regex        identifier("[_A-Za-z][_A-Za-z0-9]*");
+  std::set<std::string>   names, longflags;
+  std::size_t             returned = 0;
+  for (const auto & p : parameters)
+  {
+    SCOPED_TRACE(p.tag + " " + p.name);
+    EXPECT_TRUE(std::regex_match(p.name, identifier));
+    EXPECT_TRUE(names.insert(p.name).second) << "duplicate name";
+    EXPECT_NE(p.body.find("<label>"), std::string::npos);
+    EXPECT_NE(p.body.find("<description>"), std::string::npos);
+    EXPECT_EQ(p.body.find("<index>"), std::string::npos) << "no positional parameters: Slicer would append them";
+    if (IsReturnParameter(p))
+    {
+      ++returned;
+      EXPECT_TRUE(p.tag == "integer" || p.tag == "float" || p.tag == "double" || p.tag == "string" ||
+                  p.tag == "boolean")
+        << "return parameters are plain values";
+      continue;
+    }
+    ASSERT_FALSE(p.longflag.empty()) << "every input/output parameter has a long flag";
+    EXPECT_TRUE(std::regex_match(p.longflag, identifier)) << "Slicer drops modules whose long flags have '-'";
+    EXPECT_TRUE(longflags.insert(p.longflag).second) << "duplicate long flag";
+    // The real CLI knows the flag (CLI11 lists every alias in --help).
+    const std::regex inHelp("--" + p.longflag + R"((?![-_A-Za-z0-9]))");
+    EXPECT_TRUE(std::regex_search(help.out, inHelp)) << "--" << p.longflag << " is not a tubevote centerline option";
+    if (p.tag == "image" || p.tag == "geometry" || p.tag == "pointfile" || p.tag == "file")
+    {
+      EXPECT_TRUE(p.channel == "input" || p.channel == "output") << "file-like parameters need a channel";
+    }
+    if (p.tag == "pointfile")
+    {
+      EXPECT_NE(p.attributes.find("coordinateSystem=\"lps\""), std::string::npos);
+      EXPECT_NE(p.attributes.find("fileExtensions=\".mrk.json\""), std::string::npos);
+    }
+    if (p.tag == "geometry")
+    {
+      EXPECT_NE(p.attributes.find("type=\"model\""), std::string::npos);
+    }
+  }
+  EXPECT_EQ(returned, 4u);
+}
+
+TEST(SlicerModule, WrapperPrintsTheSameXmlAndFindsTubevote)
+{
+  const auto dir = TestFolder();
+  ASSERT_TRUE(fs::exists(TUBEVOTE_SLICER_WRAPPER)) << TUBEVOTE_SLICER_WRAPPER;
+  // Slicer only takes extension-less files (Linux, macOS) as CLI executables.
+  EXPECT_EQ(fs::path(TUBEVOTE_SLICER_WRAPPER).filename().string().find('.'), std::string::npos);
+  const auto expected = Xml("--xml", dir);
+  const auto wrapped = RunCommand(Quote(TUBEVOTE_SLICER_WRAPPER) + " --xml", dir);
+  EXPECT_EQ(wrapped.exitCode, 0) << wrapped.err;
+  EXPECT_EQ(wrapped.out, expected);
+
+  // A copy in a folder of its own, told where tubevote is.
+  const fs::path alone = dir / "modules" / "TubeVoteCenterline";
+  fs::create_directories(alone.parent_path());
+  fs::copy_file(TUBEVOTE_SLICER_WRAPPER, alone);
+  const auto byVariable =
+    RunCommand("env -i PATH=/usr/bin:/bin TUBEVOTE_EXECUTABLE=" + Tubevote() + " " + Quote(alone.string()) + " --xml", dir);
+  EXPECT_EQ(byVariable.exitCode, 0) << byVariable.err;
+  EXPECT_EQ(byVariable.out, expected);
+  // And not told: a clear message and exit 127.
+  const auto lost = RunCommand("env -i PATH=/usr/bin:/bin " + Quote(alone.string()) + " --xml", dir);
+  EXPECT_EQ(lost.exitCode, 127);
+  EXPECT_NE(lost.err.find("cannot find the tubevote executable"), std::string::npos) << lost.err;
+}
+
+TEST(SlicerModule, RunAsSlicerDoesReturnParametersAndProgress)
+{
+  const auto dir = TestFolder();
+  const fs::path mask = dir / "y.nrrd";
+  WriteYMask(mask);
+  const fs::path params = dir / "slicer.params";
+  // The command line Slicer builds: the wrapper, --returnparameterfile, then
+  // every parameter with its long flag (scalars always, with their value).
+  const std::string command = Quote(TUBEVOTE_SLICER_WRAPPER) + " --returnparameterfile " + Quote(params.string()) +
+                              " --inputVolume " + Quote(mask.string()) + " --rmax 0 --confidenceThreshold 0.5" +
+                              " --outputCurve " + Quote((dir / "curve.mrk.json").string()) +
+                              " --outputModel " + Quote((dir / "model.vtp").string()) +
+                              " --labelmapOut " + Quote((dir / "branches.nrrd").string()) +
+                              " --outputConfidence " + Quote((dir / "confidence.nrrd").string()) +
+                              " --outputRadius " + Quote((dir / "radius.nrrd").string()) +
+                              " --outputAccumulation " + Quote((dir / "accumulation.nrrd").string()) +
+                              " --outputDir " + Quote((dir / "all").string());
+  const auto r = RunCommand(command, dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err << "\n" << r.out;
+  for (const char * f : { "curve.mrk.json", "model.vtp", "branches.nrrd", "confidence.nrrd", "radius.nrrd",
+                          "accumulation.nrrd", "all/centerline.json" })
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+
+  // Return parameters: every declared one, matching centerline.json.
+  const auto values = ReadReturnParameters(params);
+  for (const auto & p : Parameters(Xml("--xml", dir)))
+    if (IsReturnParameter(p))
+      EXPECT_EQ(values.count(p.name), 1u) << p.name << " missing from the return-parameter file";
+  tubevote::GraphFileMetadata meta;
+  const auto graph = tubevote::ReadCenterlineGraphJSON((dir / "all" / "centerline.json").string(), &meta);
+  const auto json = ReadText(dir / "all" / "centerline.json");
+  ASSERT_GT(graph->GetNumberOfVertices(), 0u);
+  EXPECT_EQ(std::stoul(values.at("vertexCount")), graph->GetNumberOfVertices());
+  EXPECT_EQ(std::stoul(values.at("branchCount")), graph->GetBranches().size());
+  EXPECT_NEAR(std::stod(values.at("totalLength")), EdgeLengthSum(*graph), 1e-3 * EdgeLengthSum(*graph) + 1e-6);
+  double rmax = 0.0;
+  for (const auto & p : meta.numericParameters)
+    if (p.first == "rmax")
+      rmax = p.second;
+  EXPECT_GT(rmax, 0.0);
+  EXPECT_NEAR(std::stod(values.at("rmaxUsed")), rmax, 1e-4 * rmax);
+  // The automatic r_max: 1.2 x the largest inscribed ball (trunk radius 2 mm).
+  EXPECT_NEAR(rmax, 1.2 * 2.0, 1.2 * 0.5 + 1e-6);
+
+  // Progress: only tags on stdout, values in [0, 1], non-decreasing, and
+  // every <filter-start> closed by a <filter-end>.
+  std::istringstream lines(r.out);
+  std::string        line;
+  while (std::getline(lines, line))
+    EXPECT_EQ(line.rfind("<", 0), 0u) << "non-tag line on stdout under Slicer: '" << line << "'";
+  const std::regex progress(R"(<filter-progress>([^<]*)</filter-progress>)");
+  double           last = -1.0;
+  std::size_t      count = 0;
+  for (std::sregex_iterator it(r.out.begin(), r.out.end(), progress), end; it != end; ++it)
+  {
+    const double value = std::stod((*it)[1]);
+    EXPECT_GE(value, 0.0);
+    EXPECT_LE(value, 1.0);
+    EXPECT_GE(value, last) << "progress went back";
+    last = value;
+    ++count;
+  }
+  EXPECT_GT(count, 5u);
+  auto occurrences = [&](const std::string & tag) {
+    std::size_t n = 0;
+    for (auto at = r.out.find(tag); at != std::string::npos; at = r.out.find(tag, at + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_GE(occurrences("<filter-start>"), 3u);
+  EXPECT_EQ(occurrences("<filter-start>"), occurrences("<filter-end>"));
+  const auto lastEnd = r.out.rfind("</filter-end>");
+  ASSERT_NE(lastEnd, std::string::npos);
+  EXPECT_EQ(r.out.find('<', lastEnd + 1), std::string::npos) << "the run ends with <filter-end>";
+}

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Runs the real-data validation cases of Documentation/Validation.md through
+# the tubevote command line and prints one table row per case.
+#
+#   Utilities/validate.sh [BUILD_DIR] [DATA_DIR]
+#
+# BUILD_DIR (default: build) must hold bin/tubevote and bin/tvCompareCenterline
+# (cmake --build BUILD_DIR --target tubevote tvCompareCenterline).
+# DATA_DIR defaults to <repo>/../shared/data (or $TUBEVOTE_SHARED_DATA).
+# Outputs go to a temporary folder, removed at the end (KEEP=1 keeps it).
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$here/build}"
+data="${2:-${TUBEVOTE_SHARED_DATA:-$here/../shared/data}}"
+tv="$build/bin/tubevote"
+cmp="$build/bin/tvCompareCenterline"
+for exe in "$tv" "$cmp"; do
+  [[ -x "$exe" ]] || { echo "validate.sh: $exe not found (build the tubevote and tvCompareCenterline targets)" >&2; exit 2; }
+done
+[[ -d "$data" ]] || { echo "validate.sh: data folder $data not found" >&2; exit 2; }
+work="$(mktemp -d "${TMPDIR:-/tmp}/tubevote-validate.XXXXXX")"
+[[ "${KEEP:-0}" == 1 ]] || trap 'rm -rf "$work"' EXIT
+
+printf '%-16s %7s %9s %7s %7s %7s %5s %5s %5s %5s %6s %s\n' case seconds precision recall r_err r_bias comp junc ends cyc tort note
+row() { # name seconds "comparison line" note
+  local name=$1 sec=$2 line=$3 note=${4:-}
+  get() { awk -v k="$1" '{for (i = 1; i < NF; ++i) if ($i == k) print $(i + 1)}' <<<"$line"; }
+  printf '%-16s %7s %9.3f %7.3f %7.3f %7.3f %5s %5s %5s %5s %6.3f %s\n' "$name" "$sec" "$(get precision)" \
+    "$(get recall)" "$(get radius_error)" "$(get radius_bias)" "$(get components)" "$(get junctions)" \
+    "$(get endpoints)" "$(get cycles)" "$(get tortuosity)" "$note"
+}
+# case name, input, tubevote options, reference ('-' for topology only), comparison options
+run() {
+  local name=$1 input=$2 options=$3 reference=$4 compare=$5 note=${6:-}
+  if [[ ! -f "$data/$input" ]]; then printf '%-16s skipped: %s missing\n' "$name" "$input"; return; fi
+  local start end sec line
+  start=$(date +%s.%N)
+  # shellcheck disable=SC2086
+  "$tv" centerline "$data/$input" $options -q -o "$work/$name"
+  end=$(date +%s.%N)
+  sec=$(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.1f", b - a}')
+  if [[ "$reference" == - ]]; then
+    line=$("$cmp" --graph "$work/$name/centerline.json")
+  else
+    # shellcheck disable=SC2086
+    line=$("$cmp" --graph "$work/$name/centerline.json" --reference "$data/$reference" $compare)
+  fi
+  row "$name" "$sec" "$line" "$note"
+}
+
+run aorta-surface  vmtk-test-data/aorta-surface-open-ends.stl "--rmax 9" \
+  vmtk-test-data/aorta-centerline.vtp ""
+run cerebral       gmsh-centerline-benchmarks/cerebral.stl "--rmax 3.5" \
+  gmsh-centerline-benchmarks/centerlinesCEREBRAL.vtk ""
+run section        cdcvam-samples/sectionS0.1.off "--rmax 8 --grid-step 0.4" - "" "topology only"
+run knot           cgal-debian-data/knot1.off "--rmax 0.12" - "" "topology only"
+run neuron         navis-hemibrain/754534424.ply "--rmax 60" \
+  navis-hemibrain/754534424.swc "--tolerance 1 --precision-tolerance 1" "tolerance 1 r"
+run airways        chaste-lung-airways/airway_mask_0.5mm.nrrd "--rmax 10 --min-length 20" \
+  chaste-lung-airways/TestSubject002MajorAirways.swc "--tolerance 1 --precision-tolerance 1 --min-radius 1" \
+  "tolerance 1 r, r_ref >= 1 mm"
+run aorta-levelset vmtk-test-data/aorta-final-levelset.mha "--threshold 0 --inside below --rmax 9" \
+  vmtk-test-data/aorta-centerline.vtp "--scale -1 -1 1" "reference RAS -> LPS"
