@@ -14,7 +14,6 @@
 #include "itkTriangleCell.h"
 
 #include <vtkCellArray.h>
-#include <vtkOBJReader.h>
 #include <vtkPLYReader.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -227,7 +226,7 @@ ReadOFF(const std::string & path, MeshReadReport * report)
 }
 
 // ---------------------------------------------------------------------------
-// VTK readers (PLY, OBJ, VTP).
+// VTK readers (PLY, VTP).
 
 /** Points and polygons (and triangle strips, split into triangles) of a
  * vtkPolyData; vertex and line cells are ignored. Indices are not touched
@@ -1051,6 +1050,73 @@ ReadLegacyVTK(const std::string & path, MeshReadReport * report)
   return BuildTriangleMesh(points, faces, path, report);
 }
 
+// ---------------------------------------------------------------------------
+// OBJ, parsed here rather than by vtkOBJReader: VTK 9.1's OBJ reader
+// segfaults on some damaged files (found by fuzzing: short "v" lines mixed
+// with face lines holding stray bytes and empty "4/" references). Only "v"
+// (the first 3 values) and "f" lines (the vertex part of "i", "i/j", "i//k",
+// "i/j/k"; negative = relative) are used; other lines are ignored.
+TriangleMeshType::Pointer
+ReadOBJ(const std::string & path, MeshReadReport * report)
+{
+  std::ifstream       in(path, std::ios::binary);
+  std::string         line;
+  std::size_t         lineNumber = 0;
+  std::vector<double> points;
+  FaceList            faces;
+  while (std::getline(in, line))
+  {
+    ++lineNumber;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos)
+    {
+      line.erase(hash);
+    }
+    const auto tokens = Tokens(line);
+    if (tokens.empty())
+    {
+      continue;
+    }
+    const std::string where = "OBJ line " + std::to_string(lineNumber) + ": ";
+    if (tokens[0] == "v")
+    {
+      if (tokens.size() < 4)
+      {
+        throw InputError(path, where + "a vertex needs 3 coordinates, found " + std::to_string(tokens.size() - 1));
+      }
+      for (int d = 1; d <= 3; ++d)
+      {
+        double value = 0.0;
+        if (!ParseDouble(tokens[d], value))
+        {
+          throw InputError(path, where + "cannot parse '" + Shown(tokens[d]) + "' as a coordinate");
+        }
+        points.push_back(value); // non-finite values are refused by BuildTriangleMesh
+      }
+    }
+    else if (tokens[0] == "f")
+    {
+      const auto             numberOfVertices = static_cast<long long>(points.size() / 3);
+      std::vector<long long> face;
+      for (std::size_t k = 1; k < tokens.size(); ++k)
+      {
+        long long id = 0;
+        if (!ParseInteger(tokens[k].substr(0, tokens[k].find('/')), id) || id == 0 || id < -numberOfVertices)
+        {
+          throw InputError(path, where + "bad vertex reference '" + Shown(tokens[k]) + "'");
+        }
+        face.push_back(id > 0 ? id - 1 : numberOfVertices + id); // 0-based; the range is checked later
+      }
+      faces.push_back(std::move(face));
+    }
+  }
+  if (report != nullptr)
+  {
+    report->format = "OBJ";
+  }
+  return BuildTriangleMeshImpl(points, faces, path, report, 1);
+}
+
 TriangleMeshType::Pointer
 ReadSTL(const std::string & path, std::uintmax_t fileSize, MeshReadReport * report)
 {
@@ -1252,7 +1318,7 @@ ReadTriangleMesh(const std::string & path, MeshReadReport * report)
   }
   if (ext == ".obj")
   {
-    return ReadWithVTK(path, vtkSmartPointer<vtkOBJReader>::New(), "OBJ", out, 1);
+    return ReadOBJ(path, out);
   }
   if (ext == ".vtk")
   {

@@ -882,3 +882,31 @@ TEST(MeshIO, CoordinateBeyondFloat)
   ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "big.off"); },
                    { "big.off", "vertex 1 has a coordinate out of the float range" });
 }
+
+// Found by fuzzing: vtkOBJReader (VTK 9.1) segfaults on this damaged OBJ
+// (short "v" lines, stray bytes in face lines, an empty "4/" reference).
+// OBJ is now parsed by TubeVote.
+TEST(MeshIO, RegressionFuzzOBJCrash)
+{
+  static const char bytes[] = "v 0 0 1v\xe0 0\nv 1 0 0\nv 0 1 0\nv 1\nf 1 4 2\nf 1  1 2 4/ 2\n"
+                              "f 1  1 2 4\xfe\xff\xff\xfe\xfb" "0 1\n";
+  TempDir dir;
+  WriteFile(dir / "bad.obj", std::string(bytes, sizeof(bytes) - 1));
+  ::testing::internal::CaptureStderr();
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "bad.obj"); },
+                   { "bad.obj", "OBJ line 1", "cannot parse '1v" });
+  WriteFile(dir / "short.obj", "v 0 0 1\nv 1 0 0\nv 0 1 0\nv 1\nf 1 2 3\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "short.obj"); },
+                   { "short.obj", "OBJ line 4", "needs 3 coordinates" });
+  WriteFile(dir / "ref.obj", "v 0 0 1\nv 1 0 0\nv 0 1 0\nf 1 2 /3\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "ref.obj"); }, { "ref.obj", "bad vertex reference '/3'" });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  // Accepted: i/j/k and i//k references, negative (relative) ids, other
+  // statements ignored.
+  WriteFile(dir / "forms.obj", "mtllib a.mtl\no x\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0 0.5 0.5 0.5\nvn 0 0 1\n"
+                               "vt 0 0\nusemtl m\ns off\nf 1/1/1 2//1 3\nf -3 -1 -2\n");
+  tubevote::MeshReadReport report;
+  tubevote::ReadTriangleMesh(dir / "forms.obj", &report);
+  EXPECT_EQ(report.format, "OBJ");
+  EXPECT_EQ(report.numberOfTriangles, 2u);
+}
