@@ -1010,6 +1010,7 @@ RunCenterline(const CenterlineOptions & o)
                      kind == InputKind::PointCloud ? points.GetPointer() : nullptr, *result, picture,
                      out.Path("", o.png));
   }
+  PauseForTesting("commit");
   out.Commit();
   steps.End();
 

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <unistd.h>
 
@@ -60,5 +61,21 @@ void
 ClearTemporaryFiles()
 {
   g_Count.store(0);
+}
+
+void
+PauseForTesting(const std::string & point)
+{
+  const char * wanted = std::getenv("TUBEVOTE_TEST_PAUSE");
+  if (wanted == nullptr || point != wanted)
+  {
+    return;
+  }
+  const std::string message = "\ntubevote: paused at " + point + "\n";
+  (void)!::write(STDERR_FILENO, message.data(), message.size());
+  for (int i = 0; i < 600; ++i)
+  {
+    ::usleep(100000);
+  }
 }
 } // namespace tubevote

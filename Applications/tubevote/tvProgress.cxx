@@ -2,6 +2,7 @@
  *  TubeVote command line: progress and step timing.
  *=========================================================================*/
 #include "tvProgress.h"
+#include "tvInterrupt.h"
 
 #include "itkCommand.h"
 
@@ -44,6 +45,7 @@ StepReporter::Begin(const std::string & name)
     case ProgressStyle::Quiet:
       break;
   }
+  PauseForTesting(name);
 }
 
 void
