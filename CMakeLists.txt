@@ -60,7 +60,7 @@ endif()
 find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKCommon ITKImageGrid ITKImageIntensity ITKImageFilterBase ITKThresholding
   ITKImageGradient ITKSmoothing ITKFastMarching ITKConnectedComponents
-  ITKDistanceMap ITKBinaryMathematicalMorphology ITKLabelMap ITKImageLabel
+  ITKDistanceMap ITKMathematicalMorphology ITKBinaryMathematicalMorphology ITKLabelMap ITKImageLabel
   ITKMesh ITKIOImageBase ITKIONRRD ITKIOMeta ITKIONIFTI ITKIOMeshBase ITKIOMeshOFF)
 include(${ITK_USE_FILE})
 if(TubeVote_BUILD_FUZZERS)

@@ -15,6 +15,7 @@ itk_module(TubeVote
     ITKFastMarching
     ITKConnectedComponents
     ITKDistanceMap
+    ITKMathematicalMorphology
     ITKBinaryMathematicalMorphology
     ITKMesh
   TEST_DEPENDS

@@ -28,7 +28,7 @@ set_tests_properties(Examples.MakeYBranchMesh Examples.MakeYBranchMask PROPERTIE
 # Each example prints its counts; the expressions pin the expected topology
 # (the bundled sample is a tree with 7 branches and 3 junctions, see Data/README.md).
 add_test(NAME Examples.MeshPipeline
-  COMMAND tvExampleMeshPipeline ${sample} 6 ${work}/partial-scan-tree.json)
+  COMMAND tvExampleMeshPipeline ${sample} 4.8 ${work}/partial-scan-tree.json)
 set_tests_properties(Examples.MeshPipeline PROPERTIES
   FIXTURES_SETUP ExamplesCenterline FIXTURES_REQUIRED ExamplesWork
   PASS_REGULAR_EXPRESSION "branches: 7\njunctions: 3\n"

@@ -18,9 +18,11 @@ namespace itk
  * 1. Centerline voxels: confidence >= ConfidenceThreshold and accumulation >=
  *    MinimumAccumulation. The work is done on their bounding box grown by the
  *    dilation distance, so a small object in a big volume costs little.
- * 2. They are dilated by DilationDistance (mm, by a Maurer distance map, so
- *    the dilation is a true ball in physical space even for anisotropic
- *    spacing) so that neighbouring centerline voxels connect.
+ * 2. They are dilated by DilationDistance (mm: a FlatStructuringElement of
+ *    the voxel offsets within that physical distance, a true ball even for
+ *    anisotropic spacing, painted around each centerline voxel) so that
+ *    neighbouring centerline voxels connect. From here on the work follows
+ *    the list of dilated voxels; only the ITK filters below see the crop.
  * 3. Connected components (face connectivity) of the dilated set; each with
  *    at least MinimumComponentSize centerline voxels is kept, up to
  *    MaximumNumberOfComponents (largest first; 0 = no limit). The number
@@ -31,7 +33,9 @@ namespace itk
  *    set voxel nearest to StartPoint for the component that holds it.
  * 5. The geodesic distance is cut into intervals of GeodesicInterval (mm);
  *    the voxels of each interval are split into connected components (ITK's
- *    ScalarConnectedComponentImageFilter), each making one vertex at the
+ *    ConnectedComponentImageFilter on the even intervals and on the odd
+ *    ones: face neighbours are at most one interval apart, as the interval
+ *    is at least the grid step), each making one vertex at the
  *    barycentre of its centerline voxels (of all its voxels if it has none).
  *    Vertices of adjacent regions in consecutive intervals are joined: a
  *    split region marks a branching, and fronts meeting around a loop close

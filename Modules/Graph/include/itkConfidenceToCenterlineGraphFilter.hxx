@@ -5,7 +5,8 @@
 #ifndef itkConfidenceToCenterlineGraphFilter_hxx
 #define itkConfidenceToCenterlineGraphFilter_hxx
 
-#include "itkBinaryThresholdImageFilter.h"
+#include "itkBinaryDilateImageFilter.h"
+#include "itkFlatStructuringElement.h"
 #include "itkConnectedComponentImageFilter.h"
 #include "itkFastMarchingImageFilter.h"
 #include "itkImageRegionConstIterator.h"
@@ -13,8 +14,6 @@
 #include "itkImageRegionIterator.h"
 #include "itkLazyZeroImageContainer.h"
 #include "itkMultiThreaderBase.h"
-#include "itkScalarConnectedComponentImageFilter.h"
-#include "itkSignedMaurerDistanceMapImageFilter.h"
 
 #include <algorithm>
 #include <array>
@@ -294,28 +293,92 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     }
   }
 
-  // 3. Dilation by a physical-space distance map.
-  typename MaskImageType::Pointer dilated;
+  // 3. Dilation by a ball of the dilation distance in physical space: the
+  // flat structuring element of the voxel offsets o with |spacing * o| <= d
+  // (a true ball for anisotropic spacing too), painted around each
+  // centerline voxel. Hand-painted rather than BinaryDilateImageFilter: that
+  // filter scans the whole crop with neighbourhood iterators (80 ms for the
+  // 474 centerline voxels of the 1M-point tree in a 5.6M-voxel crop, more
+  // than the accumulation), where painting costs centerline voxels x kernel.
+  const auto          cropSize = crop.GetSize();
+  const SizeValueType voxels = crop.GetNumberOfPixels();
+  const SizeValueType strides[3] = { 1, cropSize[0], cropSize[0] * cropSize[1] };
+  auto                cropIndexOf = [&cropSize](SizeValueType v) {
+    typename MaskImageType::IndexType idx;
+    idx[0] = static_cast<IndexValueType>(v % cropSize[0]);
+    idx[1] = static_cast<IndexValueType>((v / cropSize[0]) % cropSize[1]);
+    idx[2] = static_cast<IndexValueType>(v / (cropSize[0] * cropSize[1]));
+    return idx;
+  };
+  std::vector<SizeValueType> centerVoxels; // crop offsets, raster order
+  centerVoxels.reserve(centerOffsets.size());
   {
-    using DistanceType = SignedMaurerDistanceMapImageFilter<MaskImageType, FloatImageType>;
-    auto distance = DistanceType::New();
-    distance->SetInput(mask);
-    distance->SetUseImageSpacing(true);
-    distance->SetSquaredDistance(false);
-    distance->SetInsideIsPositive(false);
-    distance->SetBackgroundValue(0);
-    distance->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    using ThresholdType = BinaryThresholdImageFilter<FloatImageType, MaskImageType>;
-    auto within = ThresholdType::New();
-    within->SetInput(distance->GetOutput());
-    within->SetLowerThreshold(NumericTraits<float>::NonpositiveMin());
-    within->SetUpperThreshold(static_cast<float>(dilation));
-    within->SetInsideValue(1);
-    within->SetOutsideValue(0);
-    within->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    within->Update();
-    dilated = within->GetOutput();
-    dilated->DisconnectPipeline();
+    const auto fs = region.GetSize();
+    for (const SizeValueType f : centerOffsets)
+    {
+      const SizeValueType x = f % fs[0] + region.GetIndex()[0] - crop.GetIndex()[0];
+      const SizeValueType y = (f / fs[0]) % fs[1] + region.GetIndex()[1] - crop.GetIndex()[1];
+      const SizeValueType z = f / (fs[0] * fs[1]) + region.GetIndex()[2] - crop.GetIndex()[2];
+      centerVoxels.push_back(x + strides[1] * y + strides[2] * z);
+    }
+  }
+  std::vector<SizeValueType> domain; // crop offsets of the dilated set, raster order
+  auto                       dilated = makeImage(MaskImageType::New());
+  {
+    using KernelType = FlatStructuringElement<ImageDimension>;
+    typename KernelType::RadiusType kernelRadius;
+    for (unsigned int k = 0; k < ImageDimension; ++k)
+    {
+      kernelRadius[k] = static_cast<SizeValueType>(std::floor(dilation / spacing[k]));
+    }
+    KernelType kernel;
+    kernel.SetRadius(kernelRadius);
+    std::vector<typename KernelType::OffsetType> active;
+    for (unsigned int i = 0; i < kernel.Size(); ++i)
+    {
+      const auto offset = kernel.GetOffset(i);
+      double     squared = 0.0;
+      for (unsigned int k = 0; k < ImageDimension; ++k)
+      {
+        squared += (offset[k] * spacing[k]) * (offset[k] * spacing[k]);
+      }
+      kernel[i] = squared < dilation * dilation * (1.0 - 1e-9);
+      if (kernel[i])
+      {
+        active.push_back(offset);
+      }
+    }
+    uint8_t *    dilatedData = dilated->GetBufferPointer();
+    SizeValueType painted = 0;
+    for (const SizeValueType v : centerVoxels)
+    {
+      const auto idx = cropIndexOf(v);
+      for (const auto & o : active)
+      {
+        bool inside = true;
+        for (unsigned int k = 0; k < ImageDimension; ++k)
+        {
+          const IndexValueType c = idx[k] + o[k];
+          inside = inside && c >= 0 && c < static_cast<IndexValueType>(cropSize[k]);
+        }
+        if (inside)
+        {
+          uint8_t & d = dilatedData[v + o[0] + static_cast<OffsetValueType>(strides[1]) * o[1] +
+                                    static_cast<OffsetValueType>(strides[2]) * o[2]];
+          painted += d == 0;
+          d = 1;
+        }
+      }
+    }
+    // The dilated set in raster order, from one plain pass.
+    domain.reserve(painted);
+    for (SizeValueType v = 0; v < voxels; ++v)
+    {
+      if (dilatedData[v])
+      {
+        domain.push_back(v);
+      }
+    }
   }
   this->UpdateProgress(0.25f);
 
@@ -331,18 +394,18 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     components = cc->GetOutput();
     components->DisconnectPipeline();
   }
-  const SizeValueType voxels = crop.GetNumberOfPixels();
-  const uint32_t *    componentBuffer = components->GetBufferPointer();
-  const uint8_t *     maskBuffer = mask->GetBufferPointer();
-  uint32_t            numberOfComponents = 0;
-  for (SizeValueType v = 0; v < voxels; ++v)
+  dilated = nullptr;
+  const uint32_t * componentBuffer = components->GetBufferPointer();
+  const uint8_t *  maskBuffer = mask->GetBufferPointer();
+  uint32_t         numberOfComponents = 0;
+  for (const SizeValueType v : domain)
   {
     numberOfComponents = std::max(numberOfComponents, componentBuffer[v]);
   }
   std::vector<SizeValueType> centerCount(numberOfComponents + 1, 0);
-  for (SizeValueType v = 0; v < voxels; ++v)
+  for (const SizeValueType v : centerVoxels)
   {
-    centerCount[componentBuffer[v]] += maskBuffer[v];
+    ++centerCount[componentBuffer[v]];
   }
   std::vector<uint32_t> ranked;
   for (uint32_t c = 1; c <= numberOfComponents; ++c)
@@ -372,39 +435,32 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   {
     kept[ranked[i]] = static_cast<uint32_t>(i + 1);
   }
+  // Only the kept components matter from here on.
+  domain.erase(std::remove_if(domain.begin(), domain.end(),
+                              [&](SizeValueType v) { return kept[componentBuffer[v]] == 0; }),
+               domain.end());
 
   // Offsets of the crop voxels in the full input buffers.
-  const auto                  cropSize = crop.GetSize();
-  const auto                  fullSize = region.GetSize();
-  const auto *                confBuffer = confidence->GetBufferPointer();
-  const auto *                accBuffer = accumulation->GetBufferPointer();
-  const auto *                radBuffer = radius->GetBufferPointer();
-  const IndexType             cropStart = crop.GetIndex();
-  const IndexType             fullStart = region.GetIndex();
-  auto                        fullOffset = [&](SizeValueType x, SizeValueType y, SizeValueType z) {
-    return static_cast<SizeValueType>(cropStart[0] - fullStart[0] + x) +
-           fullSize[0] * (static_cast<SizeValueType>(cropStart[1] - fullStart[1] + y) +
-                          fullSize[1] * static_cast<SizeValueType>(cropStart[2] - fullStart[2] + z));
-  };
-  auto indexOf = [&cropSize](SizeValueType v) {
-    typename LabelImageType::IndexType idx;
-    idx[0] = static_cast<IndexValueType>(v % cropSize[0]);
-    idx[1] = static_cast<IndexValueType>((v / cropSize[0]) % cropSize[1]);
-    idx[2] = static_cast<IndexValueType>(v / (cropSize[0] * cropSize[1]));
-    return idx;
-  };
-  auto fullOffsetOf = [&](SizeValueType v) {
-    const auto idx = indexOf(v);
-    return fullOffset(idx[0], idx[1], idx[2]);
+  const auto *    confBuffer = confidence->GetBufferPointer();
+  const auto *    accBuffer = accumulation->GetBufferPointer();
+  const auto *    radBuffer = radius->GetBufferPointer();
+  const IndexType cropStart = crop.GetIndex();
+  const IndexType fullStart = region.GetIndex();
+  const auto      fullSize = region.GetSize();
+  auto            fullOffsetOf = [&](SizeValueType v) {
+    const auto idx = cropIndexOf(v);
+    return static_cast<SizeValueType>(cropStart[0] - fullStart[0] + idx[0]) +
+           fullSize[0] * (static_cast<SizeValueType>(cropStart[1] - fullStart[1] + idx[1]) +
+                          fullSize[1] * static_cast<SizeValueType>(cropStart[2] - fullStart[2] + idx[2]));
   };
 
   // Start voxels: one per kept component.
   std::vector<SizeValueType> seed(ranked.size() + 1, std::numeric_limits<SizeValueType>::max());
   std::vector<double>        seedScore(ranked.size() + 1, -1.0);
-  for (SizeValueType v = 0; v < voxels; ++v)
+  for (const SizeValueType v : centerVoxels)
   {
     const uint32_t k = kept[componentBuffer[v]];
-    if (k == 0 || !maskBuffer[v])
+    if (k == 0)
     {
       continue;
     }
@@ -420,15 +476,11 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   if (m_HasStartPoint)
   {
     double        best = std::numeric_limits<double>::infinity();
-    SizeValueType bestVoxel = 0;
-    for (SizeValueType v = 0; v < voxels; ++v)
+    SizeValueType bestVoxel = domain.front();
+    for (const SizeValueType v : domain)
     {
-      if (kept[componentBuffer[v]] == 0)
-      {
-        continue;
-      }
       typename MaskImageType::PointType p;
-      mask->TransformIndexToPhysicalPoint(indexOf(v), p);
+      mask->TransformIndexToPhysicalPoint(cropIndexOf(v), p);
       const double d = p.EuclideanDistanceTo(m_StartPoint);
       if (d < best)
       {
@@ -439,15 +491,16 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     seed[kept[componentBuffer[bestVoxel]]] = bestVoxel;
   }
 
-  // 5. Geodesic distance from the start voxels, inside the kept set.
+  // 5. Geodesic distance from the start voxels, inside the kept set (speed
+  // 1 there, 0 elsewhere: the front never leaves the set).
   typename FloatImageType::Pointer arrival;
   float                            unreached = 0.0f;
   {
-    auto speed = makeImage(FloatImageType::New());
+    auto    speed = makeImage(FloatImageType::New());
     float * speedBuffer = speed->GetBufferPointer();
-    for (SizeValueType v = 0; v < voxels; ++v)
+    for (const SizeValueType v : domain)
     {
-      speedBuffer[v] = kept[componentBuffer[v]] ? 1.0f : 0.0f;
+      speedBuffer[v] = 1.0f;
     }
     using MarchingType = FastMarchingImageFilter<FloatImageType, FloatImageType>;
     auto marching = MarchingType::New();
@@ -456,7 +509,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     {
       typename MarchingType::NodeType node;
       node.SetValue(0.0f);
-      node.SetIndex(indexOf(seed[k]));
+      node.SetIndex(cropIndexOf(seed[k]));
       trial->InsertElement(static_cast<unsigned int>(k - 1), node);
     }
     marching->SetInput(speed);
@@ -471,42 +524,60 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   }
   this->UpdateProgress(0.55f);
 
-  // 6. Intervals of geodesic distance, split into connected regions.
-  auto levels = makeImage(LabelImageType::New());
+  // 6. Intervals of geodesic distance, split into connected regions. The
+  // arrival time of face neighbours differs by at most their spacing (the
+  // front reaches a voxel at most one step after its neighbour), and the
+  // interval is at least the largest spacing (VerifyPreconditions), so two
+  // face-adjacent voxels lie in the same or in consecutive intervals. The
+  // regions of even intervals therefore never touch each other, nor do those
+  // of odd ones: ConnectedComponentImageFilter on the even and on the odd
+  // intervals gives the regions of equal interval.
+  std::vector<uint32_t> levelOf(domain.size(), 0); // interval + 1, 0: unreached
   {
-    uint32_t *    levelBuffer = levels->GetBufferPointer();
     const float * t = arrival->GetBufferPointer();
-    for (SizeValueType v = 0; v < voxels; ++v)
+    for (std::size_t i = 0; i < domain.size(); ++i)
     {
-      levelBuffer[v] = (kept[componentBuffer[v]] && t[v] < unreached)
-                         ? static_cast<uint32_t>(std::floor(t[v] / interval)) + 1
-                         : 0;
+      const float ti = t[domain[i]];
+      levelOf[i] = ti < unreached ? static_cast<uint32_t>(std::floor(ti / interval)) + 1 : 0;
     }
   }
   arrival = nullptr;
-  typename LabelImageType::Pointer regions;
+  typename LabelImageType::Pointer parityRegions[2];
+  uint32_t                         parityCount[2] = { 0, 0 };
+  for (unsigned int parity = 0; parity < 2; ++parity)
   {
-    using RegionsType = ScalarConnectedComponentImageFilter<LabelImageType, LabelImageType, LabelImageType>;
-    auto split = RegionsType::New();
-    split->SetInput(levels);
-    split->SetMaskImage(levels);
-    split->SetDistanceThreshold(0);
-    split->SetFullyConnected(false);
-    split->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    split->Update();
-    regions = split->GetOutput();
-    regions->DisconnectPipeline();
+    auto      band = makeImage(MaskImageType::New());
+    uint8_t * bandBuffer = band->GetBufferPointer();
+    for (std::size_t i = 0; i < domain.size(); ++i)
+    {
+      bandBuffer[domain[i]] = levelOf[i] > 0 && levelOf[i] % 2 == parity;
+    }
+    using ComponentsType = ConnectedComponentImageFilter<MaskImageType, LabelImageType>;
+    auto cc = ComponentsType::New();
+    cc->SetInput(band);
+    cc->SetFullyConnected(false);
+    cc->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    cc->Update();
+    parityRegions[parity] = cc->GetOutput();
+    parityRegions[parity]->DisconnectPipeline();
+    parityCount[parity] = static_cast<uint32_t>(cc->GetObjectCount());
   }
+  // Region label of each domain voxel: even-interval labels first.
+  std::vector<uint32_t> regionOf(domain.size(), 0);
+  for (std::size_t i = 0; i < domain.size(); ++i)
+  {
+    if (levelOf[i] > 0)
+    {
+      const unsigned int parity = levelOf[i] % 2;
+      regionOf[i] = parityRegions[parity]->GetBufferPointer()[domain[i]] + (parity == 1 ? parityCount[0] : 0);
+    }
+  }
+  parityRegions[0] = nullptr;
+  parityRegions[1] = nullptr;
+  const uint32_t numberOfRegions = parityCount[0] + parityCount[1];
   this->UpdateProgress(0.75f);
 
   // 7. One vertex per region.
-  const uint32_t * regionBuffer = regions->GetBufferPointer();
-  const uint32_t * levelBuffer = levels->GetBufferPointer();
-  uint32_t         numberOfRegions = 0;
-  for (SizeValueType v = 0; v < voxels; ++v)
-  {
-    numberOfRegions = std::max(numberOfRegions, regionBuffer[v]);
-  }
   struct RegionStats
   {
     double   center[3]{ 0, 0, 0 };
@@ -520,52 +591,55 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     double   maxAccumulation{ 0 };
     uint32_t level{ 0 };
     uint32_t component{ 0 };
+    SizeValueType first{ 0 }; // raster position of its first voxel
   };
   std::vector<RegionStats> stats(numberOfRegions + 1);
+  for (std::size_t i = 0; i < domain.size(); ++i)
   {
-    ImageRegionConstIteratorWithIndex<LabelImageType> it(regions, regions->GetLargestPossibleRegion());
-    for (SizeValueType v = 0; !it.IsAtEnd(); ++it, ++v)
+    const uint32_t r = regionOf[i];
+    if (r == 0)
     {
-      const uint32_t r = it.Get();
-      if (r == 0)
-      {
-        continue;
-      }
-      RegionStats & s = stats[r];
-      typename LabelImageType::PointType p;
-      regions->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-      const SizeValueType f = fullOffsetOf(v);
-      const double        a = accBuffer[f];
-      s.level = levelBuffer[v];
-      s.component = kept[componentBuffer[v]];
+      continue;
+    }
+    const SizeValueType v = domain[i];
+    RegionStats &       s = stats[r];
+    typename LabelImageType::PointType p;
+    components->TransformIndexToPhysicalPoint(cropIndexOf(v), p);
+    const SizeValueType f = fullOffsetOf(v);
+    const double        a = accBuffer[f];
+    if (s.allCount == 0)
+    {
+      s.first = v;
+    }
+    s.level = levelOf[i];
+    s.component = kept[componentBuffer[v]];
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      s.all[k] += p[k];
+    }
+    s.allCount += 1.0;
+    s.maxAccumulation = std::max(s.maxAccumulation, a);
+    if (maskBuffer[v])
+    {
+      const double c = confBuffer[f];
+      const double rr = radBuffer[f];
       for (unsigned int k = 0; k < 3; ++k)
       {
-        s.all[k] += p[k];
+        s.center[k] += p[k];
       }
-      s.allCount += 1.0;
-      s.maxAccumulation = std::max(s.maxAccumulation, a);
-      if (maskBuffer[v])
+      s.centerCount += 1.0;
+      s.confidenceSum += c;
+      s.maxCenterAccumulation = std::max(s.maxCenterAccumulation, a);
+      if (rr > 0.0)
       {
-        const double c = confBuffer[f];
-        const double rr = radBuffer[f];
-        for (unsigned int k = 0; k < 3; ++k)
-        {
-          s.center[k] += p[k];
-        }
-        s.centerCount += 1.0;
-        s.confidenceSum += c;
-        s.maxCenterAccumulation = std::max(s.maxCenterAccumulation, a);
-        if (rr > 0.0)
-        {
-          s.radiusSum += c * a * rr;
-          s.radiusWeight += c * a;
-        }
+        s.radiusSum += c * a * rr;
+        s.radiusWeight += c * a;
       }
     }
   }
 
-  // Vertex order: by component, then geodesic level, then region label.
-  // Region labels may have gaps: keep the labels that hold voxels.
+  // Vertex order: by component, then geodesic level, then the raster
+  // position of the region's first voxel.
   std::vector<uint32_t> order;
   for (uint32_t r = 1; r <= numberOfRegions; ++r)
   {
@@ -583,7 +657,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     {
       return stats[a].level < stats[b].level;
     }
-    return a < b;
+    return stats[a].first < stats[b].first;
   });
   std::vector<GraphType::VertexIdType> vertexOf(numberOfRegions + 1, 0);
   std::vector<bool>                    hasRadius;
@@ -603,25 +677,33 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     hasRadius.push_back(s.radiusWeight > 0);
   }
 
-  // 8. Edges between face-adjacent regions of consecutive intervals.
+  // 8. Edges between face-adjacent regions of consecutive intervals. The
+  // forward face neighbour of domain[i] along axis k is found by a binary
+  // search in the (sorted) domain.
   {
     std::unordered_set<uint64_t> pairs;
-    const SizeValueType          strides[3] = { 1, cropSize[0], cropSize[0] * cropSize[1] };
-    for (SizeValueType v = 0; v < voxels; ++v)
+    for (std::size_t i = 0; i < domain.size(); ++i)
     {
-      const uint32_t a = regionBuffer[v];
+      const uint32_t a = regionOf[i];
       if (a == 0)
       {
         continue;
       }
-      const auto idx = indexOf(v);
+      const SizeValueType v = domain[i];
+      const auto          idx = cropIndexOf(v);
       for (unsigned int k = 0; k < 3; ++k)
       {
         if (static_cast<SizeValueType>(idx[k]) + 1 >= cropSize[k])
         {
           continue;
         }
-        const uint32_t b = regionBuffer[v + strides[k]];
+        const auto it = std::lower_bound(domain.begin() + static_cast<std::ptrdiff_t>(i) + 1, domain.end(),
+                                         v + strides[k]);
+        if (it == domain.end() || *it != v + strides[k])
+        {
+          continue;
+        }
+        const uint32_t b = regionOf[static_cast<std::size_t>(it - domain.begin())];
         if (b == 0 || b == a)
         {
           continue;
@@ -630,7 +712,9 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
         const auto lb = static_cast<int64_t>(stats[b].level);
         if (std::abs(la - lb) == 1)
         {
-          pairs.insert((static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
+          const uint64_t va = vertexOf[a];
+          const uint64_t vb = vertexOf[b];
+          pairs.insert((std::min(va, vb) << 32) | std::max(va, vb));
         }
       }
     }
@@ -638,7 +722,8 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     std::sort(sorted.begin(), sorted.end());
     for (const uint64_t key : sorted)
     {
-      graph->AddEdge(vertexOf[key >> 32], vertexOf[key & 0xffffffffu]);
+      graph->AddEdge(static_cast<GraphType::VertexIdType>(key >> 32),
+                     static_cast<GraphType::VertexIdType>(key & 0xffffffffu));
     }
   }
 

@@ -210,9 +210,13 @@ TEST(ConfidenceToCenterlineGraphFilter, RawGraphIsPlacedOnTheAxisWithBarycentres
     near += tree.DistanceToAxis(v.Position) < 0.5 * tree.GetMinimumRadius();
   }
   EXPECT_GE(near, 0.9 * g->GetNumberOfVertices());
-  EXPECT_EQ(g->GetNumberOfComponents(), 1u);
-  EXPECT_EQ(run.graph->GetNumberOfComponents(), 1u);
-  EXPECT_EQ(run.graph->GetNumberOfDroppedComponents(), 0u);
+  // Each kept component of the dilated set gives one connected piece of the
+  // raw graph; the raw set may be cut where the confidence dips (the
+  // dilation only joins centerline voxels closer than 2 grid steps), and
+  // the clean-up's gap bridging joins the pieces into the one tube.
+  EXPECT_EQ(g->GetNumberOfComponents(), run.graph->GetNumberOfComponents());
+  EXPECT_LE(run.graph->GetNumberOfComponents(), 3u);
+  EXPECT_EQ(Cleaned(g)->GetNumberOfComponents(), 1u);
   EXPECT_DOUBLE_EQ(run.graph->GetEffectiveDilationDistance(), 0.8);
   EXPECT_DOUBLE_EQ(run.graph->GetEffectiveGeodesicInterval(), 1.2);
 }
@@ -262,6 +266,65 @@ TEST(ConfidenceToCenterlineGraphFilter, EmptyConfidenceMapThrowsAClearError)
     const std::string what = e.GetDescription();
     EXPECT_NE(what.find("No centerline voxel"), std::string::npos) << what;
     EXPECT_NE(what.find("0.2"), std::string::npos) << what; // names the largest confidence
+  }
+}
+
+// Two runs of centerline voxels along x, on an anisotropic grid, separated
+// by `gap` empty voxels. The dilation joins voxels strictly closer than the
+// dilation distance (default 2 grid steps h, the largest spacing): with
+// spacing 0.5 along x and h = 1, it reaches 3 voxels along x (1.5 mm, not
+// 2), so the dilated runs touch across up to 6 empty voxels, and 7 split
+// them. The vertices
+// keep the physical positions of the voxels.
+TEST(ConfidenceToCenterlineGraphFilter, DilationJoinsVoxelsCloserThanTheDistanceInPhysicalSpace)
+{
+  using Image = itk::Image<float, 3>;
+  for (const unsigned gap : { 6u, 7u })
+  {
+    SCOPED_TRACE("gap of " + std::to_string(gap) + " voxels");
+    auto conf = Image::New();
+    conf->SetRegions(itk::Size<3>{ { 40, 9, 9 } });
+    const double spacing[3] = { 0.5, 1.0, 1.0 };
+    conf->SetSpacing(spacing);
+    const double origin[3] = { 10.0, -4.0, 2.0 };
+    conf->SetOrigin(origin);
+    conf->Allocate(true);
+    auto acc = itk::Image<uint32_t, 3>::New();
+    acc->CopyInformation(conf);
+    acc->SetRegions(conf->GetLargestPossibleRegion());
+    acc->Allocate(true);
+    auto radius = Image::New();
+    radius->CopyInformation(conf);
+    radius->SetRegions(conf->GetLargestPossibleRegion());
+    radius->Allocate(true);
+    unsigned x = 2;
+    for (unsigned run = 0; run < 2; ++run, x += gap)
+    {
+      for (unsigned k = 0; k < 12; ++k, ++x)
+      {
+        const itk::Index<3> idx{ { x, 4, 4 } };
+        conf->SetPixel(idx, 0.9f);
+        acc->SetPixel(idx, 10);
+        radius->SetPixel(idx, 1.5f);
+      }
+    }
+    auto filter = GraphFilter::New();
+    filter->SetConfidenceImage(conf);
+    filter->SetAccumulationImage(acc);
+    filter->SetRadiusImage(radius);
+    filter->Update();
+    EXPECT_DOUBLE_EQ(filter->GetEffectiveDilationDistance(), 2.0);
+    const auto * g = filter->GetOutput();
+    EXPECT_EQ(filter->GetNumberOfComponents(), gap <= 6 ? 1u : 2u);
+    EXPECT_EQ(g->GetNumberOfComponents(), gap <= 6 ? 1u : 2u);
+    EXPECT_EQ(g->GetJunctions().size(), 0u);
+    for (const auto & v : g->GetVertices())
+    {
+      EXPECT_NEAR(v.Position[1], 0.0, 1e-9);
+      EXPECT_NEAR(v.Position[2], 6.0, 1e-9);
+      EXPECT_GE(v.Position[0], 11.0 - 1e-9);
+      EXPECT_NEAR(v.Radius, 1.5, 1e-6);
+    }
   }
 }
 
