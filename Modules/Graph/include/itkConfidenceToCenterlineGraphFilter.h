@@ -19,8 +19,9 @@ namespace itk
  *    MinimumAccumulation. The work is done on their bounding box grown by the
  *    dilation distance, so a small object in a big volume costs little.
  * 2. They are dilated by DilationDistance (mm: a FlatStructuringElement of
- *    the voxel offsets within that physical distance, a true ball even for
- *    anisotropic spacing, painted around each centerline voxel) so that
+ *    the voxel offsets strictly closer than that physical distance, a true
+ *    ball even for anisotropic spacing, painted around each centerline
+ *    voxel; the default 2h gives the 3 x 3 x 3 cube) so that
  *    neighbouring centerline voxels connect. From here on the work follows
  *    the list of dilated voxels; only the ITK filters below see the crop.
  * 3. Connected components (face connectivity) of the dilated set; each with
