@@ -294,8 +294,10 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   }
 
   // 3. Dilation by a ball of the dilation distance in physical space: the
-  // flat structuring element of the voxel offsets o with |spacing * o| <= d
-  // (a true ball for anisotropic spacing too), painted around each
+  // flat structuring element of the voxel offsets o with |spacing * o| < d
+  // (a true ball for anisotropic spacing too; strictly closer: including the
+  // voxels at exactly 2 steps merged more spurious branches on the real-data
+  // cases, see Documentation/Performance.md), painted around each
   // centerline voxel. Hand-painted rather than BinaryDilateImageFilter: that
   // filter scans the whole crop with neighbourhood iterators (80 ms for the
   // 474 centerline voxels of the 1M-point tree in a 5.6M-voxel crop, more
