@@ -44,9 +44,9 @@ main(int argc, char * argv[])
     confidence->SetMaximumRadius(rmax);
     confidence->Update();
     // 4. Write the maps (gzip-compressed NRRD, physical grid kept).
-    tubevote::WriteImage(accumulation->GetOutput(), dir + "/accumulation.nrrd");
-    tubevote::WriteImage(confidence->GetConfidenceOutput(), dir + "/confidence.nrrd");
-    tubevote::WriteImage(confidence->GetRadiusOutput(), dir + "/radius.nrrd");
+    tubevote::WriteImageFile(accumulation->GetOutput(), dir + "/accumulation.nrrd");
+    tubevote::WriteImageFile(confidence->GetConfidenceOutput(), dir + "/confidence.nrrd");
+    tubevote::WriteImageFile(confidence->GetRadiusOutput(), dir + "/radius.nrrd");
 
     auto acc = itk::MinimumMaximumImageCalculator<itk::Image<uint32_t, 3>>::New();
     acc->SetImage(accumulation->GetOutput());

@@ -11,6 +11,7 @@
 #include "itkCenterlineGraphMeasurements.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
+#include "itkLazyZeroImageContainer.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkMeshToOrientedPointsFilter.h"
@@ -620,6 +621,12 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
 int
 RunCenterline(const CenterlineOptions & o)
 {
+  // Every large image of the run (the reader's, the filters' working and
+  // output images, the pasted maps) gets lazily mapped zero pages: no
+  // serial memset of Allocate(true), and the first-touch faults are spread
+  // over the threads that write, 2 MiB at a time (a 512^3 mask: 1.6 GB of
+  // maps pasted back into the input grid).
+  const itk::ScopedLazyZeroImageContainers lazyZeroImages;
   if (o.label == "all")
   {
     return RunCenterlineAllLabels(o); // tvLabels.cxx: one run per label, merged
@@ -934,6 +941,11 @@ RunCenterline(const CenterlineOptions & o)
   if (!o.outputModel.empty())
     WriteCenterlineGraphVTP(*result, out.Path("", o.outputModel));
 
+  // Maps of a volume are pasted back into the input grid, so that they
+  // overlay it. Written one after the other: writing them on three threads
+  // was no faster on 2 cores and raised the peak by 1 GB for a 512^3 volume
+  // (the gzip writer reads the untouched zero pages of the pasted images,
+  // and the kernel backs them with real huge pages).
   auto writeMap = [&](auto * image, const std::string & name, const std::string & explicitPath) {
     using ImageType = std::remove_pointer_t<decltype(image)>;
     typename ImageType::Pointer full = image;
@@ -941,9 +953,9 @@ RunCenterline(const CenterlineOptions & o)
     {
       full = PasteIntoGrid<ImageType>(image, in.volume);
     }
-    WriteImage(full.GetPointer(), out.Path(name));
+    tubevote::WriteImageFile(full.GetPointer(), out.Path(name));
     if (!explicitPath.empty())
-      WriteImage(full.GetPointer(), out.Path("", explicitPath));
+      tubevote::WriteImageFile(full.GetPointer(), out.Path("", explicitPath));
   };
   writeMap(vote->GetAccumulationOutput(), "accumulation.nrrd", o.outputAccumulation);
   writeMap(vote->GetConfidenceOutput(), "confidence.nrrd", o.outputConfidence);
@@ -952,7 +964,7 @@ RunCenterline(const CenterlineOptions & o)
   {
     // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
-    WriteImage(labels.GetPointer(), out.Path("", o.labelmapOut));
+    tubevote::WriteImageFile(labels.GetPointer(), out.Path("", o.labelmapOut));
   }
 
   const auto & maxima = vote->GetRayMaxima();

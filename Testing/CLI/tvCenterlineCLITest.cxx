@@ -572,6 +572,15 @@ TEST(GoodRun, YBranchOneSidedNoisyMesh)
   }
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(acc->GetSpacing()[k], h, 1e-5 * h);
+  // Written gzip-compressed (mostly-zero maps: a 512^3 volume's raw maps
+  // are 1.6 GB and took longer to write than the whole computation).
+  for (const char * name : { "accumulation.nrrd", "confidence.nrrd", "radius.nrrd" })
+  {
+    const std::string bytes = ReadBytes(out / name);
+    const std::string header = bytes.substr(0, bytes.find("\n\n"));
+    EXPECT_NE(header.find("encoding: gzip"), std::string::npos) << name << ":\n" << header;
+    EXPECT_LT(bytes.size(), acc->GetLargestPossibleRegion().GetNumberOfPixels()) << name;
+  }
   tubevote::testing::Point3 lo, hi;
   YBranch().GetBounds(lo, hi);
   itk::Point<double, 3> plo, phi;

@@ -17,16 +17,22 @@ namespace tubevote
  * - image: any itk::Image (origin, spacing and direction are kept);
  * - path: output file;
  * - compress: use the format's compression (gzip for NRRD).
- * Throws InputError (one line) if ITK cannot write the file. */
+ * Throws InputError (one line) if ITK cannot write the file.
+ * Not called WriteImage: with an itk::Image argument, argument-dependent
+ * lookup would prefer itk::WriteImage, which writes uncompressed. */
 template <typename TImage>
 void
-WriteImage(const TImage * image, const std::string & path, bool compress = true)
+WriteImageFile(const TImage * image, const std::string & path, bool compress = true)
 {
   using WriterType = itk::ImageFileWriter<TImage>;
   auto writer = WriterType::New();
   writer->SetInput(image);
   writer->SetFileName(path);
   writer->SetUseCompression(compress);
+  // gzip level 1: the maps are mostly zero, so it compresses them nearly as
+  // well as the default level, several times faster (a 512^3 float map:
+  // 2.4 MB either way).
+  writer->SetCompressionLevel(1);
   try
   {
     writer->Update();

@@ -2,7 +2,7 @@
  *  TubeVote: centerline detection by confidence vote in accumulation map.
  *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
-// Tests of tubevote::WriteImage: NRRD written with compression and read
+// Tests of tubevote::WriteImageFile: NRRD written with compression and read
 // back with the same values and geometry.
 
 #include "tvIOTestUtilities.h"
@@ -38,7 +38,7 @@ TEST(ImageIO, WritesCompressedNRRD)
   {
     it.Set(v += 0.25f);
   }
-  tubevote::WriteImage(image.GetPointer(), dir / "confidence.nrrd");
+  tubevote::WriteImageFile(image.GetPointer(), dir / "confidence.nrrd");
 
   using ReaderType = itk::ImageFileReader<ImageType>;
   auto reader = ReaderType::New();
@@ -58,5 +58,5 @@ TEST(ImageIO, WritesCompressedNRRD)
   std::string   text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("encoding: gzip"), std::string::npos);
 
-  ExpectInputError([&] { tubevote::WriteImage(image.GetPointer(), dir / "no/folder/x.nrrd"); }, { "x.nrrd" });
+  ExpectInputError([&] { tubevote::WriteImageFile(image.GetPointer(), dir / "no/folder/x.nrrd"); }, { "x.nrrd" });
 }
