@@ -53,7 +53,8 @@ run aorta-surface  vmtk-test-data/aorta-surface-open-ends.stl "--rmax 9" \
   vmtk-test-data/aorta-centerline.vtp ""
 run cerebral       gmsh-centerline-benchmarks/cerebral.stl "--rmax 3.5" \
   gmsh-centerline-benchmarks/centerlinesCEREBRAL.vtk ""
-run section        cdcvam-samples/sectionS0.1.off "--rmax 8 --grid-step 0.4" - "" "topology only"
+run section        cdcvam-samples/sectionS0.1.off "--rmax 8" - "" "topology only"
+run section-0.4    cdcvam-samples/sectionS0.1.off "--rmax 8 --grid-step 0.4" - "" "topology only"
 run knot           cgal-debian-data/knot1.off "--rmax 0.12" - "" "topology only"
 run neuron         navis-hemibrain/754534424.ply "--rmax 60" \
   navis-hemibrain/754534424.swc "--tolerance 1 --precision-tolerance 1" "tolerance 1 r"

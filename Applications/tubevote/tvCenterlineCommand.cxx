@@ -581,7 +581,7 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--orientation", o.orientation, "Normal orientation: auto (vote), outward (faces counter-clockwise seen "
                                                "from outside; cloud normals point out) or inward (default auto)")
     ->check(CLI::IsMember({ "auto", "outward", "inward" }));
-  c.add_option("--normal-smoothing", o.normalSmoothing, "Normal smoothing radius, mm (default 2 x grid step; 0 disables)");
+  c.add_option("--normal-smoothing", o.normalSmoothing, "Normal smoothing radius, mm (default: the larger of 2 x grid step and r_max / 10; 0 disables)");
   c.add_option("--dilation", o.dilation, "Dilation of the centerline voxels before the geodesic graph, mm (default 2 x grid step)");
   c.add_option("--geodesic-interval", o.geodesicInterval, "Geodesic interval between graph vertices, mm (default 3 x grid step)");
   c.add_option("--start-rule", o.startRule, "Start voxel of each component: accumulation (largest) or radius (largest) "
@@ -801,7 +801,12 @@ RunCenterline(const CenterlineOptions & o)
     points->DisconnectPipeline();
   }
   // Normal smoothing (meshes and clouds with given normals).
-  const double smoothing = o.normalSmoothing >= 0.0 ? o.normalSmoothing : 2.0 * h;
+  // Default radius: 2 grid steps, but at least r_max / 10. On a fine mesh of
+  // a noisy scan (sectionS0.1: 0.21 mm edges, r_max 8 mm) 2 edges are too
+  // few, and the rays from the bumps converge into short sub-surface pieces
+  // that break the axis; a tenth of the largest radius smooths the bumps
+  // without rounding off the tube (Validation.md, case 3).
+  const double smoothing = o.normalSmoothing >= 0.0 ? o.normalSmoothing : std::max(2.0 * h, 0.1 * rmax);
   if (smoothing > 0.0 && (kind == InputKind::Mesh || (kind == InputKind::PointCloud && in.givenNormals)))
   {
     auto smooth = itk::OrientedPointSetNormalSmoothingFilter<PointSet>::New();

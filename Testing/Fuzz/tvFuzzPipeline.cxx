@@ -46,7 +46,9 @@ LLVMFuzzerTestOneInput(const uint8_t * data, size_t size)
   Filter::AccumulationFilterType::SpacingType spacing;
   spacing.Fill(std::isfinite(step) && step > 0.0f ? step : 1.0f);
   filter->GetAccumulationFilter()->SetSpacing(spacing);
-  filter->GetAccumulationFilter()->SetMaximumNumberOfBytes(64.0 * 1024 * 1024);
+  // 16 MiB: grids of a few million voxels at most. At 64 MiB a 16 M-voxel
+  // grid took 28 s per input under ASan, which libFuzzer counts as a hang.
+  filter->GetAccumulationFilter()->SetMaximumNumberOfBytes(16.0 * 1024 * 1024);
   filter->SetNumberOfWorkUnits(1);
   try
   {

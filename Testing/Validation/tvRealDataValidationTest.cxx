@@ -122,23 +122,31 @@ TEST(RealData, CerebralTreeMatchesVMTKCenterlines)
   EXPECT_LE(c.RadiusError, 0.15);
 }
 
-// 3. CDCVAM partial scan of a log, wound inward: one straight axis.
+// 3. CDCVAM partial scan of a log, wound inward: one straight axis, at the
+// defaults (grid step = mean edge, 0.21 mm; normal smoothing r_max / 10) and
+// on a coarser grid. The fine default grid follows the scan's noise a little
+// more (tortuosity 1.08 against 1.05).
 TEST(RealData, PartialScanSectionIsOneStraightAxis)
 {
   REQUIRE_DATA(mesh, "cdcvam-samples", "sectionS0.1.off");
-  double     seconds = 0.0;
-  const auto graph = RunTubeVote("section", mesh, "--rmax 8 --grid-step 0.4", &seconds);
-  ASSERT_TRUE(graph);
-  const auto branches = itk::MeasureBranches(graph.GetPointer());
-  std::cout << "section (" << seconds << " s): " << graph->GetNumberOfVertices() << " vertices, "
-            << branches.size() << " branches, length " << graph->GetTotalLength() << std::endl;
-  EXPECT_EQ(graph->GetNumberOfComponents(), 1u);
-  EXPECT_EQ(graph->GetJunctions().size(), 0u);
-  EXPECT_EQ(graph->GetEndpoints().size(), 2u);
-  ASSERT_EQ(branches.size(), 1u);
-  std::cout << "  tortuosity " << branches[0].Tortuosity << ", mean radius " << branches[0].MeanRadius << std::endl;
-  EXPECT_LE(branches[0].Tortuosity, 1.05);
-  EXPECT_GE(branches[0].Length, 10.0); // the scan is 16.5 mm long
+  for (const auto & run : { std::make_pair(std::string("--rmax 8"), 1.10),
+                            std::make_pair(std::string("--rmax 8 --grid-step 0.4"), 1.05) })
+  {
+    SCOPED_TRACE(run.first);
+    double     seconds = 0.0;
+    const auto graph = RunTubeVote("section", mesh, run.first, &seconds);
+    ASSERT_TRUE(graph);
+    const auto branches = itk::MeasureBranches(graph.GetPointer());
+    std::cout << "section, " << run.first << " (" << seconds << " s): " << graph->GetNumberOfVertices()
+              << " vertices, " << branches.size() << " branches, length " << graph->GetTotalLength() << std::endl;
+    EXPECT_EQ(graph->GetNumberOfComponents(), 1u);
+    EXPECT_EQ(graph->GetJunctions().size(), 0u);
+    EXPECT_EQ(graph->GetEndpoints().size(), 2u);
+    ASSERT_EQ(branches.size(), 1u);
+    std::cout << "  tortuosity " << branches[0].Tortuosity << ", mean radius " << branches[0].MeanRadius << std::endl;
+    EXPECT_LE(branches[0].Tortuosity, run.second);
+    EXPECT_GE(branches[0].Length, 10.0); // the scan is 16.5 mm long
+  }
 }
 
 // 4. CGAL trefoil knot tube: one closed loop.
