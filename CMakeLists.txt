@@ -53,7 +53,12 @@ if(TubeVote_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(TubeVote_USE_SANITIZERS)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Every UB check is fatal except pointer-overflow, which stays recoverable
+  # so that Utilities/ubsan.supp can silence it inside ITK 5.2's
+  # neighbourhood iterators (third-party headers); halt_on_error=1 (see
+  # Utilities/test.sh) still stops on any unsuppressed report.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    -fsanitize-recover=pointer-overflow)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -16,6 +16,11 @@ endif()
 add_library(TubeVote INTERFACE)
 add_library(TubeVote::TubeVote ALIAS TubeVote)
 set(_tv_targets TubeVote)
+if(TubeVote_USE_SANITIZERS)
+  # Libraries compiled with the sanitizers need their runtimes at link time:
+  # a project that links an installed sanitizer build gets the flag too.
+  target_link_options(TubeVote INTERFACE -fsanitize=address,undefined)
+endif()
 foreach(module IN LISTS _tv_modules)
   target_link_libraries(TubeVote INTERFACE TubeVote${module})
   set_target_properties(TubeVote${module} PROPERTIES EXPORT_NAME ${module})

@@ -185,7 +185,8 @@ TEST(CenterlineGraphMeasurements, CurvatureIsExactOnARegularPolygon)
     }
   }
   graph->AddEdge(n - 1, 0);
-  const auto & b = Measure(graph)->GetBranchMeasurements().at(0);
+  const auto   m = Measure(graph); // keep it alive: b refers into it
+  const auto & b = m->GetBranchMeasurements().at(0);
   EXPECT_NEAR(b.MeanCurvature, 1.0 / R, 1e-12);
   EXPECT_NEAR(b.MaximumCurvature, 1.0 / R, 1e-12);
 }
