@@ -29,6 +29,56 @@
 
 namespace itk
 {
+namespace TubeVoteDetail
+{
+/** Maps `bytes` (rounded up to 2 MiB) of zero pages, 2 MiB aligned and
+ * advised MADV_HUGEPAGE; nullptr on failure or where unsupported. */
+inline void *
+MapLazyZero(std::size_t bytes, std::size_t & mappedBytes)
+{
+#if ITK_TUBEVOTE_LAZY_ZERO
+  constexpr std::size_t huge = std::size_t{ 2 } << 20;
+  mappedBytes = (bytes + huge - 1) / huge * huge;
+  void * raw = mmap(nullptr, mappedBytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED)
+  {
+    return nullptr;
+  }
+  const auto        base = reinterpret_cast<std::uintptr_t>(raw);
+  const auto        aligned = (base + huge - 1) / huge * huge;
+  const std::size_t head = aligned - base;
+  if (head > 0)
+  {
+    munmap(raw, head);
+  }
+  if (huge - head > 0)
+  {
+    munmap(reinterpret_cast<void *>(aligned + mappedBytes), huge - head);
+  }
+  void * p = reinterpret_cast<void *>(aligned);
+#  ifdef MADV_HUGEPAGE
+  madvise(p, mappedBytes, MADV_HUGEPAGE);
+#  endif
+  return p;
+#else
+  (void)bytes;
+  mappedBytes = 0;
+  return nullptr;
+#endif
+}
+
+inline void
+UnmapLazyZero(void * p, std::size_t mappedBytes)
+{
+#if ITK_TUBEVOTE_LAZY_ZERO
+  munmap(p, mappedBytes);
+#else
+  (void)p;
+  (void)mappedBytes;
+#endif
+}
+} // namespace TubeVoteDetail
+
 /** \class LazyZeroImageContainer
  * \brief Pixel container whose large buffers are zero pages mapped on demand.
  *
@@ -90,27 +140,9 @@ protected:
     if (std::is_trivially_default_constructible<TElement>::value && std::is_trivially_destructible<TElement>::value &&
         static_cast<std::size_t>(size) >= LazyZeroThreshold / sizeof(TElement))
     {
-      constexpr std::size_t huge = std::size_t{ 2 } << 20;
-      const std::size_t     bytes = (static_cast<std::size_t>(size) * sizeof(TElement) + huge - 1) / huge * huge;
-      void * raw = mmap(nullptr, bytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-      if (raw != MAP_FAILED)
+      std::size_t bytes = 0;
+      if (void * p = TubeVoteDetail::MapLazyZero(static_cast<std::size_t>(size) * sizeof(TElement), bytes))
       {
-        // Trim to a 2 MiB aligned window, so huge pages can back all of it.
-        const auto        base = reinterpret_cast<std::uintptr_t>(raw);
-        const auto        aligned = (base + huge - 1) / huge * huge;
-        const std::size_t head = aligned - base;
-        if (head > 0)
-        {
-          munmap(raw, head);
-        }
-        if (huge - head > 0)
-        {
-          munmap(reinterpret_cast<void *>(aligned + bytes), huge - head);
-        }
-        void * p = reinterpret_cast<void *>(aligned);
-#  ifdef MADV_HUGEPAGE
-        madvise(p, bytes, MADV_HUGEPAGE);
-#  endif
         // Two slots: Reserve() allocates the new buffer before it releases
         // the old one.
         const int slot = m_Mapped[0] == nullptr || m_Mapped[0] != static_cast<void *>(const_cast<LazyZeroImageContainer *>(this)->GetBufferPointer()) ? 0 : 1;
@@ -134,7 +166,7 @@ protected:
       {
         if (this->GetContainerManageMemory())
         {
-          munmap(m_Mapped[slot], m_MappedBytes[slot]);
+          TubeVoteDetail::UnmapLazyZero(m_Mapped[slot], m_MappedBytes[slot]);
         }
         m_Mapped[slot] = nullptr;
         m_MappedBytes[slot] = 0;
@@ -154,55 +186,6 @@ private:
   mutable std::size_t m_MappedBytes[2]{ 0, 0 };
 };
 
-namespace TubeVoteDetail
-{
-/** Maps `bytes` (rounded up to 2 MiB) of zero pages, 2 MiB aligned and
- * advised MADV_HUGEPAGE; nullptr on failure or where unsupported. */
-inline void *
-MapLazyZero(std::size_t bytes, std::size_t & mappedBytes)
-{
-#if ITK_TUBEVOTE_LAZY_ZERO
-  constexpr std::size_t huge = std::size_t{ 2 } << 20;
-  mappedBytes = (bytes + huge - 1) / huge * huge;
-  void * raw = mmap(nullptr, mappedBytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED)
-  {
-    return nullptr;
-  }
-  const auto        base = reinterpret_cast<std::uintptr_t>(raw);
-  const auto        aligned = (base + huge - 1) / huge * huge;
-  const std::size_t head = aligned - base;
-  if (head > 0)
-  {
-    munmap(raw, head);
-  }
-  if (huge - head > 0)
-  {
-    munmap(reinterpret_cast<void *>(aligned + mappedBytes), huge - head);
-  }
-  void * p = reinterpret_cast<void *>(aligned);
-#  ifdef MADV_HUGEPAGE
-  madvise(p, mappedBytes, MADV_HUGEPAGE);
-#  endif
-  return p;
-#else
-  (void)bytes;
-  mappedBytes = 0;
-  return nullptr;
-#endif
-}
-
-inline void
-UnmapLazyZero(void * p, std::size_t mappedBytes)
-{
-#if ITK_TUBEVOTE_LAZY_ZERO
-  munmap(p, mappedBytes);
-#else
-  (void)p;
-  (void)mappedBytes;
-#endif
-}
-} // namespace TubeVoteDetail
 
 /** \class LazyZeroAllocator
  * \brief std::allocator replacement: blocks of at least 4 MiB are lazily

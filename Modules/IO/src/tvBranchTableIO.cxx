@@ -53,18 +53,6 @@ EndTypeName(itk::BranchEndType type)
   return "endpoint";
 }
 
-void
-WriteFile(const std::string & path, const std::string & text)
-{
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out)
-    throw InputError(path, "cannot open file for writing");
-  out << text;
-  out.flush();
-  if (!out)
-    throw InputError(path, "write failed (disk full or file system error)");
-}
-
 std::vector<std::string>
 SplitCSV(const std::string & line)
 {
@@ -176,7 +164,7 @@ WriteBranchTableCSV(const std::vector<itk::BranchMeasurement> & rows, const std:
     }
     text += ',' + std::to_string(m.NumberOfVertices) + ',' + (m.Closed ? "1" : "0") + '\n';
   }
-  WriteFile(path, text);
+  detail::WriteWholeFile(path, text);
 }
 
 void
@@ -196,7 +184,7 @@ WriteComponentTableCSV(const std::vector<itk::ComponentSummary> & rows, const st
     }
     text += '\n';
   }
-  WriteFile(path, text);
+  detail::WriteWholeFile(path, text);
 }
 
 std::vector<itk::BranchMeasurement>

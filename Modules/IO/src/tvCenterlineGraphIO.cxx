@@ -41,22 +41,6 @@ const char * const MarkupsSchema =
   "https://raw.githubusercontent.com/slicer/slicer/master/Modules/Loadable/Markups/Resources/Schema/"
   "markups-schema-v1.0.3.json#";
 
-void
-WriteText(const std::string & path, const std::string & text)
-{
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out)
-  {
-    throw InputError(path, "cannot open file for writing");
-  }
-  out << text;
-  out.flush();
-  if (!out)
-  {
-    throw InputError(path, "write failed (disk full or file system error)");
-  }
-}
-
 Json
 ParseJSONFile(const std::string & path)
 {
@@ -246,7 +230,7 @@ WriteCenterlineGraphJSON(const GraphType & graph, const std::string & path, cons
   summary["numberOfJunctions"] = graph.GetJunctions().size();
   summary["totalLength"] = graph.GetTotalLength();
   root["summary"] = std::move(summary);
-  WriteText(path, root.dump(2) + "\n");
+  detail::WriteWholeFile(path, root.dump(2) + "\n");
 }
 
 itk::CenterlineGraph::Pointer
@@ -415,7 +399,7 @@ WriteCenterlineGraphMarkups(const GraphType & graph, const std::string & path, c
     markups.push_back(std::move(markup));
   }
   root["markups"] = std::move(markups);
-  WriteText(path, root.dump(4) + "\n");
+  detail::WriteWholeFile(path, root.dump(4) + "\n");
 }
 
 // ---------------------------------------------------------------------------
@@ -498,7 +482,7 @@ WriteCenterlineGraphSWC(const GraphType & graph, const std::string & path, const
     out << swcId[v] << " 0 " << vertex.Position[0] << " " << vertex.Position[1] << " " << vertex.Position[2] << " "
         << vertex.Radius << " " << (parent[v] < 0 ? -1 : swcId[parent[v]]) << "\n";
   }
-  WriteText(path, out.str());
+  detail::WriteWholeFile(path, out.str());
 }
 
 std::vector<SWCRow>

@@ -73,6 +73,24 @@ ReadWholeFile(const std::string & path)
   }
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
+
+/** Writes `text` to `path` (truncating); InputError if it cannot be opened
+ * or the write fails. */
+inline void
+WriteWholeFile(const std::string & path, const std::string & text)
+{
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out)
+  {
+    throw InputError(path, "cannot open file for writing");
+  }
+  out << text;
+  out.flush();
+  if (!out)
+  {
+    throw InputError(path, "write failed (disk full or file system error)");
+  }
+}
 } // namespace detail
 } // namespace tubevote
 
