@@ -28,6 +28,7 @@
 #include "tvCenterlineGraphIO.h"
 #include "tvImageIO.h"
 #include "tvInputError.h"
+#include "tvInputKind.h"
 #include "tvInterrupt.h"
 #include "tvLabels.h"
 #include "tvMeshIO.h"
@@ -61,50 +62,6 @@ using VoteFilter = itk::OrientedPointsToCenterlineGraphFilter<PointSet>;
 
 namespace
 {
-enum class InputKind
-{
-  Mesh,
-  PointCloud,
-  Volume
-};
-
-std::string
-Lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-bool
-EndsWith(const std::string & s, const std::string & suffix)
-{
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-InputKind
-Classify(const std::string & path)
-{
-  const std::string p = Lower(path);
-  for (const char * ext : { ".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd" })
-  {
-    if (EndsWith(p, ext))
-    {
-      return InputKind::Volume;
-    }
-  }
-  for (const char * ext : { ".xyz", ".txt", ".pts", ".asc" })
-  {
-    if (EndsWith(p, ext))
-    {
-      return InputKind::PointCloud;
-    }
-  }
-  if (EndsWith(p, ".ply") && IsPointCloudFile(path))
-  {
-    return InputKind::PointCloud;
-  }
-  return InputKind::Mesh;
-}
 
 /** "8G", "512M", "300k" or a plain number of bytes. */
 double
@@ -689,7 +646,7 @@ RunCenterline(const CenterlineOptions & o)
     itk::MultiThreaderBase::SetGlobalMaximumNumberOfThreads(o.threads);
   }
 
-  const InputKind kind = Classify(input);
+  const InputKind kind = ClassifyInput(input);
   if (kind != InputKind::Volume && !o.labelmapOut.empty())
   {
     throw UsageError("--labelmap-out needs a segmented volume input");

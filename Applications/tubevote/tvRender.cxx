@@ -2,6 +2,7 @@
  *  TubeVote command line: pictures (see tvRender.h).
  *=========================================================================*/
 #include "tvRender.h"
+#include "tvInputKind.h"
 
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
@@ -97,17 +98,6 @@ Orthogonal(const Vec3 & v, const Vec3 & d)
   return Sub(v, Scale(d, Dot(v, d)));
 }
 
-std::string
-Lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-bool
-EndsWith(const std::string & s, const std::string & suffix)
-{
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 // Colours (RGB 0..1).
 constexpr double kBackground[3] = { 1.0, 1.0, 1.0 };
@@ -632,10 +622,9 @@ ReadSurfaceForRender(const std::string & path, const VolumeSurfaceOptions & opti
 {
   if (!fs::exists(path))
     throw InputError(path, "no such file");
-  const std::string p = Lower(path);
-  for (const char * ext : { ".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd" })
+  switch (ClassifyInput(path))
   {
-    if (EndsWith(p, ext))
+    case InputKind::Volume:
     {
       auto reader = itk::ImageFileReader<RenderImageType>::New();
       reader->SetFileName(path);
@@ -656,14 +645,11 @@ ReadSurfaceForRender(const std::string & path, const VolumeSurfaceOptions & opti
         throw InputError(path, e.what());
       }
     }
-  }
-  for (const char * ext : { ".xyz", ".txt", ".pts", ".asc" })
-  {
-    if (EndsWith(p, ext))
+    case InputKind::PointCloud:
       return PointsToPolyData(*ReadPointCloud(path));
+    case InputKind::Mesh:
+      break;
   }
-  if (EndsWith(p, ".ply") && IsPointCloudFile(path))
-    return PointsToPolyData(*ReadPointCloud(path));
   return MeshToPolyData(*ReadTriangleMesh(path));
 }
 
