@@ -67,7 +67,11 @@ operator<<(std::ostream & os, const SegmentationToOrientedPointsFilterEnums::For
  * than at a flat boundary) or non-finite are skipped and counted.
  *
  * Only the foreground bounding box plus a margin of 3 Sigma is processed, as
- * a padded mask which is background outside the input image. Points come out
+ * a padded mask which is background outside the input image, and the
+ * Gaussian gradient only on the tiles of that box that hold boundary voxels
+ * (GradientTileSize), each padded by 4 Sigma: the normals need the smoothed
+ * mask near the boundary only, which in a thick tree is a thin shell of its
+ * box. Points come out
  * in slice, row, column order, so the output is identical for any number of
  * work units. Spacing, origin and direction are honoured: all output is in
  * physical space (mm).
@@ -162,6 +166,13 @@ public:
    * times the mean curvature, so positions want less smoothing than normals). */
   itkSetMacro(SubVoxelSigma, double);
   itkGetConstMacro(SubVoxelSigma, double);
+  /** Edge (voxels) of the cubic tiles on which the smoothed gradient is
+   * computed, each with a margin of 4 sigma; only tiles holding boundary
+   * voxels are computed. 0 = the whole padded box at once. The normals agree
+   * with the whole-box computation within 1e-3 (0.06 degrees) for any tile
+   * size (tested). Default: 32. */
+  itkSetMacro(GradientTileSize, unsigned int);
+  itkGetConstMacro(GradientTileSize, unsigned int);
 
   /** Results of the last update. */
   itkGetConstMacro(EffectiveSigma, double);
@@ -205,6 +216,7 @@ private:
   bool               m_SubVoxelPositioning{ false };
   double             m_Sigma{ 0.0 };
   double             m_SubVoxelSigma{ 0.0 };
+  unsigned int       m_GradientTileSize{ 32 };
 
   double                 m_EffectiveSigma{ 0.0 };
   double                 m_EffectiveSubVoxelSigma{ 0.0 };

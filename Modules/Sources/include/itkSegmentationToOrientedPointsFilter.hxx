@@ -8,7 +8,7 @@
 #include "itkSegmentationToOrientedPointsFilter.h"
 
 #include "itkBinaryFillholeImageFilter.h"
-#include "itkCastImageFilter.h"
+#include "itkExtractImageFilter.h"
 #include "itkGradientRecursiveGaussianImageFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
@@ -209,88 +209,19 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::GenerateData()
   }
   this->UpdateProgress(0.35f);
 
-  // 4. Gradient (and, for sub-voxel positions, value) of the smoothed mask.
-  using CastType = CastImageFilter<MaskImageType, RealImageType>;
-  auto cast = CastType::New();
-  cast->SetInput(mask);
-  cast->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  using GradientFilterType = GradientRecursiveGaussianImageFilter<RealImageType, GradientImageType>;
-  auto gradientFilter = GradientFilterType::New();
-  gradientFilter->SetInput(cast->GetOutput());
-  gradientFilter->SetSigma(m_EffectiveSigma);
-  gradientFilter->SetUseImageDirection(true);
-  gradientFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  gradientFilter->Update();
-  const GradientImageType * gradient = gradientFilter->GetOutput();
-  // The Newton step uses a lighter smoothing: the 0.5 level of a smoothed
-  // indicator is displaced inward by about sigma^2 times the curvature.
-  RealImageType::Pointer     smoothed;
-  GradientImageType::Pointer positionGradient;
-  if (m_SubVoxelPositioning)
-  {
-    m_EffectiveSubVoxelSigma = (m_SubVoxelSigma > 0.0) ? m_SubVoxelSigma : 0.5 * m_EffectiveSigma;
-    using SmoothingType = SmoothingRecursiveGaussianImageFilter<RealImageType, RealImageType>;
-    auto smoothing = SmoothingType::New();
-    smoothing->SetInput(cast->GetOutput());
-    smoothing->SetSigma(m_EffectiveSubVoxelSigma);
-    smoothing->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    smoothing->Update();
-    smoothed = smoothing->GetOutput();
-    if (m_EffectiveSubVoxelSigma == m_EffectiveSigma)
-    {
-      positionGradient = gradientFilter->GetOutput();
-    }
-    else
-    {
-      auto lightGradient = GradientFilterType::New();
-      lightGradient->SetInput(cast->GetOutput());
-      lightGradient->SetSigma(m_EffectiveSubVoxelSigma);
-      lightGradient->SetUseImageDirection(true);
-      lightGradient->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-      lightGradient->Update();
-      positionGradient = lightGradient->GetOutput();
-    }
-  }
-  else
-  {
-    m_EffectiveSubVoxelSigma = 0.0;
-  }
-  if (gradient->GetBufferedRegion() != maskRegion || mask->GetBufferedRegion() != maskRegion ||
-      (smoothed && smoothed->GetBufferedRegion() != maskRegion) ||
-      (positionGradient && positionGradient->GetBufferedRegion() != maskRegion))
-  {
-    itkExceptionMacro("Internal error: smoothed mask region " << gradient->GetBufferedRegion()
-                                                              << " differs from the mask region " << maskRegion);
-  }
-  this->UpdateProgress(0.8f);
-
-  // 5. Boundary voxels, collected per slice of the box and concatenated in
-  //    slice order.
-  struct Sample
-  {
-    IndexType             m_Index;
-    std::array<double, 3> m_Point;
-    std::array<float, 3>  m_Normal;
-  };
+  // 4. Boundary voxels, collected per slice of the box and concatenated in
+  //    slice, row, column order.
   struct Slice
   {
-    std::vector<Sample> m_Samples;
-    SizeValueType       m_Foreground{ 0 };
-    SizeValueType       m_Boundary{ 0 };
-    SizeValueType       m_ZeroGradient{ 0 };
+    std::vector<IndexType> m_Boundary;
+    SizeValueType          m_Foreground{ 0 };
   };
-  const SizeValueType        numberOfSlices = box.GetSize(2);
-  std::vector<Slice>         slices(numberOfSlices);
-  const std::uint8_t *       maskBuffer = mask->GetBufferPointer();
-  const auto *               gradientBuffer = gradient->GetBufferPointer();
-  const float *              smoothedBuffer = smoothed ? smoothed->GetBufferPointer() : nullptr;
-  const auto *               positionGradientBuffer = positionGradient ? positionGradient->GetBufferPointer() : nullptr;
-  const OffsetValueType      stride[3] = { 1,
+  const SizeValueType   numberOfSlices = box.GetSize(2);
+  std::vector<Slice>    slices(numberOfSlices);
+  const std::uint8_t *  maskBuffer = mask->GetBufferPointer();
+  const OffsetValueType stride[3] = { 1,
                                       static_cast<OffsetValueType>(maskRegion.GetSize(0)),
                                       static_cast<OffsetValueType>(maskRegion.GetSize(0) * maskRegion.GetSize(1)) };
-  const double               minimumGradient = 1e-3 / m_EffectiveSigma;
-  const double               maximumStep = spacing.GetNorm();
-  const MaskImageType *      maskImage = mask.GetPointer();
   threader->ParallelizeArray(
     0,
     numberOfSlices,
@@ -317,62 +248,191 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::GenerateData()
           {
             boundary = maskBuffer[offset - stride[d]] == 0 || maskBuffer[offset + stride[d]] == 0;
           }
-          if (!boundary)
+          if (boundary)
           {
-            continue;
+            slice.m_Boundary.push_back(idx);
           }
-          ++slice.m_Boundary;
-          const auto & g = gradientBuffer[offset];
-          const double norm = std::sqrt(double(g[0]) * g[0] + double(g[1]) * g[1] + double(g[2]) * g[2]);
-          if (!(norm > minimumGradient) || !std::isfinite(norm))
-          {
-            ++slice.m_ZeroGradient;
-            continue;
-          }
-          Sample     sample;
-          const auto p = maskImage->template TransformIndexToPhysicalPoint<double>(idx);
-          double     step = 0.0;
-          double     stepDirection[3] = { 0.0, 0.0, 0.0 };
-          if (smoothedBuffer != nullptr)
-          {
-            // Newton step along the light gradient onto the 0.5 iso-surface.
-            const auto & h = positionGradientBuffer[offset];
-            const double hNorm = std::sqrt(double(h[0]) * h[0] + double(h[1]) * h[1] + double(h[2]) * h[2]);
-            if (hNorm > 1e-3 / m_EffectiveSubVoxelSigma && std::isfinite(hNorm))
-            {
-              step = (0.5 - static_cast<double>(smoothedBuffer[offset])) / hNorm;
-              step = std::max(-maximumStep, std::min(maximumStep, step));
-              for (unsigned int d = 0; d < 3; ++d)
-              {
-                stepDirection[d] = h[d] / hNorm;
-              }
-            }
-          }
-          sample.m_Index = idx;
-          for (unsigned int d = 0; d < 3; ++d)
-          {
-            const double unit = g[d] / norm;
-            sample.m_Normal[d] = static_cast<float>(unit);
-            sample.m_Point[d] = p[d] + step * stepDirection[d];
-          }
-          slice.m_Samples.push_back(sample);
         }
       }
     },
     nullptr);
-  this->UpdateProgress(0.95f);
-
-  // 6. Output in slice order.
-  SizeValueType total = 0;
-  SizeValueType foregroundAfter = 0;
-  for (const Slice & slice : slices)
+  std::vector<IndexType> boundaryVoxels;
+  SizeValueType          foregroundAfter = 0;
+  for (Slice & slice : slices)
   {
-    total += slice.m_Samples.size();
     foregroundAfter += slice.m_Foreground;
-    m_NumberOfBoundaryVoxels += slice.m_Boundary;
-    m_NumberOfZeroGradientVoxels += slice.m_ZeroGradient;
+    boundaryVoxels.insert(boundaryVoxels.end(), slice.m_Boundary.begin(), slice.m_Boundary.end());
+    slice.m_Boundary = std::vector<IndexType>();
   }
+  m_NumberOfBoundaryVoxels = boundaryVoxels.size();
   m_NumberOfFilledVoxels = foregroundAfter - foregroundCount;
+  this->UpdateProgress(0.4f);
+
+  // 5. Gradient (and, for sub-voxel positions, value) of the smoothed mask at
+  //    the boundary voxels, tile by tile (GradientTileSize): the normals need
+  //    the smoothed mask only near the boundary, a thin shell of a
+  //    thick-walled box. Each tile holding boundary voxels is cut out of the
+  //    padded mask with a margin of 4 sigma (clipped to the padded mask, whose
+  //    own edges are background as before) and smoothed on its own. The
+  //    recursive filter extends a line by its end value; the error this makes
+  //    at the tile core, where the true neighbours were cut off, decays with
+  //    the filter's exponential tail: under 1e-3 of a unit normal (0.06
+  //    degrees) at 4 sigma, even for 3-voxel tiles (tested). The tile images
+  //    stay small (no full-box float and vector images, a 512^3 mask: 1.2 GB
+  //    less), and the tiles depend on the box only, not on the work units.
+  m_EffectiveSubVoxelSigma =
+    m_SubVoxelPositioning ? ((m_SubVoxelSigma > 0.0) ? m_SubVoxelSigma : 0.5 * m_EffectiveSigma) : 0.0;
+  const double largestSigma = std::max(m_EffectiveSigma, m_EffectiveSubVoxelSigma);
+  using SizeType = typename InputImageType::SizeType;
+  IndexType    numberOfTiles;
+  SizeType     tileSize;
+  SizeType     tileMargin;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    tileSize[d] = (m_GradientTileSize > 0) ? m_GradientTileSize : box.GetSize(d);
+    numberOfTiles[d] = static_cast<IndexValueType>((box.GetSize(d) + tileSize[d] - 1) / tileSize[d]);
+    tileMargin[d] = static_cast<SizeValueType>(std::ceil(4.0 * largestSigma / spacing[d])) + 1;
+  }
+  auto tileOf = [&](const IndexType & idx) {
+    SizeValueType id = 0;
+    for (int d = 2; d >= 0; --d)
+    {
+      id = id * static_cast<SizeValueType>(numberOfTiles[d]) +
+           static_cast<SizeValueType>(idx[d] - box.GetIndex(d)) / tileSize[d];
+    }
+    return id;
+  };
+  // Boundary voxels grouped by tile; within a tile they keep their order.
+  std::vector<SizeValueType> byTile(boundaryVoxels.size());
+  for (SizeValueType i = 0; i < byTile.size(); ++i)
+  {
+    byTile[i] = i;
+  }
+  std::stable_sort(byTile.begin(), byTile.end(), [&](SizeValueType a, SizeValueType b) {
+    return tileOf(boundaryVoxels[a]) < tileOf(boundaryVoxels[b]);
+  });
+  std::vector<SizeValueType> tileStarts;
+  for (SizeValueType i = 0; i < byTile.size(); ++i)
+  {
+    if (i == 0 || tileOf(boundaryVoxels[byTile[i]]) != tileOf(boundaryVoxels[byTile[i - 1]]))
+    {
+      tileStarts.push_back(i);
+    }
+  }
+  tileStarts.push_back(byTile.size());
+
+  std::vector<OutputNormalType> normals(boundaryVoxels.size());
+  std::vector<OutputPointType>  points(boundaryVoxels.size());
+  std::vector<bool>             valid(boundaryVoxels.size(), false);
+  const double                  minimumGradient = 1e-3 / m_EffectiveSigma;
+  const double                  maximumStep = spacing.GetNorm();
+  using ExtractType = ExtractImageFilter<MaskImageType, RealImageType>;
+  using GradientFilterType = GradientRecursiveGaussianImageFilter<RealImageType, GradientImageType>;
+  using SmoothingType = SmoothingRecursiveGaussianImageFilter<RealImageType, RealImageType>;
+  const SizeValueType numberOfTileGroups = tileStarts.size() - 1;
+  for (SizeValueType t = 0; t < numberOfTileGroups; ++t)
+  {
+    // The tile: its core (clipped to the box) plus the margin, inside the
+    // padded mask.
+    const IndexType & first = boundaryVoxels[byTile[tileStarts[t]]];
+    RegionType        tile;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const IndexValueType core =
+        box.GetIndex(d) + static_cast<IndexValueType>(((first[d] - box.GetIndex(d)) / tileSize[d]) * tileSize[d]);
+      const IndexValueType coreEnd =
+        std::min<IndexValueType>(core + static_cast<IndexValueType>(tileSize[d]), box.GetUpperIndex()[d] + 1);
+      const IndexValueType lo =
+        std::max<IndexValueType>(core - static_cast<IndexValueType>(tileMargin[d]), maskRegion.GetIndex(d));
+      const IndexValueType hi = std::min<IndexValueType>(coreEnd + static_cast<IndexValueType>(tileMargin[d]),
+                                                         maskRegion.GetUpperIndex()[d] + 1);
+      tile.SetIndex(d, lo);
+      tile.SetSize(d, static_cast<SizeValueType>(hi - lo));
+    }
+    auto extract = ExtractType::New();
+    extract->SetInput(mask);
+    extract->SetExtractionRegion(tile);
+    extract->SetDirectionCollapseToSubmatrix();
+    extract->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    auto gradientFilter = GradientFilterType::New();
+    gradientFilter->SetInput(extract->GetOutput());
+    gradientFilter->SetSigma(m_EffectiveSigma);
+    gradientFilter->SetUseImageDirection(true);
+    gradientFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    gradientFilter->Update();
+    const GradientImageType * gradient = gradientFilter->GetOutput();
+    // The Newton step uses a lighter smoothing: the 0.5 level of a smoothed
+    // indicator is displaced inward by about sigma^2 times the curvature.
+    typename RealImageType::Pointer     smoothed;
+    typename GradientImageType::Pointer positionGradient;
+    if (m_SubVoxelPositioning)
+    {
+      auto smoothing = SmoothingType::New();
+      smoothing->SetInput(extract->GetOutput());
+      smoothing->SetSigma(m_EffectiveSubVoxelSigma);
+      smoothing->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+      smoothing->Update();
+      smoothed = smoothing->GetOutput();
+      if (m_EffectiveSubVoxelSigma == m_EffectiveSigma)
+      {
+        positionGradient = gradientFilter->GetOutput();
+      }
+      else
+      {
+        auto lightGradient = GradientFilterType::New();
+        lightGradient->SetInput(extract->GetOutput());
+        lightGradient->SetSigma(m_EffectiveSubVoxelSigma);
+        lightGradient->SetUseImageDirection(true);
+        lightGradient->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+        lightGradient->Update();
+        positionGradient = lightGradient->GetOutput();
+      }
+    }
+    for (SizeValueType k = tileStarts[t]; k < tileStarts[t + 1]; ++k)
+    {
+      const SizeValueType i = byTile[k];
+      const IndexType &   idx = boundaryVoxels[i];
+      const auto &        g = gradient->GetPixel(idx);
+      const double        norm = std::sqrt(double(g[0]) * g[0] + double(g[1]) * g[1] + double(g[2]) * g[2]);
+      if (!(norm > minimumGradient) || !std::isfinite(norm))
+      {
+        continue;
+      }
+      const auto p = mask->template TransformIndexToPhysicalPoint<double>(idx);
+      double     step = 0.0;
+      double     stepDirection[3] = { 0.0, 0.0, 0.0 };
+      if (smoothed)
+      {
+        // Newton step along the light gradient onto the 0.5 iso-surface.
+        const auto & h = positionGradient->GetPixel(idx);
+        const double hNorm = std::sqrt(double(h[0]) * h[0] + double(h[1]) * h[1] + double(h[2]) * h[2]);
+        if (hNorm > 1e-3 / m_EffectiveSubVoxelSigma && std::isfinite(hNorm))
+        {
+          step = (0.5 - static_cast<double>(smoothed->GetPixel(idx))) / hNorm;
+          step = std::max(-maximumStep, std::min(maximumStep, step));
+          for (unsigned int d = 0; d < 3; ++d)
+          {
+            stepDirection[d] = h[d] / hNorm;
+          }
+        }
+      }
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        normals[i][d] = static_cast<typename OutputNormalType::ValueType>(static_cast<float>(g[d] / norm));
+        points[i][d] = static_cast<typename OutputPointType::ValueType>(p[d] + step * stepDirection[d]);
+      }
+      valid[i] = true;
+    }
+    this->UpdateProgress(0.4f + 0.55f * static_cast<float>(t + 1) / static_cast<float>(numberOfTileGroups));
+  }
+
+  // 6. Output in slice, row, column order.
+  SizeValueType total = 0;
+  for (const bool v : valid)
+  {
+    total += v ? 1 : 0;
+  }
+  m_NumberOfZeroGradientVoxels = m_NumberOfBoundaryVoxels - total;
   if (total == 0)
   {
     itkExceptionMacro("All " << m_NumberOfBoundaryVoxels << " boundary voxels have a vanishing gradient at sigma "
@@ -384,23 +444,15 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::GenerateData()
   outNormals->Reserve(total);
   m_VoxelIndices.reserve(total);
   SizeValueType id = 0;
-  for (Slice & slice : slices)
+  for (SizeValueType i = 0; i < boundaryVoxels.size(); ++i)
   {
-    for (const Sample & sample : slice.m_Samples)
+    if (valid[i])
     {
-      OutputPointType  p;
-      OutputNormalType n;
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        p[d] = static_cast<typename OutputPointType::ValueType>(sample.m_Point[d]);
-        n[d] = static_cast<typename OutputNormalType::ValueType>(sample.m_Normal[d]);
-      }
-      outPoints->SetElement(id, p);
-      outNormals->SetElement(id, n);
-      m_VoxelIndices.push_back(sample.m_Index);
+      outPoints->SetElement(id, points[i]);
+      outNormals->SetElement(id, normals[i]);
+      m_VoxelIndices.push_back(boundaryVoxels[i]);
       ++id;
     }
-    slice.m_Samples = std::vector<Sample>();
   }
   OutputPointSetType * output = this->GetOutput();
   output->SetPoints(outPoints);
@@ -421,6 +473,7 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::PrintSelf(std:
   os << indent << "SubVoxelPositioning: " << m_SubVoxelPositioning << std::endl;
   os << indent << "Sigma: " << m_Sigma << std::endl;
   os << indent << "SubVoxelSigma: " << m_SubVoxelSigma << std::endl;
+  os << indent << "GradientTileSize: " << m_GradientTileSize << std::endl;
   os << indent << "EffectiveSigma: " << m_EffectiveSigma << std::endl;
   os << indent << "EffectiveSubVoxelSigma: " << m_EffectiveSubVoxelSigma << std::endl;
   os << indent << "NumberOfBoundaryVoxels: " << m_NumberOfBoundaryVoxels << std::endl;

@@ -416,3 +416,57 @@ TEST(SegmentationToOrientedPointsFilter, BadInputsThrow)
     EXPECT_THROW(filter->Update(), itk::ExceptionObject);
   }
 }
+
+TEST(SegmentationToOrientedPointsFilter, TiledGradientAgreesWithTheWholeBox)
+{
+  // A lumpy shape (a ball with two off-centre bumps) on the rotated
+  // anisotropic grid; tiles of 3 and 8 voxels cut it into many pieces, the
+  // default of 32 leaves it whole; 0 is the whole padded box at once.
+  const PhysicalPoint c = GridCentre();
+  VectorType          shift;
+  shift[0] = 4.0;
+  shift[1] = -2.0;
+  shift[2] = 1.0;
+  const PhysicalPoint b1 = c + shift;
+  const PhysicalPoint b2 = c - shift * 0.8;
+  auto image = MakeImage<LabelImageType>([&](const PhysicalPoint & p) -> unsigned char {
+    return (p.EuclideanDistanceTo(c) < 5.0 || p.EuclideanDistanceTo(b1) < 3.0 || p.EuclideanDistanceTo(b2) < 2.5) ? 1 : 0;
+  });
+  for (const bool subVoxel : { false, true })
+  {
+    PointSetType::Pointer reference;
+    for (const unsigned int tile : { 0u, 3u, 8u, 32u })
+    {
+      auto filter = FilterType::New();
+      filter->SetInput(image);
+      filter->SetSubVoxelPositioning(subVoxel);
+      filter->SetGradientTileSize(tile);
+      EXPECT_EQ(filter->GetGradientTileSize(), tile);
+      filter->Update();
+      PointSetType::Pointer out = filter->GetOutput();
+      out->DisconnectPipeline();
+      if (!reference)
+      {
+        reference = out;
+        ASSERT_GT(out->GetNumberOfPoints(), 500u);
+        continue;
+      }
+      ASSERT_EQ(out->GetNumberOfPoints(), reference->GetNumberOfPoints()) << "tile " << tile;
+      double worstNormal = 0.0;
+      double worstPoint = 0.0;
+      for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
+      {
+        worstPoint = std::max(worstPoint, ToPoint(out->GetPoint(i)).EuclideanDistanceTo(ToPoint(reference->GetPoint(i))));
+        const auto & n = out->GetPointData()->ElementAt(i);
+        const auto & m = reference->GetPointData()->ElementAt(i);
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          worstNormal = std::max(worstNormal, std::abs(double(n[d]) - double(m[d])));
+        }
+      }
+      // Measured: 7.6e-4 and 4e-6 mm for 3-voxel tiles, 0 for 32.
+      EXPECT_LT(worstNormal, 1e-3) << "tile " << tile << " sub-voxel " << subVoxel;
+      EXPECT_LT(worstPoint, 1e-3) << "mm, tile " << tile << " sub-voxel " << subVoxel;
+    }
+  }
+}
