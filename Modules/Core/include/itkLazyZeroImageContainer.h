@@ -14,6 +14,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -31,14 +33,123 @@ namespace itk
 {
 namespace TubeVoteDetail
 {
+/** Released mappings kept for reuse by MapLazyZero of the same mapped size.
+ *
+ * Why: on the project's VMs a page the process has not had before costs far
+ * more than rewriting a resident one (the kernel clears it and the hypervisor
+ * backs it on first touch: about 0.5 GB/s, even for a read, as these kernels
+ * map no shared zero page; memset of a resident page runs at several GB/s),
+ * and a run allocates the same few image sizes again and again (the
+ * crop-sized working images of the vote and the graph, the three full-grid
+ * maps pasted and written one after the other).
+ *
+ * Never raises the peak: a request that finds no cached mapping of its size
+ * first unmaps cached ones, oldest first, until at least its own size is
+ * released (or none is left), so the resident total never exceeds the
+ * largest it would have reached without the cache. At most MaximumBytes are
+ * kept; Release() unmaps everything (ScopedLazyZeroImageContainers does when
+ * its last scope ends). Thread-safe. */
+class LazyZeroCache
+{
+public:
+  static constexpr std::size_t MaximumBytes = std::size_t{ 4 } << 30;
+
+  static LazyZeroCache &
+  Instance()
+  {
+    // Never destroyed: images released by static destructors may still
+    // come back here.
+    static auto * cache = new LazyZeroCache;
+    return *cache;
+  }
+
+  /** A cached mapping of exactly mappedBytes, or nullptr after releasing
+   * at least mappedBytes of others. */
+  void *
+  Take(std::size_t mappedBytes)
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    for (auto it = m_Entries.begin(); it != m_Entries.end(); ++it)
+    {
+      if (it->second == mappedBytes)
+      {
+        void * p = it->first;
+        m_Bytes -= it->second;
+        m_Entries.erase(it);
+        return p;
+      }
+    }
+    std::size_t released = 0;
+    while (released < mappedBytes && !m_Entries.empty())
+    {
+      released += m_Entries.front().second;
+      Unmap(m_Entries.front());
+    }
+    return nullptr;
+  }
+
+  void
+  Give(void * p, std::size_t mappedBytes)
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    m_Entries.emplace_back(p, mappedBytes);
+    m_Bytes += mappedBytes;
+    while (m_Bytes > MaximumBytes)
+    {
+      Unmap(m_Entries.front());
+    }
+  }
+
+  void
+  Release()
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    while (!m_Entries.empty())
+    {
+      Unmap(m_Entries.front());
+    }
+  }
+
+  std::size_t
+  GetCachedBytes()
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    return m_Bytes;
+  }
+
+private:
+  LazyZeroCache() = default;
+  // Unmaps `entry`, which must be m_Entries.front(), and drops it.
+  void
+  Unmap(const std::pair<void *, std::size_t> & entry)
+  {
+#if ITK_TUBEVOTE_LAZY_ZERO
+    munmap(entry.first, entry.second);
+#endif
+    m_Bytes -= entry.second;
+    m_Entries.pop_front();
+  }
+
+  std::mutex                                   m_Mutex;
+  std::deque<std::pair<void *, std::size_t>>   m_Entries;
+  std::size_t                                  m_Bytes{ 0 };
+};
+
 /** Maps `bytes` (rounded up to 2 MiB) of zero pages, 2 MiB aligned and
- * advised MADV_HUGEPAGE; nullptr on failure or where unsupported. */
+ * advised MADV_HUGEPAGE; nullptr on failure or where unsupported. A mapping
+ * of the same size released earlier is reused (LazyZeroCache) and its first
+ * `bytes` cleared. */
 inline void *
 MapLazyZero(std::size_t bytes, std::size_t & mappedBytes)
 {
 #if ITK_TUBEVOTE_LAZY_ZERO
   constexpr std::size_t huge = std::size_t{ 2 } << 20;
   mappedBytes = (bytes + huge - 1) / huge * huge;
+  if (void * cached = LazyZeroCache::Instance().Take(mappedBytes))
+  {
+    std::memset(cached, 0, bytes);
+    return cached;
+  }
   void * raw = mmap(nullptr, mappedBytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED)
   {
@@ -67,11 +178,12 @@ MapLazyZero(std::size_t bytes, std::size_t & mappedBytes)
 #endif
 }
 
+/** Releases a mapping of MapLazyZero, into LazyZeroCache for reuse. */
 inline void
 UnmapLazyZero(void * p, std::size_t mappedBytes)
 {
 #if ITK_TUBEVOTE_LAZY_ZERO
-  munmap(p, mappedBytes);
+  LazyZeroCache::Instance().Give(p, mappedBytes);
 #else
   (void)p;
   (void)mappedBytes;
@@ -337,6 +449,7 @@ public:
     {
       ObjectFactoryBase::UnRegisterFactory(Factory());
       Factory() = nullptr;
+      TubeVoteDetail::LazyZeroCache::Instance().Release();
     }
   }
   ScopedLazyZeroImageContainers(const ScopedLazyZeroImageContainers &) = delete;

@@ -1,0 +1,121 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#include "itkLazyZeroImageContainer.h"
+
+#include "itkImage.h"
+#include "itkImageRegionConstIterator.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace
+{
+using ImageType = itk::Image<float, 3>;
+
+// 160^3 floats: 15.6 MiB, above the 4 MiB threshold of the mapped buffers.
+ImageType::Pointer
+MakeImage(itk::SizeValueType edge = 160)
+{
+  auto image = ImageType::New();
+  image->SetRegions(ImageType::SizeType{ { edge, edge, edge } });
+  itk::AllocateLazyZero(image.GetPointer());
+  return image;
+}
+
+bool
+AllZero(const ImageType * image)
+{
+  for (itk::ImageRegionConstIterator<ImageType> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() != 0.0f)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+#if ITK_TUBEVOTE_LAZY_ZERO
+TEST(LazyZeroImageContainer, ReusedBuffersComeBackZero)
+{
+  auto & cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
+  cache.Release();
+  const void * first = nullptr;
+  {
+    auto image = MakeImage();
+    ASSERT_TRUE(AllZero(image));
+    first = image->GetBufferPointer();
+    image->FillBuffer(7.0f);
+  }
+  // Released into the cache, not unmapped.
+  EXPECT_GE(cache.GetCachedBytes(), std::size_t{ 160 * 160 * 160 * 4 });
+  auto again = MakeImage();
+  EXPECT_EQ(static_cast<const void *>(again->GetBufferPointer()), first) << "the same mapping is reused";
+  EXPECT_TRUE(AllZero(again)) << "a reused buffer is cleared";
+  EXPECT_EQ(cache.GetCachedBytes(), 0u);
+}
+
+TEST(LazyZeroImageContainer, AMissReleasesAtLeastItsOwnSizeFirst)
+{
+  // The cache must never raise the peak: a request it cannot serve unmaps
+  // cached buffers of at least its own size before mapping a new one.
+  auto & cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
+  cache.Release();
+  {
+    auto a = MakeImage(160); // 15.6 MiB -> 16 MiB mapped
+    auto b = MakeImage(160);
+  }
+  EXPECT_EQ(cache.GetCachedBytes(), std::size_t{ 32 } << 20);
+  auto c = MakeImage(200); // 30.5 MiB -> 32 MiB: no match
+  EXPECT_EQ(cache.GetCachedBytes(), 0u) << "both cached buffers were released for the 32 MiB request";
+  EXPECT_TRUE(AllZero(c));
+  c = nullptr;
+  EXPECT_EQ(cache.GetCachedBytes(), std::size_t{ 32 } << 20);
+  {
+    // While a scope is open nothing changes; its end releases the cache.
+    itk::ScopedLazyZeroImageContainers scope;
+    EXPECT_EQ(cache.GetCachedBytes(), std::size_t{ 32 } << 20);
+  }
+  EXPECT_EQ(cache.GetCachedBytes(), 0u);
+}
+
+TEST(LazyZeroImageContainer, VectorAllocatorReusesAndClears)
+{
+  auto & cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
+  cache.Release();
+  const std::size_t n = std::size_t{ 3 } << 20; // 12 MiB of uint32
+  const void *      first = nullptr;
+  {
+    std::vector<std::uint32_t, itk::LazyZeroAllocator<std::uint32_t>> v(n, 5u);
+    first = v.data();
+  }
+  std::vector<std::uint32_t, itk::LazyZeroAllocator<std::uint32_t>> w(n);
+  EXPECT_EQ(static_cast<const void *>(w.data()), first);
+  for (std::size_t i = 0; i < n; i += 4099)
+  {
+    ASSERT_EQ(w[i], 0u) << i;
+  }
+}
+#endif
+
+TEST(LazyZeroImageContainer, ImagesAreZeroWithAndWithoutTheScope)
+{
+  {
+    itk::ScopedLazyZeroImageContainers scope;
+    for (int round = 0; round < 3; ++round)
+    {
+      auto image = ImageType::New();
+      image->SetRegions(ImageType::SizeType{ { 170, 150, 130 } });
+      image->Allocate(true);
+      ASSERT_TRUE(AllZero(image)) << "round " << round;
+      image->FillBuffer(-1.0f);
+    }
+  }
+  auto image = MakeImage(100);
+  EXPECT_TRUE(AllZero(image));
+}
