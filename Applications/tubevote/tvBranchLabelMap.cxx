@@ -39,43 +39,6 @@ ForegroundRuleFromOptions(const CenterlineOptions & o)
   return rule;
 }
 
-itk::ImageRegion<3>
-ForegroundBoundingRegion(const VolumeImageType * volume, const ForegroundRule & rule)
-{
-  const auto    region = volume->GetBufferedRegion();
-  itk::Index<3> lo, hi;
-  lo.Fill(std::numeric_limits<itk::IndexValueType>::max());
-  hi.Fill(std::numeric_limits<itk::IndexValueType>::min());
-  bool                                               any = false;
-  itk::ImageRegionConstIteratorWithIndex<VolumeImageType> it(volume, region);
-  for (; !it.IsAtEnd(); ++it)
-  {
-    if (rule.Inside(it.Get()))
-    {
-      const auto & idx = it.GetIndex();
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], idx[k]);
-        hi[k] = std::max(hi[k], idx[k]);
-      }
-      any = true;
-    }
-  }
-  itk::ImageRegion<3> box;
-  if (!any)
-  {
-    box.SetIndex(region.GetIndex());
-    box.SetSize({ { 0, 0, 0 } });
-    return box;
-  }
-  for (int k = 0; k < 3; ++k)
-  {
-    box.SetIndex(k, lo[k]);
-    box.SetSize(k, static_cast<itk::SizeValueType>(hi[k] - lo[k] + 1));
-  }
-  return box;
-}
-
 BranchLabelImageType::Pointer
 MakeBranchLabelMap(const VolumeImageType *      volume,
                    const ForegroundRule &       rule,

@@ -7,6 +7,10 @@
 
 #include "itkCenterlineGraph.h"
 #include "itkImage.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+
+#include <algorithm>
+#include <limits>
 
 #include <cstdint>
 
@@ -52,10 +56,46 @@ ForegroundRuleFromOptions(const CenterlineOptions & options);
 using VolumeImageType = itk::Image<float, 3>;
 using BranchLabelImageType = itk::Image<uint16_t, 3>;
 
-/** Smallest index region holding every foreground voxel; an empty region
- * (size 0) when there is none. One pass, no allocation. */
+/** Smallest index region holding every foreground voxel of the buffered
+ * region; an empty region (size 0) when there is none. One pass, no
+ * allocation. Any scalar pixel type (compared as float, as the rule). */
+template <typename TImage>
 itk::ImageRegion<3>
-ForegroundBoundingRegion(const VolumeImageType * volume, const ForegroundRule & rule);
+ForegroundBoundingRegion(const TImage * volume, const ForegroundRule & rule)
+{
+  const auto    region = volume->GetBufferedRegion();
+  itk::Index<3> lo, hi;
+  lo.Fill(std::numeric_limits<itk::IndexValueType>::max());
+  hi.Fill(std::numeric_limits<itk::IndexValueType>::min());
+  bool                                           any = false;
+  itk::ImageRegionConstIteratorWithIndex<TImage> it(volume, region);
+  for (; !it.IsAtEnd(); ++it)
+  {
+    if (rule.Inside(static_cast<float>(it.Get())))
+    {
+      const auto & idx = it.GetIndex();
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], idx[k]);
+        hi[k] = std::max(hi[k], idx[k]);
+      }
+      any = true;
+    }
+  }
+  itk::ImageRegion<3> box;
+  if (!any)
+  {
+    box.SetIndex(region.GetIndex());
+    box.SetSize({ { 0, 0, 0 } });
+    return box;
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    box.SetIndex(k, lo[k]);
+    box.SetSize(k, static_cast<itk::SizeValueType>(hi[k] - lo[k] + 1));
+  }
+  return box;
+}
 
 /** \brief The branch label map: an image on the volume's grid (same size,
  * spacing, origin, direction) where each foreground voxel holds 1 + the id of

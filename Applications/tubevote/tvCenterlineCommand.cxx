@@ -22,6 +22,7 @@
 #include "itkOrientedPointsToCenterlineGraphFilter.h"
 #include "itkPointCloudNormalEstimationFilter.h"
 #include "itkSegmentationToOrientedPointsFilter.h"
+#include "itkRegionOfInterestImageFilter.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 #include "tvBranchLabelMap.h"
 #include "tvBranchTableIO.h"
@@ -154,7 +155,8 @@ struct LoadedInput
   std::vector<double>         weights;    // face areas for the normal smoothing
   std::size_t                 numberOfFaces{ 0 };
   double                      gridStep{ 0.0 };
-  FloatImage::Pointer         volume;     // volumes only: the reference grid
+  FloatImage::Pointer         grid;       // volumes only: the input's grid (no pixels)
+  FloatImage::Pointer         volume;     // volumes only: the foreground box, as float
   double                      automaticRadius{ 0.0 };
   std::vector<std::string>    notes;
 };
@@ -242,6 +244,46 @@ LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReport
   }
 }
 
+/** Reads the volume in its own pixel type, keeps its grid as in.grid
+ * (information only, no pixels) and, as float, only the foreground's
+ * bounding box plus one voxel (clipped to the image) as in.volume, with its
+ * own origin. Outside that box every voxel is background, which is also what
+ * the boundary filter assumes outside its input, so the boundary points are
+ * the same; a 512^3 uint8 mask costs its 128 MB instead of 128 MB plus a
+ * 512 MB float copy whose background nobody reads. */
+template <typename TPixel>
+void
+ReadForegroundBox(const std::string & path, const CenterlineOptions & o, LoadedInput & in)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  auto reader = itk::ImageFileReader<ImageType>::New();
+  reader->SetFileName(path);
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw InputError(path, std::string("cannot read the image: ") + e.GetDescription());
+  }
+  const ImageType * image = reader->GetOutput();
+  in.grid = FloatImage::New();
+  in.grid->CopyInformation(image);
+  in.grid->SetRegions(image->GetLargestPossibleRegion()); // never allocated
+  auto box = ForegroundBoundingRegion(image, ForegroundRuleFromOptions(o));
+  if (box.GetNumberOfPixels() == 0)
+  {
+    throw InputError(path, "the foreground is empty: no voxel matches the label or threshold");
+  }
+  box.PadByRadius(1);
+  box.Crop(image->GetLargestPossibleRegion());
+  auto roi = itk::RegionOfInterestImageFilter<ImageType, FloatImage>::New();
+  roi->SetInput(image);
+  roi->SetRegionOfInterest(box);
+  roi->Update();
+  in.volume = roi->GetOutput();
+}
+
 void
 LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter & steps, LoadedInput & in)
 {
@@ -280,17 +322,30 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
   {
     throw UsageError(path + ": a floating-point image needs --threshold X (and --inside below|above)");
   }
-  auto reader = itk::ImageFileReader<FloatImage>::New();
-  reader->SetFileName(path);
-  try
+  switch (component)
   {
-    reader->Update();
+    case itk::IOComponentEnum::UCHAR:
+      ReadForegroundBox<uint8_t>(path, o, in);
+      break;
+    case itk::IOComponentEnum::CHAR:
+      ReadForegroundBox<int8_t>(path, o, in);
+      break;
+    case itk::IOComponentEnum::USHORT:
+      ReadForegroundBox<uint16_t>(path, o, in);
+      break;
+    case itk::IOComponentEnum::SHORT:
+      ReadForegroundBox<int16_t>(path, o, in);
+      break;
+    case itk::IOComponentEnum::UINT:
+      ReadForegroundBox<uint32_t>(path, o, in);
+      break;
+    case itk::IOComponentEnum::INT:
+      ReadForegroundBox<int32_t>(path, o, in);
+      break;
+    default: // float, double and 64-bit integers: as float
+      ReadForegroundBox<float>(path, o, in);
+      break;
   }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw InputError(path, std::string("cannot read the image: ") + e.GetDescription());
-  }
-  in.volume = reader->GetOutput();
   steps.End();
 
   using Segmentation = itk::SegmentationToOrientedPointsFilter<FloatImage, PointSet>;
@@ -337,7 +392,7 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
     // (tvBranchLabelMap.h): a 512^3 volume with a small object stays small.
     using Mask = itk::Image<uint8_t, 3>;
     const ForegroundRule rule = ForegroundRuleFromOptions(o);
-    auto                 box = ForegroundBoundingRegion(in.volume, rule);
+    auto                 box = ForegroundBoundingRegion(in.volume.GetPointer(), rule);
     if (box.GetNumberOfPixels() == 0)
     {
       throw InputError(path, "the foreground is empty: no voxel matches the label or threshold");
@@ -412,6 +467,8 @@ ResidentBytes(double & current, double & peak)
     else if (line.rfind("VmHWM:", 0) == 0 && std::istringstream(line.substr(6)) >> kib)
       peak = 1024.0 * kib;
   }
+  // Released image buffers kept for reuse are resident but free.
+  current = std::max(0.0, current - static_cast<double>(itk::TubeVoteDetail::LazyZeroCache::Instance().GetCachedBytes()));
 }
 
 /** Peak-memory estimate of the rest of the run, checked against the budget
@@ -786,7 +843,7 @@ RunCenterline(const CenterlineOptions & o)
   {
     // The image's own grid, cropped to the points plus the ray length.
     const double dacc = accumulation->GetEffectiveAccumulationDistance();
-    const auto   region = in.volume->GetLargestPossibleRegion();
+    const auto   region = in.grid->GetLargestPossibleRegion();
     itk::Index<3> lo, hi;
     lo.Fill(itk::NumericTraits<itk::IndexValueType>::max());
     hi.Fill(itk::NumericTraits<itk::IndexValueType>::NonpositiveMin());
@@ -796,7 +853,7 @@ RunCenterline(const CenterlineOptions & o)
       for (int k = 0; k < 3; ++k)
         p[k] = it.Value()[k];
       itk::Index<3> idx;
-      in.volume->TransformPhysicalPointToIndex(p, idx);
+      in.grid->TransformPhysicalPointToIndex(p, idx);
       for (int k = 0; k < 3; ++k)
       {
         lo[k] = std::min(lo[k], idx[k]);
@@ -806,16 +863,16 @@ RunCenterline(const CenterlineOptions & o)
     itk::ImageRegion<3> crop;
     for (int k = 0; k < 3; ++k)
     {
-      const auto margin = static_cast<itk::IndexValueType>(std::ceil(dacc / in.volume->GetSpacing()[k])) + 1;
+      const auto margin = static_cast<itk::IndexValueType>(std::ceil(dacc / in.grid->GetSpacing()[k])) + 1;
       const auto first = std::max(lo[k] - margin, region.GetIndex()[k]);
       const auto last = std::min(hi[k] + margin, region.GetIndex()[k] + static_cast<itk::IndexValueType>(region.GetSize()[k]) - 1);
       crop.SetIndex(k, first);
       crop.SetSize(k, static_cast<itk::SizeValueType>(std::max<itk::IndexValueType>(last - first + 1, 1)));
     }
     itk::Point<double, 3> origin;
-    in.volume->TransformIndexToPhysicalPoint(crop.GetIndex(), origin);
-    accumulation->SetSpacing(in.volume->GetSpacing());
-    accumulation->SetDirection(in.volume->GetDirection());
+    in.grid->TransformIndexToPhysicalPoint(crop.GetIndex(), origin);
+    accumulation->SetSpacing(in.grid->GetSpacing());
+    accumulation->SetDirection(in.grid->GetDirection());
     accumulation->SetOrigin(origin);
     accumulation->SetSize(crop.GetSize());
     double grid[3], graphCrop[3];
@@ -823,7 +880,7 @@ RunCenterline(const CenterlineOptions & o)
     {
       grid[k] = static_cast<double>(crop.GetSize()[k]);
       graphCrop[k] = std::min(grid[k], static_cast<double>(hi[k] - lo[k] + 1) +
-                                         2.0 * (std::ceil(dilationDistance / in.volume->GetSpacing()[k]) + 1.0));
+                                         2.0 * (std::ceil(dilationDistance / in.grid->GetSpacing()[k]) + 1.0));
     }
     estimatedPeak = CheckMemoryBudget(grid, graphCrop, points->GetNumberOfPoints(),
                       4.0 * static_cast<double>(region.GetNumberOfPixels()), budget, h);
@@ -904,28 +961,64 @@ RunCenterline(const CenterlineOptions & o)
     WriteCenterlineGraphVTP(*result, out.Path("", o.outputModel));
 
   // Maps of a volume are pasted back into the input grid, so that they
-  // overlay it. Written one after the other: writing them on three threads
-  // was no faster on 2 cores and raised the peak by 1 GB for a 512^3 volume
-  // (the gzip writer reads the untouched zero pages of the pasted images,
-  // and the kernel backs them with real huge pages).
-  auto writeMap = [&](auto * image, const std::string & name, const std::string & explicitPath) {
-    using ImageType = std::remove_pointer_t<decltype(image)>;
-    typename ImageType::Pointer full = image;
+  // overlay it. The three are written in parallel, at most one per work unit
+  // at a time (zlib is single-threaded: a 512^3 float map takes about 0.65 s
+  // to gzip even when it is all zero; 2 cores write three maps in about 2/3
+  // of the serial time). Each writer pastes into a full-grid buffer of its
+  // own, so a volume holds at most (work units) x 4 B x grid voxels of them;
+  // a released buffer is reused by the next map (LazyZeroCache).
+  // Every path is made here: Outputs::Path() is not thread-safe.
+  std::vector<std::vector<std::string>> mapPaths = { { out.Path("accumulation.nrrd") },
+                                                     { out.Path("confidence.nrrd") },
+                                                     { out.Path("radius.nrrd") } };
+  const std::string * explicitMapPaths[3] = { &o.outputAccumulation, &o.outputConfidence, &o.outputRadius };
+  for (int m = 0; m < 3; ++m)
+  {
+    if (!explicitMapPaths[m]->empty())
+      mapPaths[m].push_back(out.Path("", *explicitMapPaths[m]));
+  }
+  auto writeMap = [&](auto * image, const std::vector<std::string> & paths) {
+    using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
+    typename ImageType::ConstPointer full = image;
     if (kind == InputKind::Volume)
     {
-      full = PasteIntoGrid<ImageType>(image, in.volume);
+      full = PasteIntoGrid<ImageType>(image, in.grid).GetPointer();
     }
-    tubevote::WriteImageFile(full.GetPointer(), out.Path(name));
-    if (!explicitPath.empty())
-      tubevote::WriteImageFile(full.GetPointer(), out.Path("", explicitPath));
+    for (const std::string & path : paths)
+      tubevote::WriteImageFile(full.GetPointer(), path);
   };
-  writeMap(vote->GetAccumulationOutput(), "accumulation.nrrd", o.outputAccumulation);
-  writeMap(vote->GetConfidenceOutput(), "confidence.nrrd", o.outputConfidence);
-  writeMap(vote->GetRadiusOutput(), "radius.nrrd", o.outputRadius);
+  std::vector<std::exception_ptr> mapErrors(mapPaths.size());
+  auto                            mapThreader = itk::MultiThreaderBase::New();
+  mapThreader->SetNumberOfWorkUnits(std::min<unsigned int>(2, mapThreader->GetNumberOfWorkUnits()));
+  mapThreader->ParallelizeArray(
+    0,
+    mapPaths.size(),
+    [&](itk::SizeValueType m) {
+      try
+      {
+        if (m == 0)
+          writeMap(vote->GetAccumulationOutput(), mapPaths[m]);
+        else if (m == 1)
+          writeMap(vote->GetConfidenceOutput(), mapPaths[m]);
+        else
+          writeMap(vote->GetRadiusOutput(), mapPaths[m]);
+      }
+      catch (...)
+      {
+        mapErrors[m] = std::current_exception(); // rethrown below, in the calling thread
+      }
+    },
+    nullptr);
+  for (const auto & error : mapErrors)
+  {
+    if (error)
+      std::rethrow_exception(error);
+  }
   if (!o.labelmapOut.empty())
   {
     // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
-    const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
+    const auto labels = PasteIntoGrid<BranchLabelImageType>(
+      MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result).GetPointer(), in.grid);
     tubevote::WriteImageFile(labels.GetPointer(), out.Path("", o.labelmapOut));
   }
 
