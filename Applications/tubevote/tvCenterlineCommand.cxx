@@ -979,10 +979,18 @@ RunCenterline(const CenterlineOptions & o)
   }
   auto writeMap = [&](auto * image, const std::vector<std::string> & paths) {
     using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
-    typename ImageType::ConstPointer full = image;
+    typename ImageType::Pointer full;
     if (kind == InputKind::Volume)
     {
-      full = PasteIntoGrid<ImageType>(image, in.grid).GetPointer();
+      full = PasteIntoGrid<ImageType>(image, in.grid);
+    }
+    else
+    {
+      // A view of the pixels without the vote's pipeline: two writers
+      // updating one pipeline at once would race (ITK pipelines are not
+      // thread-safe).
+      full = ImageType::New();
+      full->Graft(image);
     }
     for (const std::string & path : paths)
       tubevote::WriteImageFile(full.GetPointer(), path);
