@@ -22,6 +22,7 @@
 #include "itkOrientedPointsToCenterlineGraphFilter.h"
 #include "itkPointCloudNormalEstimationFilter.h"
 #include "itkSegmentationToOrientedPointsFilter.h"
+#include "itkImageAlgorithm.h"
 #include "itkRegionOfInterestImageFilter.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 #include "tvBranchLabelMap.h"
@@ -282,6 +283,7 @@ ReadForegroundBox(const std::string & path, const CenterlineOptions & o, LoadedI
   roi->SetRegionOfInterest(box);
   roi->Update();
   in.volume = roi->GetOutput();
+  in.volume->DisconnectPipeline(); // frees the whole image read
 }
 
 void
@@ -442,12 +444,7 @@ PasteIntoGrid(const TImage * crop, const FloatImage * grid)
   typename TImage::IndexType start;
   grid->TransformPhysicalPointToIndex(crop->GetOrigin(), start);
   typename TImage::RegionType target(start, crop->GetLargestPossibleRegion().GetSize());
-  itk::ImageRegionConstIterator<TImage> src(crop, crop->GetLargestPossibleRegion());
-  itk::ImageRegionIterator<TImage>      dst(full, target);
-  for (; !src.IsAtEnd(); ++src, ++dst)
-  {
-    dst.Set(src.Get());
-  }
+  itk::ImageAlgorithm::Copy(crop, full.GetPointer(), crop->GetLargestPossibleRegion(), target);
   return full;
 }
 

@@ -14,6 +14,7 @@
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
+#include "itkPlatformMultiThreader.h"
 #include "itkSmoothingRecursiveGaussianImageFilter.h"
 
 #include <algorithm>
@@ -323,112 +324,125 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::GenerateData()
 
   std::vector<OutputNormalType> normals(boundaryVoxels.size());
   std::vector<OutputPointType>  points(boundaryVoxels.size());
-  std::vector<bool>             valid(boundaryVoxels.size(), false);
+  std::vector<std::uint8_t>     valid(boundaryVoxels.size(), 0);
   const double                  minimumGradient = 1e-3 / m_EffectiveSigma;
   const double                  maximumStep = spacing.GetNorm();
   using ExtractType = ExtractImageFilter<MaskImageType, RealImageType>;
   using GradientFilterType = GradientRecursiveGaussianImageFilter<RealImageType, GradientImageType>;
   using SmoothingType = SmoothingRecursiveGaussianImageFilter<RealImageType, RealImageType>;
   const SizeValueType numberOfTileGroups = tileStarts.size() - 1;
-  for (SizeValueType t = 0; t < numberOfTileGroups; ++t)
-  {
-    // The tile: its core (clipped to the box) plus the margin, inside the
-    // padded mask.
-    const IndexType & first = boundaryVoxels[byTile[tileStarts[t]]];
-    RegionType        tile;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      const IndexValueType core =
-        box.GetIndex(d) + static_cast<IndexValueType>(((first[d] - box.GetIndex(d)) / tileSize[d]) * tileSize[d]);
-      const IndexValueType coreEnd =
-        std::min<IndexValueType>(core + static_cast<IndexValueType>(tileSize[d]), box.GetUpperIndex()[d] + 1);
-      const IndexValueType lo =
-        std::max<IndexValueType>(core - static_cast<IndexValueType>(tileMargin[d]), maskRegion.GetIndex(d));
-      const IndexValueType hi = std::min<IndexValueType>(coreEnd + static_cast<IndexValueType>(tileMargin[d]),
-                                                         maskRegion.GetUpperIndex()[d] + 1);
-      tile.SetIndex(d, lo);
-      tile.SetSize(d, static_cast<SizeValueType>(hi - lo));
-    }
-    auto extract = ExtractType::New();
-    extract->SetInput(mask);
-    extract->SetExtractionRegion(tile);
-    extract->SetDirectionCollapseToSubmatrix();
-    extract->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    auto gradientFilter = GradientFilterType::New();
-    gradientFilter->SetInput(extract->GetOutput());
-    gradientFilter->SetSigma(m_EffectiveSigma);
-    gradientFilter->SetUseImageDirection(true);
-    gradientFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    gradientFilter->Update();
-    const GradientImageType * gradient = gradientFilter->GetOutput();
-    // The Newton step uses a lighter smoothing: the 0.5 level of a smoothed
-    // indicator is displaced inward by about sigma^2 times the curvature.
-    typename RealImageType::Pointer     smoothed;
-    typename GradientImageType::Pointer positionGradient;
-    if (m_SubVoxelPositioning)
-    {
-      auto smoothing = SmoothingType::New();
-      smoothing->SetInput(extract->GetOutput());
-      smoothing->SetSigma(m_EffectiveSubVoxelSigma);
-      smoothing->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-      smoothing->Update();
-      smoothed = smoothing->GetOutput();
-      if (m_EffectiveSubVoxelSigma == m_EffectiveSigma)
-      {
-        positionGradient = gradientFilter->GetOutput();
-      }
-      else
-      {
-        auto lightGradient = GradientFilterType::New();
-        lightGradient->SetInput(extract->GetOutput());
-        lightGradient->SetSigma(m_EffectiveSubVoxelSigma);
-        lightGradient->SetUseImageDirection(true);
-        lightGradient->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-        lightGradient->Update();
-        positionGradient = lightGradient->GetOutput();
-      }
-    }
-    for (SizeValueType k = tileStarts[t]; k < tileStarts[t + 1]; ++k)
-    {
-      const SizeValueType i = byTile[k];
-      const IndexType &   idx = boundaryVoxels[i];
-      const auto &        g = gradient->GetPixel(idx);
-      const double        norm = std::sqrt(double(g[0]) * g[0] + double(g[1]) * g[1] + double(g[2]) * g[2]);
-      if (!(norm > minimumGradient) || !std::isfinite(norm))
-      {
-        continue;
-      }
-      const auto p = mask->template TransformIndexToPhysicalPoint<double>(idx);
-      double     step = 0.0;
-      double     stepDirection[3] = { 0.0, 0.0, 0.0 };
-      if (smoothed)
-      {
-        // Newton step along the light gradient onto the 0.5 iso-surface.
-        const auto & h = positionGradient->GetPixel(idx);
-        const double hNorm = std::sqrt(double(h[0]) * h[0] + double(h[1]) * h[1] + double(h[2]) * h[2]);
-        if (hNorm > 1e-3 / m_EffectiveSubVoxelSigma && std::isfinite(hNorm))
-        {
-          step = (0.5 - static_cast<double>(smoothed->GetPixel(idx))) / hNorm;
-          step = std::max(-maximumStep, std::min(maximumStep, step));
-          for (unsigned int d = 0; d < 3; ++d)
-          {
-            stepDirection[d] = h[d] / hNorm;
-          }
-        }
-      }
+  // The tiles run in parallel, each through single-work-unit filters. The
+  // gradient filter's internal passes still use the global default threader
+  // (it does not pass its work units on), so the tile loop runs on platform
+  // threads: from the pool's own workers, those passes would wait on the
+  // pool they occupy. Each tile writes only its own voxels' entries.
+  auto tileThreader = PlatformMultiThreader::New();
+  tileThreader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  tileThreader->ParallelizeArray(
+    0,
+    numberOfTileGroups,
+    [&](SizeValueType t) {
+      // The tile: its core (clipped to the box) plus the margin, inside the
+      // padded mask.
+      const IndexType & first = boundaryVoxels[byTile[tileStarts[t]]];
+      RegionType        tile;
       for (unsigned int d = 0; d < 3; ++d)
       {
-        normals[i][d] = static_cast<typename OutputNormalType::ValueType>(static_cast<float>(g[d] / norm));
-        points[i][d] = static_cast<typename OutputPointType::ValueType>(p[d] + step * stepDirection[d]);
+        const IndexValueType core =
+          box.GetIndex(d) + static_cast<IndexValueType>(((first[d] - box.GetIndex(d)) / tileSize[d]) * tileSize[d]);
+        const IndexValueType coreEnd =
+          std::min<IndexValueType>(core + static_cast<IndexValueType>(tileSize[d]), box.GetUpperIndex()[d] + 1);
+        const IndexValueType lo =
+          std::max<IndexValueType>(core - static_cast<IndexValueType>(tileMargin[d]), maskRegion.GetIndex(d));
+        const IndexValueType hi = std::min<IndexValueType>(coreEnd + static_cast<IndexValueType>(tileMargin[d]),
+                                                           maskRegion.GetUpperIndex()[d] + 1);
+        tile.SetIndex(d, lo);
+        tile.SetSize(d, static_cast<SizeValueType>(hi - lo));
       }
-      valid[i] = true;
-    }
-    this->UpdateProgress(0.4f + 0.55f * static_cast<float>(t + 1) / static_cast<float>(numberOfTileGroups));
-  }
+      // A graft per tile: the pipelines of concurrent tiles must not share
+      // one input object (each sets its requested region).
+      auto maskView = MaskImageType::New();
+      maskView->Graft(mask);
+      auto extract = ExtractType::New();
+      extract->SetInput(maskView);
+      extract->SetExtractionRegion(tile);
+      extract->SetDirectionCollapseToSubmatrix();
+      extract->SetNumberOfWorkUnits(1);
+      auto gradientFilter = GradientFilterType::New();
+      gradientFilter->SetInput(extract->GetOutput());
+      gradientFilter->SetSigma(m_EffectiveSigma);
+      gradientFilter->SetUseImageDirection(true);
+      gradientFilter->SetNumberOfWorkUnits(1);
+      gradientFilter->Update();
+      const GradientImageType * gradient = gradientFilter->GetOutput();
+      // The Newton step uses a lighter smoothing: the 0.5 level of a smoothed
+      // indicator is displaced inward by about sigma^2 times the curvature.
+      typename RealImageType::Pointer     smoothed;
+      typename GradientImageType::Pointer positionGradient;
+      if (m_SubVoxelPositioning)
+      {
+        auto smoothing = SmoothingType::New();
+        smoothing->SetInput(extract->GetOutput());
+        smoothing->SetSigma(m_EffectiveSubVoxelSigma);
+        smoothing->SetNumberOfWorkUnits(1);
+        smoothing->Update();
+        smoothed = smoothing->GetOutput();
+        if (m_EffectiveSubVoxelSigma == m_EffectiveSigma)
+        {
+          positionGradient = gradientFilter->GetOutput();
+        }
+        else
+        {
+          auto lightGradient = GradientFilterType::New();
+          lightGradient->SetInput(extract->GetOutput());
+          lightGradient->SetSigma(m_EffectiveSubVoxelSigma);
+          lightGradient->SetUseImageDirection(true);
+          lightGradient->SetNumberOfWorkUnits(1);
+          lightGradient->Update();
+          positionGradient = lightGradient->GetOutput();
+        }
+      }
+      for (SizeValueType k = tileStarts[t]; k < tileStarts[t + 1]; ++k)
+      {
+        const SizeValueType i = byTile[k];
+        const IndexType &   idx = boundaryVoxels[i];
+        const auto &        g = gradient->GetPixel(idx);
+        const double        norm = std::sqrt(double(g[0]) * g[0] + double(g[1]) * g[1] + double(g[2]) * g[2]);
+        if (!(norm > minimumGradient) || !std::isfinite(norm))
+        {
+          continue;
+        }
+        const auto p = mask->template TransformIndexToPhysicalPoint<double>(idx);
+        double     step = 0.0;
+        double     stepDirection[3] = { 0.0, 0.0, 0.0 };
+        if (smoothed)
+        {
+          // Newton step along the light gradient onto the 0.5 iso-surface.
+          const auto & h = positionGradient->GetPixel(idx);
+          const double hNorm = std::sqrt(double(h[0]) * h[0] + double(h[1]) * h[1] + double(h[2]) * h[2]);
+          if (hNorm > 1e-3 / m_EffectiveSubVoxelSigma && std::isfinite(hNorm))
+          {
+            step = (0.5 - static_cast<double>(smoothed->GetPixel(idx))) / hNorm;
+            step = std::max(-maximumStep, std::min(maximumStep, step));
+            for (unsigned int d = 0; d < 3; ++d)
+            {
+              stepDirection[d] = h[d] / hNorm;
+            }
+          }
+        }
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          normals[i][d] = static_cast<typename OutputNormalType::ValueType>(static_cast<float>(g[d] / norm));
+          points[i][d] = static_cast<typename OutputPointType::ValueType>(p[d] + step * stepDirection[d]);
+        }
+        valid[i] = 1;
+      }
+    },
+    nullptr);
 
   // 6. Output in slice, row, column order.
   SizeValueType total = 0;
-  for (const bool v : valid)
+  for (const std::uint8_t v : valid)
   {
     total += v ? 1 : 0;
   }
