@@ -22,8 +22,11 @@ namespace TubeVoteDetail
  * weights: #P, or empty for all 1. Writes into smoothed (#P by 3) the
  * renormalised weighted sum of the normals of all points closer than radius
  * (mm, > 0) to each point, the point itself included. Neighbours are summed in
- * increasing id order, so the result does not depend on the KD-tree nor on the
- * number of work units. Where the sum cancels (norm <= 1e-12 x own weight,
+ * the order the KD-tree returns them, which depends only on the points (the
+ * tree is built the same way every time), so the result does not depend on
+ * the number of work units. (Sorting them by id, as before, cost two thirds
+ * of the time when a ball holds hundreds of points: a 1M-face mesh 4.5 times
+ * finer than the grid, 12.0 s -> 4.3 s.) Where the sum cancels (norm <= 1e-12 x own weight,
  * e.g. both sides of a thin sheet) the input normal is kept. threader may be
  * null (serial). */
 inline void
@@ -48,8 +51,8 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
  * weights GetFaceAreas()).
  *
  * Neighbours come from a KD-tree (nanoflann) over the points and are summed in
- * increasing id order; every point writes only its own normal, so the output
- * is bit-identical for any number of work units. The points are copied
+ * the tree's order, fixed by the points; every point writes only its own
+ * normal, so the output is bit-identical for any number of work units. The points are copied
  * unchanged, and the input is never modified. A zero normal (a point that
  * casts no ray) stays zero and adds nothing to its neighbours.
  *

@@ -44,7 +44,6 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
     for (std::size_t i = first; i < last; ++i)
     {
       tree.radiusSearch(&coordinates[3 * i], squaredRadius, matches, params);
-      SortByIndex(matches);
       double sum[3] = { 0.0, 0.0, 0.0 };
       for (const auto & match : matches)
       {
