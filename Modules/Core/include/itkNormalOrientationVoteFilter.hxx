@@ -55,18 +55,25 @@ public:
     }
   }
 
-  /** Calls visit(j) for every point j (i included) within the radius of i. */
-  template <typename TPoints, typename TVisitor>
-  void
-  ForEachNeighbour(const TPoints * points, SizeValueType i, TVisitor && visit) const
+  /** The point at position `rank` of the cell order (by cell, then id):
+   * walking the ranks visits the points cell by cell. */
+  SizeValueType
+  PointAtRank(SizeValueType rank) const
   {
-    const auto & p = points->ElementAt(i);
-    unsigned int cells = 1;
-    for (unsigned int k = 0; k < VDimension; ++k)
-    {
-      cells *= 3;
-    }
-    for (unsigned int c = 0; c < cells; ++c)
+    return m_Order[rank];
+  }
+
+  /** The 3^D cells around point i's own, in a fixed order, as ranges of
+   * ranks. Points of one cell share them: a walk in rank order looks them up
+   * once per cell instead of once per point. */
+  using RangeType = std::pair<SizeValueType, SizeValueType>;
+  static constexpr unsigned int NumberOfCells = VDimension == 1 ? 3 : (VDimension == 2 ? 9 : 27);
+  using RangesType = std::array<RangeType, NumberOfCells>;
+  void
+  NeighbourCells(SizeValueType i, RangesType & ranges) const
+  {
+    static_assert(VDimension <= 3, "CellNeighbourhood handles 1 to 3 dimensions.");
+    for (unsigned int c = 0; c < NumberOfCells; ++c)
     {
       KeyType      key = m_Keys[i];
       unsigned int code = c;
@@ -75,9 +82,30 @@ public:
         key[k] += static_cast<std::int64_t>(code % 3) - 1;
       }
       const auto range = std::equal_range(m_SortedKeys.begin(), m_SortedKeys.end(), key);
-      for (auto it = range.first; it != range.second; ++it)
+      ranges[c] = RangeType(static_cast<SizeValueType>(range.first - m_SortedKeys.begin()),
+                            static_cast<SizeValueType>(range.second - m_SortedKeys.begin()));
+    }
+  }
+
+  /** Whether points i and j (ids) fall in the same cell. */
+  bool
+  SameCell(SizeValueType i, SizeValueType j) const
+  {
+    return m_Keys[i] == m_Keys[j];
+  }
+
+  /** Calls visit(j) for every point j (i included) within the radius of i,
+   * among the cells `ranges` (NeighbourCells(i)), in their fixed order. */
+  template <typename TPoints, typename TVisitor>
+  void
+  ForEachNeighbour(const TPoints * points, SizeValueType i, const RangesType & ranges, TVisitor && visit) const
+  {
+    const auto & p = points->ElementAt(i);
+    for (const RangeType & range : ranges)
+    {
+      for (SizeValueType r = range.first; r < range.second; ++r)
       {
-        const SizeValueType j = m_Order[static_cast<SizeValueType>(it - m_SortedKeys.begin())];
+        const SizeValueType j = m_Order[r];
         const auto &        q = points->ElementAt(j);
         double              d2 = 0.0;
         for (unsigned int k = 0; k < VDimension; ++k)
@@ -237,16 +265,27 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
     own.swap(m_Margins);
     m_Margins.assign(n, 0.0);
     const TubeVoteDetail::CellNeighbourhood<ImageDimension> neighbourhood(coords, radius);
+    // Walked in cell order, so that the points of a cell share one lookup
+    // of their neighbour cells; each point's sum runs over the same cells in
+    // the same order whatever the chunk, so it does not depend on threads.
     threader->ParallelizeArray(
       0,
       chunks,
       [&](SizeValueType chunk) {
         const SizeValueType end = std::min(n, (chunk + 1) * chunkSize);
-        for (SizeValueType i = chunk * chunkSize; i < end; ++i)
+        typename TubeVoteDetail::CellNeighbourhood<ImageDimension>::RangesType ranges;
+        SizeValueType                                                          rangesOf = n;
+        for (SizeValueType rank = chunk * chunkSize; rank < end; ++rank)
         {
+          const SizeValueType i = neighbourhood.PointAtRank(rank);
+          if (rangesOf == n || !neighbourhood.SameCell(i, rangesOf))
+          {
+            neighbourhood.NeighbourCells(i, ranges);
+            rangesOf = i;
+          }
           const auto & ni = normals->ElementAt(i);
           double       sum = 0.0;
-          neighbourhood.ForEachNeighbour(coords, i, [&](SizeValueType j) {
+          neighbourhood.ForEachNeighbour(coords, i, ranges, [&](SizeValueType j) {
             const auto & nj = normals->ElementAt(j);
             double       dot = 0.0;
             for (unsigned int k = 0; k < ImageDimension; ++k)
