@@ -43,6 +43,13 @@ namespace TubeVoteDetail
  * crop-sized working images of the vote and the graph, the three full-grid
  * maps pasted and written one after the other).
  *
+ * Only mappings of at least GetMinimumBytes() (default 256 MiB: the
+ * full-grid maps of large volumes) are kept. A reused buffer is cleared with
+ * memset, which makes all of it resident, where a fresh lazy mapping only
+ * ever holds the pages its user touches: for the many mid-sized, sparsely
+ * touched working images of a mesh run, reuse cost more memory (a 100k-face
+ * run peaked 15 MB higher) than it saved time.
+ *
  * Never raises the peak: a request that finds no cached mapping of its size
  * first unmaps cached ones, oldest first, until at least its own size is
  * released (or none is left), so the resident total never exceeds the
@@ -88,16 +95,36 @@ public:
     return nullptr;
   }
 
-  void
+  /** Returns false, keeping nothing, for mappings below GetMinimumBytes(). */
+  bool
   Give(void * p, std::size_t mappedBytes)
   {
     std::lock_guard<std::mutex> lock(m_Mutex);
+    if (mappedBytes < m_MinimumBytes)
+    {
+      return false;
+    }
     m_Entries.emplace_back(p, mappedBytes);
     m_Bytes += mappedBytes;
     while (m_Bytes > MaximumBytes)
     {
       Unmap(m_Entries.front());
     }
+    return true;
+  }
+
+  /** Smallest mapping kept, bytes. Default 256 MiB. */
+  void
+  SetMinimumBytes(std::size_t bytes)
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    m_MinimumBytes = bytes;
+  }
+  std::size_t
+  GetMinimumBytes()
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    return m_MinimumBytes;
   }
 
   void
@@ -133,6 +160,7 @@ private:
   std::mutex                                   m_Mutex;
   std::deque<std::pair<void *, std::size_t>>   m_Entries;
   std::size_t                                  m_Bytes{ 0 };
+  std::size_t                                  m_MinimumBytes{ std::size_t{ 256 } << 20 };
 };
 
 /** Maps `bytes` (rounded up to 2 MiB) of zero pages, 2 MiB aligned and
@@ -183,7 +211,10 @@ inline void
 UnmapLazyZero(void * p, std::size_t mappedBytes)
 {
 #if ITK_TUBEVOTE_LAZY_ZERO
-  LazyZeroCache::Instance().Give(p, mappedBytes);
+  if (!LazyZeroCache::Instance().Give(p, mappedBytes))
+  {
+    munmap(p, mappedBytes);
+  }
 #else
   (void)p;
   (void)mappedBytes;

@@ -41,10 +41,42 @@ AllZero(const ImageType * image)
 } // namespace
 
 #if ITK_TUBEVOTE_LAZY_ZERO
-TEST(LazyZeroImageContainer, ReusedBuffersComeBackZero)
+/** Caches buffers of every size while it lives (the default keeps only
+ * those of 256 MiB and more). */
+class CacheEverything
+{
+public:
+  CacheEverything()
+    : m_Saved(itk::TubeVoteDetail::LazyZeroCache::Instance().GetMinimumBytes())
+  {
+    itk::TubeVoteDetail::LazyZeroCache::Instance().Release();
+    itk::TubeVoteDetail::LazyZeroCache::Instance().SetMinimumBytes(0);
+  }
+  ~CacheEverything()
+  {
+    itk::TubeVoteDetail::LazyZeroCache::Instance().Release();
+    itk::TubeVoteDetail::LazyZeroCache::Instance().SetMinimumBytes(m_Saved);
+  }
+
+private:
+  std::size_t m_Saved;
+};
+
+TEST(LazyZeroImageContainer, SmallBuffersAreNotKept)
 {
   auto & cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
   cache.Release();
+  EXPECT_EQ(cache.GetMinimumBytes(), std::size_t{ 256 } << 20);
+  {
+    auto image = MakeImage();
+  }
+  EXPECT_EQ(cache.GetCachedBytes(), 0u);
+}
+
+TEST(LazyZeroImageContainer, ReusedBuffersComeBackZero)
+{
+  CacheEverything everything;
+  auto &          cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
   const void * first = nullptr;
   {
     auto image = MakeImage();
@@ -64,8 +96,8 @@ TEST(LazyZeroImageContainer, AMissReleasesAtLeastItsOwnSizeFirst)
 {
   // The cache must never raise the peak: a request it cannot serve unmaps
   // cached buffers of at least its own size before mapping a new one.
-  auto & cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
-  cache.Release();
+  CacheEverything everything;
+  auto &          cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
   {
     auto a = MakeImage(160); // 15.6 MiB -> 16 MiB mapped
     auto b = MakeImage(160);
@@ -86,8 +118,7 @@ TEST(LazyZeroImageContainer, AMissReleasesAtLeastItsOwnSizeFirst)
 
 TEST(LazyZeroImageContainer, VectorAllocatorReusesAndClears)
 {
-  auto & cache = itk::TubeVoteDetail::LazyZeroCache::Instance();
-  cache.Release();
+  CacheEverything everything;
   const std::size_t n = std::size_t{ 3 } << 20; // 12 MiB of uint32
   const void *      first = nullptr;
   {
