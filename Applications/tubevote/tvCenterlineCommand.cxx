@@ -404,12 +404,20 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
     mask->CopyInformation(in.volume);
     mask->SetRegions(box);
     mask->Allocate(true);
-    itk::ImageRegionIterator<Mask> mit(mask, box);
-    for (; !mit.IsAtEnd(); ++mit)
-    {
-      const auto & idx = mit.GetIndex();
-      mit.Set(in.volume->GetBufferedRegion().IsInside(idx) && rule.Inside(in.volume->GetPixel(idx)) ? 1 : 0);
-    }
+    // The padding outside the volume stays 0; inside, one parallel pass.
+    auto inside = box;
+    inside.Crop(in.volume->GetBufferedRegion());
+    itk::MultiThreaderBase::New()->ParallelizeImageRegion<3>(
+      inside,
+      [&](const itk::ImageRegion<3> & part) {
+        itk::ImageRegionConstIterator<FloatImage> vit(in.volume, part);
+        itk::ImageRegionIterator<Mask>            mit(mask, part);
+        for (; !vit.IsAtEnd(); ++vit, ++mit)
+        {
+          mit.Set(rule.Inside(vit.Get()) ? 1 : 0);
+        }
+      },
+      nullptr);
     auto distance = itk::SignedMaurerDistanceMapImageFilter<Mask, FloatImage>::New();
     distance->SetInput(mask);
     distance->SetUseImageSpacing(true);
