@@ -257,21 +257,11 @@ void
 ReadForegroundBox(const std::string & path, const CenterlineOptions & o, LoadedInput & in)
 {
   using ImageType = itk::Image<TPixel, 3>;
-  auto reader = itk::ImageFileReader<ImageType>::New();
-  reader->SetFileName(path);
-  try
-  {
-    reader->Update();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw InputError(path, std::string("cannot read the image: ") + e.GetDescription());
-  }
-  const ImageType * image = reader->GetOutput();
+  const auto image = ReadImageFile<ImageType>(path);
   in.grid = FloatImage::New();
   in.grid->CopyInformation(image);
   in.grid->SetRegions(image->GetLargestPossibleRegion()); // never allocated
-  auto box = ForegroundBoundingRegion(image, ForegroundRuleFromOptions(o));
+  auto box = ForegroundBoundingRegion(image.GetPointer(), ForegroundRuleFromOptions(o));
   if (box.GetNumberOfPixels() == 0)
   {
     throw InputError(path, "the foreground is empty: no voxel matches the label or threshold");

@@ -4,7 +4,7 @@
 #include "tvRender.h"
 #include "tvInputKind.h"
 
-#include "itkImageFileReader.h"
+#include "tvImageIO.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "tvCenterlineGraphIO.h"
@@ -626,19 +626,10 @@ ReadSurfaceForRender(const std::string & path, const VolumeSurfaceOptions & opti
   {
     case InputKind::Volume:
     {
-      auto reader = itk::ImageFileReader<RenderImageType>::New();
-      reader->SetFileName(path);
+      const auto image = ReadImageFile<RenderImageType>(path);
       try
       {
-        reader->Update();
-      }
-      catch (const itk::ExceptionObject & e)
-      {
-        throw InputError(path, std::string("cannot read the image: ") + e.GetDescription());
-      }
-      try
-      {
-        return VolumeToSurface(*reader->GetOutput(), options);
+        return VolumeToSurface(*image, options);
       }
       catch (const InputError & e)
       {

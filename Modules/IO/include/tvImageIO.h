@@ -5,6 +5,7 @@
 #ifndef tvImageIO_h
 #define tvImageIO_h
 
+#include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "tvInputError.h"
 
@@ -12,6 +13,28 @@
 
 namespace tubevote
 {
+/** Reads an ITK image with itk::ImageFileReader, converting the pixels to
+ * TImage's type. Throws InputError (one line: "cannot read the image: ...")
+ * if ITK cannot read the file. */
+template <typename TImage>
+typename TImage::Pointer
+ReadImageFile(const std::string & path)
+{
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(path);
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw InputError(path, std::string("cannot read the image: ") + e.GetDescription());
+  }
+  typename TImage::Pointer image = reader->GetOutput();
+  image->DisconnectPipeline();
+  return image;
+}
+
 /** Writes an ITK image with itk::ImageFileWriter (format from the
  * extension: .nrrd, .nii.gz, .mha, ...), compression on by default.
  * - image: any itk::Image (origin, spacing and direction are kept);
