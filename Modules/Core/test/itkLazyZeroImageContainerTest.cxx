@@ -118,19 +118,26 @@ TEST(LazyZeroImageContainer, AMissReleasesAtLeastItsOwnSizeFirst)
 
 TEST(LazyZeroImageContainer, VectorAllocatorReusesAndClears)
 {
-  CacheEverything everything;
-  const std::size_t n = std::size_t{ 3 } << 20; // 12 MiB of uint32
-  const void *      first = nullptr;
+  // Through the allocator itself: a std::vector would value-initialise the
+  // block anyway, and hide a reused block that was not cleared.
+  CacheEverything                       everything;
+  itk::LazyZeroAllocator<std::uint32_t> allocator;
+  const std::size_t                     n = std::size_t{ 3 } << 20; // 12 MiB of uint32
+  std::uint32_t *                       first = allocator.allocate(n);
+  for (std::size_t i = 0; i < n; ++i)
   {
-    std::vector<std::uint32_t, itk::LazyZeroAllocator<std::uint32_t>> v(n, 5u);
-    first = v.data();
+    first[i] = 5u;
   }
-  std::vector<std::uint32_t, itk::LazyZeroAllocator<std::uint32_t>> w(n);
-  EXPECT_EQ(static_cast<const void *>(w.data()), first);
-  for (std::size_t i = 0; i < n; i += 4099)
+  allocator.deallocate(first, n);
+  std::uint32_t * again = allocator.allocate(n);
+  EXPECT_EQ(again, first) << "the same mapping is reused";
+  std::size_t nonZero = 0;
+  for (std::size_t i = 0; i < n; ++i)
   {
-    ASSERT_EQ(w[i], 0u) << i;
+    nonZero += again[i] != 0u ? 1 : 0;
   }
+  EXPECT_EQ(nonZero, 0u) << "a reused block is cleared";
+  allocator.deallocate(again, n);
 }
 #endif
 

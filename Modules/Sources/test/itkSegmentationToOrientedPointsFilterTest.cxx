@@ -361,30 +361,36 @@ TEST(SegmentationToOrientedPointsFilter, LabelAndThresholdModes)
 
 TEST(SegmentationToOrientedPointsFilter, ResultIndependentOfThreadCount)
 {
-  for (const bool subVoxel : { false, true })
+  // Tiles of 8 voxels cut the ball into many, computed in parallel; 32
+  // leaves it one tile.
+  for (const unsigned int tile : { 8u, 32u })
   {
-    auto                  image = MakeBall(2.5);
-    PointSetType::Pointer reference;
-    for (unsigned int threads : { 1u, 2u, 8u })
+    for (const bool subVoxel : { false, true })
     {
-      auto filter = FilterType::New();
-      filter->SetInput(image);
-      filter->SetSubVoxelPositioning(subVoxel);
-      filter->SetNumberOfWorkUnits(threads);
-      filter->Update();
-      PointSetType::Pointer out = filter->GetOutput();
-      out->DisconnectPipeline();
-      if (!reference)
+      auto                  image = MakeBall(2.5);
+      PointSetType::Pointer reference;
+      for (unsigned int threads : { 1u, 2u, 8u })
       {
-        reference = out;
-        continue;
-      }
-      ASSERT_EQ(out->GetNumberOfPoints(), reference->GetNumberOfPoints());
-      for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
-      {
-        ASSERT_EQ(out->GetPoint(i), reference->GetPoint(i)) << "threads " << threads;
-        ASSERT_EQ(out->GetPointData()->ElementAt(i), reference->GetPointData()->ElementAt(i))
-          << "threads " << threads << " sub-voxel " << subVoxel;
+        auto filter = FilterType::New();
+        filter->SetInput(image);
+        filter->SetSubVoxelPositioning(subVoxel);
+        filter->SetGradientTileSize(tile);
+        filter->SetNumberOfWorkUnits(threads);
+        filter->Update();
+        PointSetType::Pointer out = filter->GetOutput();
+        out->DisconnectPipeline();
+        if (!reference)
+        {
+          reference = out;
+          continue;
+        }
+        ASSERT_EQ(out->GetNumberOfPoints(), reference->GetNumberOfPoints());
+        for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
+        {
+          ASSERT_EQ(out->GetPoint(i), reference->GetPoint(i)) << "threads " << threads;
+          ASSERT_EQ(out->GetPointData()->ElementAt(i), reference->GetPointData()->ElementAt(i))
+            << "threads " << threads << " sub-voxel " << subVoxel << " tile " << tile;
+        }
       }
     }
   }
