@@ -4,7 +4,7 @@ TUBEVOTE_PACKAGES=(
   cmake g++ make pkg-config
   libinsighttoolkit5-dev libvtk9-dev libeigen3-dev
   libgtest-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libnanoflann-dev
+  libcli11-dev nlohmann-json3-dev libnanoflann-dev zlib1g-dev
   libxml2-utils
   # tubevote render / --png: Debian's VTK draws through X11/GLX only; without
   # a display tubevote starts its own Xvfb with Mesa's software OpenGL.

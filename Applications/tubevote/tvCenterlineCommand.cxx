@@ -34,6 +34,7 @@
 #include "tvInterrupt.h"
 #include "tvLabels.h"
 #include "tvMeshIO.h"
+#include "tvNrrdOnGridWriter.h"
 #include "tvOutputTransaction.h"
 #include "tvPointCloudIO.h"
 #include "tvProgress.h"
@@ -955,25 +956,20 @@ RunCenterline(const CenterlineOptions & o)
   if (!o.outputModel.empty())
     WriteCenterlineGraphVTP(*result, out.Path("", o.outputModel));
 
-  // Maps of a volume are pasted back into the input grid, so that they
-  // overlay it. The three are written in parallel, at most one per work unit
-  // at a time (zlib is single-threaded: a 512^3 float map takes about 0.65 s
-  // to gzip even when it is all zero; 2 cores write three maps in about 2/3
-  // of the serial time). Each writer pastes into a full-grid buffer of its
-  // own, so a volume holds at most (work units) x 4 B x grid voxels of them;
-  // a released buffer is reused by the next map (LazyZeroCache).
-  // Every path is made here: Outputs::Path() is not thread-safe.
-  std::vector<std::vector<std::string>> mapPaths = { { out.Path("accumulation.nrrd") },
-                                                     { out.Path("confidence.nrrd") },
-                                                     { out.Path("radius.nrrd") } };
-  const std::string * explicitMapPaths[3] = { &o.outputAccumulation, &o.outputConfidence, &o.outputRadius };
-  for (int m = 0; m < 3; ++m)
-  {
-    if (!explicitMapPaths[m]->empty())
-      mapPaths[m].push_back(out.Path("", *explicitMapPaths[m]));
-  }
-  auto writeMap = [&](auto * image, const std::vector<std::string> & paths) {
+  // Maps of a volume lie on the input grid, so that they overlay it. They
+  // were computed on the foreground box: a NRRD is written on the grid
+  // straight from the box (WriteNrrdOnGrid, which also gzips the slices in
+  // parallel); other formats go through a zero image of the whole grid and
+  // ITK's writer. Meshes: the map's own grid.
+  auto writeMap = [&](auto * image, const std::string & path) {
     using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
+    const itk::ImageBase<3> * grid = kind == InputKind::Volume ? static_cast<const itk::ImageBase<3> *>(in.grid.GetPointer())
+                                                               : static_cast<const itk::ImageBase<3> *>(image);
+    if (tubevote::IsNrrdPath(path))
+    {
+      tubevote::WriteNrrdOnGrid(image, grid, path);
+      return;
+    }
     typename ImageType::Pointer full;
     if (kind == InputKind::Volume)
     {
@@ -981,48 +977,38 @@ RunCenterline(const CenterlineOptions & o)
     }
     else
     {
-      // A view of the pixels without the vote's pipeline: two writers
-      // updating one pipeline at once would race (ITK pipelines are not
-      // thread-safe).
+      // A view of the pixels without the vote's pipeline (the writer would
+      // otherwise update it).
       full = ImageType::New();
       full->Graft(image);
     }
-    for (const std::string & path : paths)
-      tubevote::WriteImageFile(full.GetPointer(), path);
+    tubevote::WriteImageFile(full.GetPointer(), path);
   };
-  std::vector<std::exception_ptr> mapErrors(mapPaths.size());
-  auto                            mapThreader = itk::MultiThreaderBase::New();
-  mapThreader->SetNumberOfWorkUnits(std::min<unsigned int>(2, mapThreader->GetNumberOfWorkUnits()));
-  mapThreader->ParallelizeArray(
-    0,
-    mapPaths.size(),
-    [&](itk::SizeValueType m) {
-      try
-      {
-        if (m == 0)
-          writeMap(vote->GetAccumulationOutput(), mapPaths[m]);
-        else if (m == 1)
-          writeMap(vote->GetConfidenceOutput(), mapPaths[m]);
-        else
-          writeMap(vote->GetRadiusOutput(), mapPaths[m]);
-      }
-      catch (...)
-      {
-        mapErrors[m] = std::current_exception(); // rethrown below, in the calling thread
-      }
-    },
-    nullptr);
-  for (const auto & error : mapErrors)
+  const std::string * explicitMapPaths[3] = { &o.outputAccumulation, &o.outputConfidence, &o.outputRadius };
+  for (int m = 0; m < 3; ++m)
   {
-    if (error)
-      std::rethrow_exception(error);
+    std::vector<std::string> paths = { out.Path(m == 0 ? "accumulation.nrrd" : m == 1 ? "confidence.nrrd" : "radius.nrrd") };
+    if (!explicitMapPaths[m]->empty())
+      paths.push_back(out.Path("", *explicitMapPaths[m]));
+    for (const std::string & path : paths)
+    {
+      if (m == 0)
+        writeMap(vote->GetAccumulationOutput(), path);
+      else if (m == 1)
+        writeMap(vote->GetConfidenceOutput(), path);
+      else
+        writeMap(vote->GetRadiusOutput(), path);
+    }
   }
   if (!o.labelmapOut.empty())
   {
     // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
-    const auto labels = PasteIntoGrid<BranchLabelImageType>(
-      MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result).GetPointer(), in.grid);
-    tubevote::WriteImageFile(labels.GetPointer(), out.Path("", o.labelmapOut));
+    const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
+    const auto path = out.Path("", o.labelmapOut);
+    if (tubevote::IsNrrdPath(path))
+      tubevote::WriteNrrdOnGrid(labels.GetPointer(), in.grid, path);
+    else
+      tubevote::WriteImageFile(PasteIntoGrid<BranchLabelImageType>(labels.GetPointer(), in.grid).GetPointer(), path);
   }
 
   const auto & maxima = vote->GetRayMaxima();

@@ -1,6 +1,7 @@
 # TubeVoteIO: mesh, point-cloud and graph file formats. The only module that
 # uses VTK and JSON; the filters never include these headers.
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED) # tvNrrdOnGridWriter: parallel gzip of the maps
 file(GLOB io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cxx)
 add_library(TubeVoteIO ${io_sources})
 add_library(TubeVote::IO ALIAS TubeVoteIO)
@@ -8,7 +9,7 @@ target_include_directories(TubeVoteIO PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include/TubeVote>)
 target_link_libraries(TubeVoteIO PUBLIC TubeVoteGraph TubeVoteSources ${ITK_LIBRARIES}
-  PRIVATE ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
+  PRIVATE ${VTK_LIBRARIES} nlohmann_json::nlohmann_json ZLIB::ZLIB)
 vtk_module_autoinit(TARGETS TubeVoteIO MODULES ${VTK_LIBRARIES})
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test)
   add_subdirectory(test)

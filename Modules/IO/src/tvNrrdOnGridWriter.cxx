@@ -1,0 +1,256 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#include "tvNrrdOnGridWriter.h"
+
+#include "tvFileUtilities.h"
+#include "tvInputError.h"
+
+#include "itkMultiThreaderBase.h"
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace tubevote
+{
+namespace
+{
+/** One z slice, compressed: raw deflate blocks ending on a byte boundary
+ * (sync flush, not final), so that segments concatenate into one stream. */
+struct Segment
+{
+  std::vector<unsigned char> Bytes;
+  uLong                      Crc{ 0 };
+};
+
+/** Level 1: the maps are mostly zero, and level 1 compresses them nearly
+ * as well as the default level, several times faster. */
+constexpr int compressionLevel = 1;
+
+/** Compresses \a size bytes as an independent raw deflate segment. */
+void
+Deflate(const unsigned char * data, std::size_t size, Segment & out, const std::string & path)
+{
+  z_stream stream{};
+  if (deflateInit2(&stream, compressionLevel, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+  {
+    throw InputError(path, "cannot write image: zlib could not start");
+  }
+  out.Bytes.resize(deflateBound(&stream, size) + 16);
+  stream.next_in = const_cast<Bytef *>(data);
+  stream.avail_in = static_cast<uInt>(size); // a slice; checked below against uInt
+  stream.next_out = out.Bytes.data();
+  stream.avail_out = static_cast<uInt>(out.Bytes.size());
+  const int status = deflate(&stream, Z_SYNC_FLUSH);
+  const bool complete = status == Z_OK && stream.avail_in == 0 && stream.avail_out > 0;
+  out.Bytes.resize(out.Bytes.size() - stream.avail_out);
+  deflateEnd(&stream);
+  if (!complete)
+  {
+    throw InputError(path, "cannot write image: zlib failed on a slice");
+  }
+  out.Crc = crc32(0L, data, static_cast<uInt>(size));
+}
+
+/** A double as NrrdImageIO writes it: 17 significant digits, which read
+ * back as the same double. */
+std::string
+Number(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+std::string
+Header(const NrrdOnGrid & nrrd)
+{
+  const std::uint16_t one = 1;
+  unsigned char       first = 0;
+  std::memcpy(&first, &one, 1);
+  std::ostringstream h;
+  h << "NRRD0004\n"
+    << "# Complete NRRD file format specification at:\n"
+    << "# http://teem.sourceforge.net/nrrd/format.html\n"
+    << "type: " << nrrd.TypeName << "\n"
+    << "dimension: 3\n"
+    << "space: left-posterior-superior\n"
+    << "sizes: " << nrrd.GridSize[0] << " " << nrrd.GridSize[1] << " " << nrrd.GridSize[2] << "\n"
+    << "space directions:";
+  // Axis i of the grid in physical space: column i of the direction matrix
+  // times the spacing along i.
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    h << " (" << Number(nrrd.Direction[0][i] * nrrd.Spacing[i]) << "," << Number(nrrd.Direction[1][i] * nrrd.Spacing[i])
+      << "," << Number(nrrd.Direction[2][i] * nrrd.Spacing[i]) << ")";
+  }
+  h << "\n"
+    << "kinds: domain domain domain\n"
+    << "endian: " << (first == 1 ? "little" : "big") << "\n"
+    << "encoding: gzip\n"
+    << "space origin: (" << Number(nrrd.Origin[0]) << "," << Number(nrrd.Origin[1]) << "," << Number(nrrd.Origin[2])
+    << ")\n\n";
+  return h.str();
+}
+
+void
+Check(const NrrdOnGrid & nrrd, const std::string & path)
+{
+  if (nrrd.BytesPerPixel == 0 || nrrd.TypeName.empty() || nrrd.BoxPixels == nullptr)
+  {
+    throw InputError(path, "cannot write image: no pixel type or no pixels");
+  }
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    if (nrrd.GridSize[i] == 0 || nrrd.BoxSize[i] == 0 || nrrd.BoxStart[i] > nrrd.GridSize[i] ||
+        nrrd.BoxSize[i] > nrrd.GridSize[i] - nrrd.BoxStart[i])
+    {
+      throw InputError(path, "cannot write image: the map's box does not lie inside the grid");
+    }
+    if (!(nrrd.Spacing[i] > 0.0) || std::abs(nrrd.BoxSpacing[i] - nrrd.Spacing[i]) > 1e-6 * nrrd.Spacing[i])
+    {
+      throw InputError(path, "cannot write image: the map's spacing differs from the grid's");
+    }
+  }
+  if (nrrd.GridSize[0] * nrrd.GridSize[1] * nrrd.BytesPerPixel > (std::size_t{ 1 } << 31))
+  {
+    throw InputError(path, "cannot write image: a slice of the grid is over 2 GB");
+  }
+}
+} // namespace
+
+bool
+IsNrrdPath(const std::string & path)
+{
+  return detail::LowerExtension(path) == ".nrrd";
+}
+
+void
+WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
+{
+  Check(nrrd, path);
+  const std::size_t bpp = nrrd.BytesPerPixel;
+  const std::size_t rowBytes = nrrd.GridSize[0] * bpp;
+  const std::size_t sliceBytes = rowBytes * nrrd.GridSize[1];
+  const std::size_t boxRowBytes = nrrd.BoxSize[0] * bpp;
+  const auto *      box = static_cast<const unsigned char *>(nrrd.BoxPixels);
+  const std::size_t boxSliceBytes = boxRowBytes * nrrd.BoxSize[1];
+
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file)
+  {
+    throw InputError(path, "cannot write image: cannot open the file for writing");
+  }
+  const std::string header = Header(nrrd);
+  file.write(header.data(), static_cast<std::streamsize>(header.size()));
+  // gzip member header (RFC 1952): deflate, no name, no time, Unix.
+  const unsigned char gzipHeader[10] = { 0x1f, 0x8b, 8, 0, 0, 0, 0, 0, 0, 3 };
+  file.write(reinterpret_cast<const char *>(gzipHeader), sizeof(gzipHeader));
+
+  // The slices outside the box are all equal: compressed once, on demand.
+  Segment zeroSlice;
+  bool    haveZeroSlice = false;
+  auto    writeZeroSlice = [&]() {
+    if (!haveZeroSlice)
+    {
+      const std::vector<unsigned char> zeros(sliceBytes, 0);
+      Deflate(zeros.data(), sliceBytes, zeroSlice, path);
+      haveZeroSlice = true;
+    }
+    file.write(reinterpret_cast<const char *>(zeroSlice.Bytes.data()), static_cast<std::streamsize>(zeroSlice.Bytes.size()));
+    return zeroSlice.Crc;
+  };
+
+  // The box's slices, in batches of a few per thread so that only a batch
+  // of compressed slices is held at once. Each work unit assembles its
+  // slices (zero rows and margins around the box rows) in a buffer of its
+  // own.
+  auto               threader = itk::MultiThreaderBase::New();
+  const unsigned int units = std::max(1u, threader->GetNumberOfWorkUnits());
+  const std::size_t  batch = 4 * static_cast<std::size_t>(units);
+  std::vector<Segment>                    segments(batch);
+  std::vector<std::vector<unsigned char>> buffers(units);
+
+  uLong       crc = crc32(0L, Z_NULL, 0);
+  std::size_t z = 0;
+  const std::size_t boxEnd = nrrd.BoxStart[2] + nrrd.BoxSize[2];
+  for (; z < nrrd.BoxStart[2]; ++z)
+  {
+    crc = crc32_combine(crc, writeZeroSlice(), static_cast<z_off_t>(sliceBytes));
+  }
+  for (; z < boxEnd; z += batch)
+  {
+    const std::size_t count = std::min(batch, boxEnd - z);
+    std::vector<std::exception_ptr> errors(units);
+    // One work unit per slice range: the slice -> buffer map is fixed by
+    // the unit index, the compressed bytes by the slice alone.
+    threader->SetNumberOfWorkUnits(units);
+    threader->ParallelizeArray(
+      0,
+      units,
+      [&](itk::SizeValueType unit) {
+        try
+        {
+          auto & buffer = buffers[unit];
+          for (std::size_t k = unit; k < count; k += units)
+          {
+            buffer.assign(sliceBytes, 0);
+            const unsigned char * src = box + (z + k - nrrd.BoxStart[2]) * boxSliceBytes;
+            for (std::size_t y = 0; y < nrrd.BoxSize[1]; ++y)
+            {
+              std::memcpy(buffer.data() + (nrrd.BoxStart[1] + y) * rowBytes + nrrd.BoxStart[0] * bpp,
+                          src + y * boxRowBytes,
+                          boxRowBytes);
+            }
+            Deflate(buffer.data(), sliceBytes, segments[k], path);
+          }
+        }
+        catch (...)
+        {
+          errors[unit] = std::current_exception(); // rethrown below, in this thread
+        }
+      },
+      nullptr);
+    for (const auto & error : errors)
+    {
+      if (error)
+      {
+        std::rethrow_exception(error);
+      }
+    }
+    for (std::size_t k = 0; k < count; ++k)
+    {
+      file.write(reinterpret_cast<const char *>(segments[k].Bytes.data()),
+                 static_cast<std::streamsize>(segments[k].Bytes.size()));
+      crc = crc32_combine(crc, segments[k].Crc, static_cast<z_off_t>(sliceBytes));
+    }
+  }
+  for (z = boxEnd; z < nrrd.GridSize[2]; ++z)
+  {
+    crc = crc32_combine(crc, writeZeroSlice(), static_cast<z_off_t>(sliceBytes));
+  }
+
+  // The final block (empty, BFINAL set, fixed Huffman: 0x03 0x00), then the
+  // gzip trailer: CRC-32 and the length modulo 2^32, little-endian.
+  const std::uint64_t total = static_cast<std::uint64_t>(sliceBytes) * nrrd.GridSize[2];
+  unsigned char       trailer[10] = { 0x03, 0x00 };
+  for (int b = 0; b < 4; ++b)
+  {
+    trailer[2 + b] = static_cast<unsigned char>((crc >> (8 * b)) & 0xff);
+    trailer[6 + b] = static_cast<unsigned char>((total >> (8 * b)) & 0xff);
+  }
+  file.write(reinterpret_cast<const char *>(trailer), sizeof(trailer));
+  file.close();
+  if (!file)
+  {
+    throw InputError(path, "cannot write image: write failed (disk full?)");
+  }
+}
+} // namespace tubevote
