@@ -41,14 +41,14 @@ struct NrrdOnGrid
  * - NrrdImageIO cannot stream: a map computed on a crop of a large volume
  *   would first be pasted into a zero image of the whole input grid. For a
  *   512^3 float map that is 512 MB of fresh memory, and faulting it in
- *   costs about 1 s on the machines we measure on. Here the zero slices
- *   outside the box are never in memory; one compressed zero slice is
- *   repeated.
- * - zlib is single-threaded. Each z slice is compressed as an independent
- *   deflate segment ended by a sync flush (the technique of pigz), on the
- *   threads of itk::MultiThreaderBase, and the segments are concatenated in
- *   slice order; the CRC-32 is combined with crc32_combine. The bytes do
- *   not depend on the number of threads. */
+ *   costs about 1 s on the machines we measure on. Here the zeros around
+ *   the box are never in memory: a zero run is written as copies of one
+ *   compressed block of zeros.
+ * - zlib is single-threaded. The box's part of each z slice is compressed
+ *   as an independent deflate segment ended by a sync flush (the technique
+ *   of pigz), on the threads of itk::MultiThreaderBase, and the segments
+ *   are concatenated in order; the CRC-32 is combined with crc32_combine.
+ *   The bytes do not depend on the number of threads. */
 void
 WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path);
 

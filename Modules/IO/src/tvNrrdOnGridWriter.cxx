@@ -136,12 +136,22 @@ void
 WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
 {
   Check(nrrd, path);
+  // The uncompressed stream: the grid, x fastest. It is a zero run, then
+  // for each z slice of the box its span (from its first box row to its
+  // last, zero between the rows), with a zero run between two spans and
+  // after the last. Spans are assembled and compressed, in parallel; a zero
+  // run is written as copies of one compressed zero block plus one short
+  // segment for the remainder, so zeros are never in memory nor compressed
+  // more than once.
   const std::size_t bpp = nrrd.BytesPerPixel;
   const std::size_t rowBytes = nrrd.GridSize[0] * bpp;
   const std::size_t sliceBytes = rowBytes * nrrd.GridSize[1];
   const std::size_t boxRowBytes = nrrd.BoxSize[0] * bpp;
   const auto *      box = static_cast<const unsigned char *>(nrrd.BoxPixels);
   const std::size_t boxSliceBytes = boxRowBytes * nrrd.BoxSize[1];
+  const std::size_t spanBytes = (nrrd.BoxSize[1] - 1) * rowBytes + boxRowBytes;
+  const std::size_t before = nrrd.BoxStart[1] * rowBytes + nrrd.BoxStart[0] * bpp; // in a slice, before the span
+  const std::size_t boxEnd = nrrd.BoxStart[2] + nrrd.BoxSize[2];
 
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file)
@@ -153,44 +163,48 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
   // gzip member header (RFC 1952): deflate, no name, no time, Unix.
   const unsigned char gzipHeader[10] = { 0x1f, 0x8b, 8, 0, 0, 0, 0, 0, 0, 3 };
   file.write(reinterpret_cast<const char *>(gzipHeader), sizeof(gzipHeader));
-
-  // The slices outside the box are all equal: compressed once, on demand.
-  Segment zeroSlice;
-  bool    haveZeroSlice = false;
-  auto    writeZeroSlice = [&]() {
-    if (!haveZeroSlice)
-    {
-      const std::vector<unsigned char> zeros(sliceBytes, 0);
-      Deflate(zeros.data(), sliceBytes, zeroSlice, path);
-      haveZeroSlice = true;
-    }
-    file.write(reinterpret_cast<const char *>(zeroSlice.Bytes.data()), static_cast<std::streamsize>(zeroSlice.Bytes.size()));
-    return zeroSlice.Crc;
+  uLong crc = crc32(0L, Z_NULL, 0);
+  auto  writeSegment = [&](const Segment & segment, std::size_t uncompressedBytes) {
+    file.write(reinterpret_cast<const char *>(segment.Bytes.data()), static_cast<std::streamsize>(segment.Bytes.size()));
+    crc = crc32_combine(crc, segment.Crc, static_cast<z_off_t>(uncompressedBytes));
   };
 
-  // The box's slices, in batches of a few per thread so that only a batch
-  // of compressed slices is held at once. Each work unit assembles its
-  // slices (zero rows and margins around the box rows) in a buffer of its
-  // own.
+  constexpr std::size_t            zeroBlockBytes = std::size_t{ 1 } << 18;
+  const std::vector<unsigned char> zeros(zeroBlockBytes, 0);
+  Segment                          zeroBlock, zeroTail;
+  std::size_t                      zeroTailBytes = 0;
+  Deflate(zeros.data(), zeroBlockBytes, zeroBlock, path);
+  auto writeZeros = [&](std::size_t bytes) {
+    for (; bytes >= zeroBlockBytes; bytes -= zeroBlockBytes)
+    {
+      writeSegment(zeroBlock, zeroBlockBytes);
+    }
+    if (bytes > 0)
+    {
+      if (bytes != zeroTailBytes) // the runs between spans all have one length
+      {
+        Deflate(zeros.data(), bytes, zeroTail, path);
+        zeroTailBytes = bytes;
+      }
+      writeSegment(zeroTail, bytes);
+    }
+  };
+
+  // The spans, in batches of a few per work unit so that only a batch of
+  // compressed spans is held at once. Work unit u handles spans u, u +
+  // units, ... in a buffer of its own; a span's bytes depend on the span
+  // alone, not on which unit compressed it.
   auto               threader = itk::MultiThreaderBase::New();
   const unsigned int units = std::max(1u, threader->GetNumberOfWorkUnits());
   const std::size_t  batch = 4 * static_cast<std::size_t>(units);
-  std::vector<Segment>                    segments(batch);
+  std::vector<Segment>                    spans(batch);
   std::vector<std::vector<unsigned char>> buffers(units);
 
-  uLong       crc = crc32(0L, Z_NULL, 0);
-  std::size_t z = 0;
-  const std::size_t boxEnd = nrrd.BoxStart[2] + nrrd.BoxSize[2];
-  for (; z < nrrd.BoxStart[2]; ++z)
+  writeZeros(nrrd.BoxStart[2] * sliceBytes + before);
+  for (std::size_t z = nrrd.BoxStart[2]; z < boxEnd; z += batch)
   {
-    crc = crc32_combine(crc, writeZeroSlice(), static_cast<z_off_t>(sliceBytes));
-  }
-  for (; z < boxEnd; z += batch)
-  {
-    const std::size_t count = std::min(batch, boxEnd - z);
+    const std::size_t               count = std::min(batch, boxEnd - z);
     std::vector<std::exception_ptr> errors(units);
-    // One work unit per slice range: the slice -> buffer map is fixed by
-    // the unit index, the compressed bytes by the slice alone.
     threader->SetNumberOfWorkUnits(units);
     threader->ParallelizeArray(
       0,
@@ -201,15 +215,13 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
           auto & buffer = buffers[unit];
           for (std::size_t k = unit; k < count; k += units)
           {
-            buffer.assign(sliceBytes, 0);
+            buffer.assign(spanBytes, 0);
             const unsigned char * src = box + (z + k - nrrd.BoxStart[2]) * boxSliceBytes;
             for (std::size_t y = 0; y < nrrd.BoxSize[1]; ++y)
             {
-              std::memcpy(buffer.data() + (nrrd.BoxStart[1] + y) * rowBytes + nrrd.BoxStart[0] * bpp,
-                          src + y * boxRowBytes,
-                          boxRowBytes);
+              std::memcpy(buffer.data() + y * rowBytes, src + y * boxRowBytes, boxRowBytes);
             }
-            Deflate(buffer.data(), sliceBytes, segments[k], path);
+            Deflate(buffer.data(), spanBytes, spans[k], path);
           }
         }
         catch (...)
@@ -227,14 +239,11 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
     }
     for (std::size_t k = 0; k < count; ++k)
     {
-      file.write(reinterpret_cast<const char *>(segments[k].Bytes.data()),
-                 static_cast<std::streamsize>(segments[k].Bytes.size()));
-      crc = crc32_combine(crc, segments[k].Crc, static_cast<z_off_t>(sliceBytes));
+      writeSegment(spans[k], spanBytes);
+      const bool last = z + k + 1 == boxEnd;
+      writeZeros(last ? sliceBytes - before - spanBytes + (nrrd.GridSize[2] - boxEnd) * sliceBytes
+                      : sliceBytes - spanBytes);
     }
-  }
-  for (z = boxEnd; z < nrrd.GridSize[2]; ++z)
-  {
-    crc = crc32_combine(crc, writeZeroSlice(), static_cast<z_off_t>(sliceBytes));
   }
 
   // The final block (empty, BFINAL set, fixed Huffman: 0x03 0x00), then the

@@ -75,11 +75,10 @@ namespace
 {
 template <typename TPixel>
 typename itk::Image<TPixel, 3>::Pointer
-MakeGrid()
+MakeGrid(itk::Size<3> size = { { 23, 17, 11 } })
 {
   using ImageType = itk::Image<TPixel, 3>;
   auto grid = ImageType::New();
-  typename ImageType::SizeType size = { { 23, 17, 11 } };
   grid->SetRegions(typename ImageType::RegionType(size));
   typename ImageType::SpacingType spacing;
   spacing[0] = 0.7;
@@ -139,10 +138,13 @@ FileBytes(const std::string & path)
 
 template <typename TPixel>
 void
-ExpectCropReadsBackOnGrid(const std::string & path, itk::Index<3> start, itk::Size<3> size)
+ExpectCropReadsBackOnGrid(const std::string &  path,
+                          itk::Index<3>        start,
+                          itk::Size<3>         size,
+                          itk::Size<3>         gridSize = { { 23, 17, 11 } })
 {
   using ImageType = itk::Image<TPixel, 3>;
-  const auto grid = MakeGrid<TPixel>();
+  const auto grid = MakeGrid<TPixel>(gridSize);
   const auto crop = MakeCrop<TPixel>(grid.GetPointer(), start, size);
   tubevote::WriteNrrdOnGrid(crop.GetPointer(), grid.GetPointer(), path);
 
@@ -181,6 +183,9 @@ TEST(ImageIO, NrrdOnGridReadsBackWithTheGridGeometry)
   ExpectCropReadsBackOnGrid<unsigned int>(dir / "corner.nrrd", { { 0, 0, 0 } }, { { 1, 17, 4 } });
   ExpectCropReadsBackOnGrid<unsigned short>(dir / "far.nrrd", { { 22, 16, 10 } }, { { 1, 1, 1 } });
   ExpectCropReadsBackOnGrid<double>(dir / "slab.nrrd", { { 0, 4, 7 } }, { { 23, 3, 4 } });
+  // Zero runs longer than the writer's 256 KiB block of zeros, before,
+  // between and after the box's slices.
+  ExpectCropReadsBackOnGrid<float>(dir / "large.nrrd", { { 40, 30, 9 } }, { { 50, 20, 5 } }, { { 300, 250, 20 } });
   EXPECT_NE(FileBytes(dir / "inside.nrrd").find("encoding: gzip"), std::string::npos);
 }
 
