@@ -7,10 +7,12 @@
 
 #include "itkCenterlineGraph.h"
 #include "itkImage.h"
-#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageScanlineConstIterator.h"
+#include "itkMultiThreaderBase.h"
 
 #include <algorithm>
 #include <limits>
+#include <mutex>
 
 #include <cstdint>
 
@@ -57,8 +59,10 @@ using VolumeImageType = itk::Image<float, 3>;
 using BranchLabelImageType = itk::Image<uint16_t, 3>;
 
 /** Smallest index region holding every foreground voxel of the buffered
- * region; an empty region (size 0) when there is none. One pass, no
- * allocation. Any scalar pixel type (compared as float, as the rule). */
+ * region; an empty region (size 0) when there is none. One parallel pass
+ * over the rows (ParallelizeImageRegion), no allocation; the box is a
+ * min/max, so it does not depend on the split. Any scalar pixel type
+ * (compared as float, as the rule). */
 template <typename TImage>
 itk::ImageRegion<3>
 ForegroundBoundingRegion(const TImage * volume, const ForegroundRule & rule)
@@ -67,23 +71,47 @@ ForegroundBoundingRegion(const TImage * volume, const ForegroundRule & rule)
   itk::Index<3> lo, hi;
   lo.Fill(std::numeric_limits<itk::IndexValueType>::max());
   hi.Fill(std::numeric_limits<itk::IndexValueType>::min());
-  bool                                           any = false;
-  itk::ImageRegionConstIteratorWithIndex<TImage> it(volume, region);
-  for (; !it.IsAtEnd(); ++it)
-  {
-    if (rule.Inside(static_cast<float>(it.Get())))
-    {
-      const auto & idx = it.GetIndex();
+  std::mutex merge;
+  itk::MultiThreaderBase::New()->ParallelizeImageRegion<3>(
+    region,
+    [&](const itk::ImageRegion<3> & part) {
+      itk::Index<3> partLo = lo, partHi = hi;
+      for (itk::ImageScanlineConstIterator<TImage> it(volume, part); !it.IsAtEnd(); it.NextLine())
+      {
+        // The first and last foreground voxels of the row.
+        const itk::Index<3> row = it.GetIndex();
+        itk::IndexValueType first = 0, last = 0;
+        bool                any = false;
+        for (itk::IndexValueType x = row[0]; !it.IsAtEndOfLine(); ++it, ++x)
+        {
+          if (rule.Inside(static_cast<float>(it.Get())))
+          {
+            first = any ? first : x;
+            last = x;
+            any = true;
+          }
+        }
+        if (any)
+        {
+          partLo[0] = std::min(partLo[0], first);
+          partHi[0] = std::max(partHi[0], last);
+          for (int k = 1; k < 3; ++k)
+          {
+            partLo[k] = std::min(partLo[k], row[k]);
+            partHi[k] = std::max(partHi[k], row[k]);
+          }
+        }
+      }
+      std::lock_guard<std::mutex> lock(merge);
       for (int k = 0; k < 3; ++k)
       {
-        lo[k] = std::min(lo[k], idx[k]);
-        hi[k] = std::max(hi[k], idx[k]);
+        lo[k] = std::min(lo[k], partLo[k]);
+        hi[k] = std::max(hi[k], partHi[k]);
       }
-      any = true;
-    }
-  }
+    },
+    nullptr);
   itk::ImageRegion<3> box;
-  if (!any)
+  if (lo[0] > hi[0])
   {
     box.SetIndex(region.GetIndex());
     box.SetSize({ { 0, 0, 0 } });

@@ -52,6 +52,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <unistd.h>
 
@@ -413,14 +414,23 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
     distance->SetInput(mask);
     distance->SetUseImageSpacing(true);
     distance->SetInsideIsPositive(true);
-    distance->SetSquaredDistance(false);
+    distance->SetSquaredDistance(true); // one square root, of the maximum
     distance->Update();
-    float                                     largest = 0.0f;
-    itk::ImageRegionConstIterator<FloatImage> dit(distance->GetOutput(), box);
-    for (; !dit.IsAtEnd(); ++dit)
-    {
-      largest = std::max(largest, dit.Get());
-    }
+    float      largestSquared = 0.0f;
+    std::mutex merge;
+    itk::MultiThreaderBase::New()->ParallelizeImageRegion<3>(
+      box,
+      [&](const itk::ImageRegion<3> & part) {
+        float partLargest = 0.0f;
+        for (itk::ImageRegionConstIterator<FloatImage> dit(distance->GetOutput(), part); !dit.IsAtEnd(); ++dit)
+        {
+          partLargest = std::max(partLargest, dit.Get());
+        }
+        std::lock_guard<std::mutex> lock(merge);
+        largestSquared = std::max(largestSquared, partLargest);
+      },
+      nullptr);
+    const double largest = std::sqrt(static_cast<double>(largestSquared));
     // The distance is to the centres of the boundary voxels, on average half
     // a voxel inside the surface, and the deepest voxel centre is up to half
     // a voxel off the axis: add one voxel (the largest spacing), else r_max

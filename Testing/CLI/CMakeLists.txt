@@ -25,3 +25,13 @@ gtest_discover_tests(tvCenterlineCLITest
   TEST_PREFIX "CLI."
   DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 300 LABELS "cli")
+
+# The command line's header-only helpers (tvBranchLabelMap.h), unit-tested
+# directly.
+add_executable(tvForegroundBoxTest tvForegroundBoxTest.cxx)
+target_include_directories(tvForegroundBoxTest PRIVATE ${PROJECT_SOURCE_DIR}/Applications/tubevote)
+target_link_libraries(tvForegroundBoxTest PRIVATE TubeVoteGraph ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
+gtest_discover_tests(tvForegroundBoxTest
+  TEST_PREFIX "CLI."
+  DISCOVERY_TIMEOUT 120
+  PROPERTIES TIMEOUT 120 LABELS "cli")
