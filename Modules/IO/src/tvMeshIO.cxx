@@ -24,10 +24,12 @@
 #include <array>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 namespace tubevote
 {
@@ -77,6 +79,51 @@ ParseInteger(const std::string & token, long long & value)
   errno = 0;
   value = std::strtoll(token.c_str(), &end, 10);
   return end != token.c_str() && *end == '\0' && errno == 0;
+}
+
+/** Splits \a line into whitespace-separated views of it (\a tokens is
+ * reused: the OFF reader splits one line per vertex and face, and a string
+ * stream and a string per token cost more than the parsing). */
+void
+TokenViews(const std::string & line, std::vector<std::string_view> & tokens)
+{
+  tokens.clear();
+  const char * p = line.data();
+  const char * end = p + line.size();
+  while (p < end)
+  {
+    while (p < end && std::isspace(static_cast<unsigned char>(*p)))
+      ++p;
+    const char * start = p;
+    while (p < end && !std::isspace(static_cast<unsigned char>(*p)))
+      ++p;
+    if (p > start)
+      tokens.emplace_back(start, static_cast<std::size_t>(p - start));
+  }
+}
+
+/** ParseDouble of a view: std::from_chars, and strtod for what it does not
+ * take (a leading '+', hexadecimal), so both accept the same tokens. */
+bool
+ParseDouble(std::string_view token, double & value)
+{
+  const auto result = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (result.ec == std::errc() && result.ptr == token.data() + token.size())
+  {
+    return true;
+  }
+  return ParseDouble(std::string(token), value);
+}
+
+bool
+ParseInteger(std::string_view token, long long & value)
+{
+  const auto result = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (result.ec == std::errc() && result.ptr == token.data() + token.size())
+  {
+    return true;
+  }
+  return ParseInteger(std::string(token), value);
 }
 
 void
@@ -134,6 +181,7 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
     }
     return false;
   };
+  std::vector<std::string_view> tokens;
   for (long long v = 0; v < numberOfVertices; ++v)
   {
     if (!nextRecord(line))
@@ -142,7 +190,7 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
                        "truncated OFF file: the header announces " + std::to_string(numberOfVertices) +
                          " vertices but the file ends after " + std::to_string(v));
     }
-    const auto tokens = Tokens(line);
+    TokenViews(line, tokens);
     if (tokens.size() != 3)
     {
       throw InputError(path,
@@ -156,11 +204,12 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
       {
         throw InputError(path,
                          "line " + std::to_string(lineNumber) + ": vertex " + std::to_string(v) +
-                           " has an unparsable coordinate '" + t + "'");
+                           " has an unparsable coordinate '" + std::string(t) + "'");
       }
       if (!std::isfinite(value))
       {
-        throw InputError(path, "vertex " + std::to_string(v) + " has a non-finite coordinate (" + t + ")");
+        throw InputError(path,
+                         "vertex " + std::to_string(v) + " has a non-finite coordinate (" + std::string(t) + ")");
       }
       points.push_back(value);
     }
@@ -173,8 +222,8 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
                        "truncated OFF file: the header announces " + std::to_string(numberOfFaces) +
                          " faces but the file ends after " + std::to_string(f));
     }
-    const auto tokens = Tokens(line);
-    long long  size = -1;
+    TokenViews(line, tokens);
+    long long size = -1;
     if (tokens.empty() || !ParseInteger(tokens[0], size) || size < 0)
     {
       throw InputError(path,
@@ -195,7 +244,7 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
       {
         throw InputError(path,
                          "line " + std::to_string(lineNumber) + ": face " + std::to_string(f) +
-                           " has an unparsable vertex id '" + tokens[k] + "'");
+                           " has an unparsable vertex id '" + std::string(tokens[k]) + "'");
       }
       if (id < 0 || id >= numberOfVertices)
       {

@@ -366,6 +366,25 @@ TEST(MeshIO, OFFTruncated)
   ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "short2.off"); }, { "short2.off", "truncated", "4 vertices" });
 }
 
+// Number forms strtod takes and std::from_chars does not (a leading '+',
+// hexadecimal) read the same; a token with trailing characters is an
+// error, with the token in the message.
+TEST(MeshIO, OFFNumberForms)
+{
+  TempDir dir;
+  WriteFile(dir / "forms.off", "OFF\n3 1 0\n+0.5 -0 1e-1\n0x1p1 0 0\n 0\t1.25E0  0 \n3 0 1 2\n");
+  const auto mesh = tubevote::ReadTriangleMesh(dir / "forms.off");
+  ASSERT_EQ(mesh->GetNumberOfPoints(), 3u);
+  EXPECT_FLOAT_EQ(mesh->GetPoint(0)[0], 0.5f);
+  EXPECT_FLOAT_EQ(mesh->GetPoint(0)[2], 0.1f);
+  EXPECT_FLOAT_EQ(mesh->GetPoint(1)[0], 2.0f);
+  EXPECT_FLOAT_EQ(mesh->GetPoint(2)[1], 1.25f);
+  WriteFile(dir / "junk.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1.5x 0\n3 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "junk.off"); }, { "junk.off", "vertex 2", "'1.5x'" });
+  WriteFile(dir / "id.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2a\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "id.off"); }, { "id.off", "face 0", "'2a'" });
+}
+
 TEST(MeshIO, OFFUnparsableCounts)
 {
   TempDir dir;
