@@ -9,3 +9,11 @@ endif()
 
 add_executable(tvPipelineBenchmark tvPipelineBenchmark.cxx)
 target_link_libraries(tvPipelineBenchmark PRIVATE TubeVoteTesting TubeVoteGraph TubeVoteCore benchmark::benchmark)
+
+# Writing crop-sized maps onto a large grid (tvNrrdOnGridWriter.h). Needs
+# TubeVoteIO (VTK), which is added after Testing/: guard on the option, as
+# Testing/Validation does.
+if(TubeVote_BUILD_APPLICATIONS)
+  add_executable(tvMapWriterBenchmark tvMapWriterBenchmark.cxx)
+  target_link_libraries(tvMapWriterBenchmark PRIVATE TubeVoteIO benchmark::benchmark)
+endif()
