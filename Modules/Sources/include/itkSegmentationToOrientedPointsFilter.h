@@ -90,7 +90,7 @@ operator<<(std::ostream & os, const SegmentationToOrientedPointsFilterEnums::For
  * the flips leak into the normals; the default keeps a margin from there.
  *
  * \sa MeshToOrientedPointsFilter, PointCloudNormalEstimationFilter,
- * BinaryFillholeImageFilter, GradientRecursiveGaussianImageFilter
+ * BinaryImageToLabelMapFilter, GradientRecursiveGaussianImageFilter
  * \ingroup TubeVoteSources
  */
 template <typename TInputImage, typename TOutputPointSet = OrientedPointSet3>
