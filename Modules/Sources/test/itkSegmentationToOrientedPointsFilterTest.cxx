@@ -4,6 +4,7 @@
  *=========================================================================*/
 #include "itkSegmentationToOrientedPointsFilter.h"
 
+#include "itkBinaryFillholeImageFilter.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkVersor.h"
 
@@ -312,6 +313,50 @@ TEST(SegmentationToOrientedPointsFilter, EnclosedCavityIsFilledByDefault)
   }
   EXPECT_GT(inner, 10u);
   EXPECT_EQ(kept->GetOutput()->GetNumberOfPoints(), filled->GetOutput()->GetNumberOfPoints() + inner);
+}
+
+// The cavity filling fills exactly what ITK's BinaryFillholeImageFilter
+// (FullyConnected off) fills, on a random porous block: many cavities, some
+// touching others or the outside only through an edge or a corner (which
+// face connectivity does not join), and background reaching the image
+// border.
+TEST(SegmentationToOrientedPointsFilter, CavitiesFilledAsBinaryFillhole)
+{
+  auto                        image = LabelImageType::New();
+  const LabelImageType::SizeType size = { { 26, 22, 18 } };
+  image->SetRegions(LabelImageType::RegionType(size));
+  image->Allocate(true);
+  std::mt19937                          random(7);
+  std::bernoulli_distribution           solid(0.72);
+  for (itk::ImageRegionIteratorWithIndex<LabelImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it)
+  {
+    const auto & i = it.GetIndex();
+    // A porous block inside a background frame, plus a solid bar that runs
+    // to the image border.
+    const bool inBlock = i[0] >= 3 && i[0] < 23 && i[1] >= 3 && i[1] < 19 && i[2] >= 2 && i[2] < 16;
+    const bool bar = i[1] == 10 && i[2] == 9 && i[0] < 3;
+    it.Set((inBlock && solid(random)) || bar ? 1 : 0);
+  }
+  auto fill = itk::BinaryFillholeImageFilter<LabelImageType>::New();
+  fill->SetInput(image);
+  fill->SetForegroundValue(1);
+  fill->SetFullyConnected(false);
+  fill->Update();
+  SizeValueType expected = 0;
+  for (itk::ImageRegionConstIterator<LabelImageType> a(image, image->GetLargestPossibleRegion()),
+       b(fill->GetOutput(), image->GetLargestPossibleRegion());
+       !a.IsAtEnd();
+       ++a, ++b)
+  {
+    expected += (a.Get() == 0 && b.Get() != 0) ? 1 : 0;
+  }
+  ASSERT_GT(expected, 100u); // the block has many cavities
+
+  auto filter = FilterType::New();
+  filter->SetInput(image);
+  filter->Update();
+  EXPECT_EQ(filter->GetNumberOfFilledVoxels(), expected);
 }
 
 TEST(SegmentationToOrientedPointsFilter, LabelAndThresholdModes)
