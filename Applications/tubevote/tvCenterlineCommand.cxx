@@ -486,7 +486,8 @@ ResidentBytes(double & current, double & peak)
  *   labels, levels, regions: ~20 B per crop voxel;
  * - per point: two copies of its ray maximum (16 B each), its thickness and
  *   the thickness model: ~96 B;
- * - extraBytes (volumes: one map pasted into the full input grid at a time).
+ * - extraBytes (volumes: one map pasted into the full input grid at a time,
+ *   for the maps asked for in formats other than NRRD).
  * Added to the resident size now; the peak so far is a lower bound. Throws
  * UsageError naming the bytes needed and the budget. Returns the estimate. */
 double
@@ -642,10 +643,9 @@ int
 RunCenterline(const CenterlineOptions & o)
 {
   // Every large image of the run (the reader's, the filters' working and
-  // output images, the pasted maps) gets lazily mapped zero pages: no
-  // serial memset of Allocate(true), and the first-touch faults are spread
-  // over the threads that write, 2 MiB at a time (a 512^3 mask: 1.6 GB of
-  // maps pasted back into the input grid).
+  // output images, the maps pasted for non-NRRD outputs) gets lazily mapped
+  // zero pages: no serial memset of Allocate(true), and the first-touch
+  // faults are spread over the threads that write, 2 MiB at a time.
   const itk::ScopedLazyZeroImageContainers lazyZeroImages;
   if (o.label == "all")
   {
@@ -888,8 +888,15 @@ RunCenterline(const CenterlineOptions & o)
       graphCrop[k] = std::min(grid[k], static_cast<double>(hi[k] - lo[k] + 1) +
                                          2.0 * (std::ceil(dilationDistance / in.grid->GetSpacing()[k]) + 1.0));
     }
+    // A map asked for in a format other than NRRD is pasted into a zero
+    // image of the whole input grid first (WriteNrrdOnGrid needs none).
+    bool pasted = false;
+    for (const std::string * path : { &o.outputAccumulation, &o.outputConfidence, &o.outputRadius, &o.labelmapOut })
+    {
+      pasted = pasted || (!path->empty() && !tubevote::IsNrrdPath(*path));
+    }
     estimatedPeak = CheckMemoryBudget(grid, graphCrop, points->GetNumberOfPoints(),
-                      4.0 * static_cast<double>(region.GetNumberOfPixels()), budget, h);
+                      pasted ? 4.0 * static_cast<double>(region.GetNumberOfPixels()) : 0.0, budget, h);
   }
   else
   {

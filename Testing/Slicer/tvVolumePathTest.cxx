@@ -306,6 +306,46 @@ TEST(VolumePath, ThresholdOnAFloatLevelSet)
   EXPECT_EQ(r.exitCode, 2) << r.err;
 }
 
+// Maps asked for in other formats (pasted into the input grid and written
+// by ITK) hold the same values on the same grid as the NRRD maps (written
+// straight from the crop by WriteNrrdOnGrid), for the rotated, anisotropic,
+// shifted Y; and the NRRD maps are not all zero.
+TEST(VolumePath, MapsInOtherFormatsMatchTheNrrdMaps)
+{
+  const auto dir = TestFolder();
+  TubeTree   truth;
+  const auto mask = MakeMask(ScaledY(), truth);
+  const fs::path input = dir / "y.nrrd";
+  WriteImageFile(mask.GetPointer(), input);
+  const fs::path confidence = dir / "confidence.mha", radius = dir / "radius.nii.gz", labels = dir / "labels.nii.gz";
+  const auto     r = Centerline(input,
+                            "--output-confidence " + Quote(confidence.string()) + " --output-radius " +
+                              Quote(radius.string()) + " --labelmap-out " + Quote(labels.string()),
+                            dir);
+  ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
+  auto expectSame = [&](const fs::path & nrrd, const fs::path & other) {
+    const auto a = ReadImage<FloatImage>(nrrd), b = ReadImage<FloatImage>(other);
+    ASSERT_TRUE(SameGrid(a.GetPointer(), b.GetPointer())) << nrrd << " vs " << other;
+    ASSERT_TRUE(SameGrid(a.GetPointer(), mask.GetPointer())) << nrrd;
+    std::size_t differ = 0, nonzero = 0;
+    itk::ImageRegionConstIterator<FloatImage> ia(a, a->GetLargestPossibleRegion()), ib(b, b->GetLargestPossibleRegion());
+    for (; !ia.IsAtEnd(); ++ia, ++ib)
+    {
+      differ += ia.Get() != ib.Get();
+      nonzero += ia.Get() != 0.0f;
+    }
+    EXPECT_EQ(differ, 0u) << nrrd << " vs " << other;
+    EXPECT_GT(nonzero, 20u) << nrrd;
+  };
+  expectSame(r.out / "confidence.nrrd", confidence);
+  expectSame(r.out / "radius.nrrd", radius);
+  // The label map in NRRD: the same labels as the NIfTI one.
+  const fs::path labelsNrrd = dir / "labels.nrrd";
+  const auto     again = Centerline(input, "--labelmap-out " + Quote(labelsNrrd.string()), dir);
+  ASSERT_EQ(again.command.exitCode, 0) << again.command.err;
+  expectSame(labelsNrrd, labels);
+}
+
 TEST(VolumePath, BranchLabelMapOnTheYBranch)
 {
   const auto dir = TestFolder();

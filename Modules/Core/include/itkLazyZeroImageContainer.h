@@ -40,8 +40,9 @@ namespace TubeVoteDetail
  * backs it on first touch: about 0.5 GB/s, even for a read, as these kernels
  * map no shared zero page; memset of a resident page runs at several GB/s),
  * and a run allocates the same few image sizes again and again (the
- * crop-sized working images of the vote and the graph, the three full-grid
- * maps pasted and written one after the other).
+ * crop-sized working images of the vote and the graph, and full-grid maps
+ * pasted one after the other when they are written in formats other than
+ * NRRD).
  *
  * Only mappings of at least GetMinimumBytes() (default 256 MiB: the
  * full-grid maps of large volumes) are kept. A reused buffer is cleared with
