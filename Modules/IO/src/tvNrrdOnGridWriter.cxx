@@ -34,30 +34,56 @@ struct Segment
  * as well as the default level, several times faster. */
 constexpr int compressionLevel = 1;
 
-/** Compresses \a size bytes as an independent raw deflate segment. */
-void
-Deflate(const unsigned char * data, std::size_t size, Segment & out, const std::string & path)
+/** A raw deflate stream, set up once and reset for each segment:
+ * deflateReset() is deflateEnd() then deflateInit() without freeing and
+ * reallocating the state (about 270 KiB), so the segments of a map do not
+ * churn the allocator, and a reset stream writes the same bytes as a new
+ * one. */
+class Deflater
 {
-  z_stream stream{};
-  if (deflateInit2(&stream, compressionLevel, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+public:
+  Deflater() = default;
+  Deflater(const Deflater &) = delete;
+  Deflater &
+  operator=(const Deflater &) = delete;
+  ~Deflater()
   {
-    throw InputError(path, "cannot write image: zlib could not start");
+    if (m_Ready)
+    {
+      deflateEnd(&m_Stream);
+    }
   }
-  out.Bytes.resize(deflateBound(&stream, size) + 16);
-  stream.next_in = const_cast<Bytef *>(data);
-  stream.avail_in = static_cast<uInt>(size); // a slice; checked below against uInt
-  stream.next_out = out.Bytes.data();
-  stream.avail_out = static_cast<uInt>(out.Bytes.size());
-  const int status = deflate(&stream, Z_SYNC_FLUSH);
-  const bool complete = status == Z_OK && stream.avail_in == 0 && stream.avail_out > 0;
-  out.Bytes.resize(out.Bytes.size() - stream.avail_out);
-  deflateEnd(&stream);
-  if (!complete)
+
+  /** Compresses \a size bytes as an independent segment into \a out. */
+  void
+  Compress(const unsigned char * data, std::size_t size, Segment & out, const std::string & path)
   {
-    throw InputError(path, "cannot write image: zlib failed on a slice");
+    const int started = m_Ready ? deflateReset(&m_Stream)
+                                : deflateInit2(&m_Stream, compressionLevel, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+    if (started != Z_OK)
+    {
+      throw InputError(path, "cannot write image: zlib could not start");
+    }
+    m_Ready = true;
+    out.Bytes.resize(deflateBound(&m_Stream, size) + 16);
+    m_Stream.next_in = const_cast<Bytef *>(data);
+    m_Stream.avail_in = static_cast<uInt>(size); // at most a slice: under 2 GB (Check)
+    m_Stream.next_out = out.Bytes.data();
+    m_Stream.avail_out = static_cast<uInt>(out.Bytes.size());
+    const int  status = deflate(&m_Stream, Z_SYNC_FLUSH);
+    const bool complete = status == Z_OK && m_Stream.avail_in == 0 && m_Stream.avail_out > 0;
+    out.Bytes.resize(out.Bytes.size() - m_Stream.avail_out);
+    if (!complete)
+    {
+      throw InputError(path, "cannot write image: zlib failed on a slice");
+    }
+    out.Crc = crc32(0L, data, static_cast<uInt>(size));
   }
-  out.Crc = crc32(0L, data, static_cast<uInt>(size));
-}
+
+private:
+  z_stream m_Stream{};
+  bool     m_Ready{ false };
+};
 
 /** A double as NrrdImageIO writes it: 17 significant digits, which read
  * back as the same double. */
@@ -173,7 +199,8 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
   const std::vector<unsigned char> zeros(zeroBlockBytes, 0);
   Segment                          zeroBlock, zeroTail;
   std::size_t                      zeroTailBytes = 0;
-  Deflate(zeros.data(), zeroBlockBytes, zeroBlock, path);
+  Deflater                         deflater; // this thread's
+  deflater.Compress(zeros.data(), zeroBlockBytes, zeroBlock, path);
   auto writeZeros = [&](std::size_t bytes) {
     for (; bytes >= zeroBlockBytes; bytes -= zeroBlockBytes)
     {
@@ -183,7 +210,7 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
     {
       if (bytes != zeroTailBytes) // the runs between spans all have one length
       {
-        Deflate(zeros.data(), bytes, zeroTail, path);
+        deflater.Compress(zeros.data(), bytes, zeroTail, path);
         zeroTailBytes = bytes;
       }
       writeSegment(zeroTail, bytes);
@@ -199,6 +226,7 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
   const std::size_t  batch = 4 * static_cast<std::size_t>(units);
   std::vector<Segment>                    spans(batch);
   std::vector<std::vector<unsigned char>> buffers(units);
+  std::vector<Deflater>                   deflaters(units);
 
   writeZeros(nrrd.BoxStart[2] * sliceBytes + before);
   for (std::size_t z = nrrd.BoxStart[2]; z < boxEnd; z += batch)
@@ -221,7 +249,7 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
             {
               std::memcpy(buffer.data() + y * rowBytes, src + y * boxRowBytes, boxRowBytes);
             }
-            Deflate(buffer.data(), spanBytes, spans[k], path);
+            deflaters[unit].Compress(buffer.data(), spanBytes, spans[k], path);
           }
         }
         catch (...)
