@@ -9,6 +9,8 @@
 #include "itkQuadrilateralCell.h"
 #include "itkTriangleCell.h"
 
+#include "itkOrientedPointSetTestUtilities.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -289,13 +291,7 @@ TEST(MeshToOrientedPointsFilter, ResultIndependentOfThreadCount)
       reference = out;
       continue;
     }
-    ASSERT_EQ(out->GetNumberOfPoints(), reference->GetNumberOfPoints());
-    for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
-    {
-      ASSERT_EQ(out->GetPoint(i), reference->GetPoint(i)) << "threads " << threads << " point " << i;
-      ASSERT_EQ(out->GetPointData()->ElementAt(i), reference->GetPointData()->ElementAt(i))
-        << "threads " << threads << " point " << i;
-    }
+    ASSERT_TRUE(itk::testing::IdenticalOrientedPoints(*out, *reference)) << "threads " << threads;
   }
 }
 

@@ -6,6 +6,8 @@
 
 #include "itkPointSet.h"
 
+#include "itkOrientedPointSetTestUtilities.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -170,13 +172,8 @@ TEST(PointCloudNormalEstimationFilter, ResultIndependentOfThreadCount)
         reference = out;
         continue;
       }
-      ASSERT_EQ(out->GetNumberOfPoints(), reference->GetNumberOfPoints());
-      for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
-      {
-        ASSERT_EQ(out->GetPoint(i), reference->GetPoint(i));
-        ASSERT_EQ(out->GetPointData()->ElementAt(i), reference->GetPointData()->ElementAt(i))
-          << "threads " << threads << " radius " << radius << " point " << i;
-      }
+      ASSERT_TRUE(itk::testing::IdenticalOrientedPoints(*out, *reference))
+        << "threads " << threads << " radius " << radius;
     }
   }
 }

@@ -8,6 +8,8 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkVersor.h"
 
+#include "itkOrientedPointSetTestUtilities.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -429,13 +431,8 @@ TEST(SegmentationToOrientedPointsFilter, ResultIndependentOfThreadCount)
           reference = out;
           continue;
         }
-        ASSERT_EQ(out->GetNumberOfPoints(), reference->GetNumberOfPoints());
-        for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
-        {
-          ASSERT_EQ(out->GetPoint(i), reference->GetPoint(i)) << "threads " << threads;
-          ASSERT_EQ(out->GetPointData()->ElementAt(i), reference->GetPointData()->ElementAt(i))
-            << "threads " << threads << " sub-voxel " << subVoxel << " tile " << tile;
-        }
+        ASSERT_TRUE(itk::testing::IdenticalOrientedPoints(*out, *reference))
+          << "threads " << threads << " sub-voxel " << subVoxel << " tile " << tile;
       }
     }
   }
