@@ -1001,31 +1001,20 @@ RunCenterline(const CenterlineOptions & o)
     }
     tubevote::WriteImageFile(full.GetPointer(), path);
   };
-  const std::string * explicitMapPaths[3] = { &o.outputAccumulation, &o.outputConfidence, &o.outputRadius };
-  for (int m = 0; m < 3; ++m)
-  {
-    std::vector<std::string> paths = { out.Path(m == 0 ? "accumulation.nrrd" : m == 1 ? "confidence.nrrd" : "radius.nrrd") };
-    if (!explicitMapPaths[m]->empty())
-      paths.push_back(out.Path("", *explicitMapPaths[m]));
-    for (const std::string & path : paths)
-    {
-      if (m == 0)
-        writeMap(vote->GetAccumulationOutput(), path);
-      else if (m == 1)
-        writeMap(vote->GetConfidenceOutput(), path);
-      else
-        writeMap(vote->GetRadiusOutput(), path);
-    }
-  }
-  if (!o.labelmapOut.empty())
+  // Each map in the output folder, and again where --output-<map> asks.
+  auto writeMapTo = [&](auto * image, const char * name, const std::string & explicitPath) {
+    writeMap(image, out.Path(name));
+    if (!explicitPath.empty())
+      writeMap(image, out.Path("", explicitPath));
+  };
+  writeMapTo(vote->GetAccumulationOutput(), "accumulation.nrrd", o.outputAccumulation);
+  writeMapTo(vote->GetConfidenceOutput(), "confidence.nrrd", o.outputConfidence);
+  writeMapTo(vote->GetRadiusOutput(), "radius.nrrd", o.outputRadius);
+  if (!o.labelmapOut.empty()) // volumes only (checked with the options)
   {
     // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
-    const auto path = out.Path("", o.labelmapOut);
-    if (tubevote::IsNrrdPath(path))
-      tubevote::WriteNrrdOnGrid(labels.GetPointer(), in.grid, path);
-    else
-      tubevote::WriteImageFile(PasteIntoGrid<BranchLabelImageType>(labels.GetPointer(), in.grid).GetPointer(), path);
+    writeMap(labels.GetPointer(), out.Path("", o.labelmapOut));
   }
 
   const auto & maxima = vote->GetRayMaxima();
