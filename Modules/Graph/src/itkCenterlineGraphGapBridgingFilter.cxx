@@ -3,6 +3,7 @@
  *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
 #include "itkCenterlineGraphGapBridgingFilter.h"
+#include "itkDisjointSets.h"
 
 #include "itkMath.h"
 
@@ -156,39 +157,7 @@ private:
   std::unordered_map<CellType, std::pair<std::size_t, std::size_t>, CellHash> m_Cells;
 };
 
-/** Union-find whose root is the smallest id of the set. */
-class DisjointSets
-{
-public:
-  explicit DisjointSets(std::size_t n)
-    : m_Parent(n)
-  {
-    std::iota(m_Parent.begin(), m_Parent.end(), IdType{ 0 });
-  }
-  IdType
-  Find(IdType v)
-  {
-    while (m_Parent[v] != v)
-    {
-      m_Parent[v] = m_Parent[m_Parent[v]];
-      v = m_Parent[v];
-    }
-    return v;
-  }
-  void
-  Union(IdType a, IdType b)
-  {
-    a = this->Find(a);
-    b = this->Find(b);
-    if (a != b)
-    {
-      m_Parent[std::max(a, b)] = std::min(a, b);
-    }
-  }
-
-private:
-  std::vector<IdType> m_Parent;
-};
+using DisjointSets = TubeVoteDetail::DisjointSets<IdType>;
 
 /** Vertices whose distance from `source` along the graph is at most `limit`. */
 std::unordered_set<IdType>

@@ -3,6 +3,7 @@
  *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
 #include "itkCenterlineGraphJunctionMergingFilter.h"
+#include "itkDisjointSets.h"
 
 #include <algorithm>
 #include <cmath>
@@ -28,16 +29,8 @@ CenterlineGraphJunctionMergingFilter::MergeOnce(GraphType * graph) const
   const auto        branches = graph->GetBranches();
 
   // Union-find over vertex ids; the root is always the smallest id.
-  std::vector<VertexIdType> parent(n);
-  std::iota(parent.begin(), parent.end(), VertexIdType{ 0 });
-  const auto find = [&parent](VertexIdType v) {
-    while (parent[v] != v)
-    {
-      parent[v] = parent[parent[v]];
-      v = parent[v];
-    }
-    return v;
-  };
+  TubeVoteDetail::DisjointSets<VertexIdType> sets(n);
+  const auto find = [&sets](VertexIdType v) { return sets.Find(v); };
 
   std::vector<bool> inner(n, false); // inner vertices of collapsed branches
   bool              any = false;
@@ -59,12 +52,7 @@ CenterlineGraphJunctionMergingFilter::MergeOnce(GraphType * graph) const
     {
       inner[branch[i]] = true;
     }
-    const VertexIdType ra = find(a);
-    const VertexIdType rb = find(b);
-    if (ra != rb)
-    {
-      parent[std::max(ra, rb)] = std::min(ra, rb);
-    }
+    sets.Union(a, b);
   }
   if (!any)
   {
