@@ -156,7 +156,9 @@ struct LoadedInput
   TriangleMeshType::Pointer   mesh;       // meshes only
   std::vector<itk::IdentifierType> faceIds;
   std::vector<double>         weights;    // face areas for the normal smoothing
+  std::vector<itk::IdentifierType> patches; // meshes: winding patch of each point, for the orientation vote
   std::size_t                 numberOfFaces{ 0 };
+  double                      sampleSpacing{ 0.0 }; // meshes: the face sampling in use (0: one ray per face)
   double                      gridStep{ 0.0 };
   FloatImage::Pointer         grid;       // volumes only: the input's grid (no pixels)
   FloatImage::Pointer         volume;     // volumes only: the foreground box, as float
@@ -182,13 +184,28 @@ LoadMesh(const std::string & path, const CenterlineOptions & o, StepReporter & s
   faces->SetOrientation(o.orientation == "inward" ? MeshFilter::OrientationEnum::Inward
                                                   : MeshFilter::OrientationEnum::Outward);
   faces->SetNormalSmoothingRadius(0.0); // smoothing runs after the orientation
+  // Rays at most 2 grid steps apart on a face (negative: the filter's 2 x
+  // mean edge length, which is 2 grid steps for the default grid).
+  faces->SetMaximumSampleSpacing(o.sampleSpacing >= 0.0 ? o.sampleSpacing
+                                                        : (o.gridStep > 0.0 ? 2.0 * o.gridStep : -1.0));
   steps.Watch(faces, "face normals");
   faces->Update();
   in.points = faces->GetOutput();
   in.faceIds = faces->GetFaceIds();
   in.weights = faces->GetFaceAreas();
-  in.oriented = o.orientation != "auto";
+  in.oriented = o.orientation != "auto" && o.orientation != "winding";
+  if (o.orientation == "winding")
+  {
+    in.patches = faces->GetWindingPatchIds(); // the vote decides once per consistently wound patch
+  }
   in.gridStep = faces->GetMeanEdgeLength();
+  in.sampleSpacing = faces->GetEffectiveSampleSpacing();
+  if (faces->GetNumberOfSampledFaces() > 0)
+  {
+    in.notes.push_back(std::to_string(faces->GetNumberOfSampledFaces()) + " faces larger than the sample spacing (" +
+                       std::to_string(faces->GetEffectiveSampleSpacing()) + " mm) cast several rays: " +
+                       std::to_string(in.points->GetNumberOfPoints()) + " rays in all");
+  }
 }
 
 void
@@ -214,8 +231,12 @@ LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReport
       }
     }
     in.points = cloud;
-    in.oriented = o.orientation != "auto";
+    in.oriented = o.orientation != "auto" && o.orientation != "winding";
     in.givenNormals = true;
+    if (o.orientation == "winding")
+    {
+      in.notes.push_back("a point cloud has no winding: orientation voted per point (as auto)");
+    }
   }
   else
   {
@@ -599,9 +620,13 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--confidence-threshold,--confidenceThreshold", o.confidenceThreshold, "Centerline voxels have confidence >= T, in [0, 1] (default 0.5)")
     ->check(CLI::Range(0.0, 1.0));
   c.add_option("--min-accumulation", o.minimumAccumulation, "Confidence is 0 where fewer rays cross a voxel (default 3)");
-  c.add_option("--orientation", o.orientation, "Normal orientation: auto (vote), outward (faces counter-clockwise seen "
-                                               "from outside; cloud normals point out) or inward (default auto)")
-    ->check(CLI::IsMember({ "auto", "outward", "inward" }));
+  c.add_option("--orientation", o.orientation, "Normal orientation: auto (vote per face or point), winding (meshes: "
+                                               "one vote per consistently wound patch), outward (faces counter-"
+                                               "clockwise seen from outside; cloud normals point out) or inward "
+                                               "(default auto)")
+    ->check(CLI::IsMember({ "auto", "winding", "outward", "inward" }));
+  c.add_option("--sample-spacing", o.sampleSpacing, "Meshes: largest distance between the rays cast from one face, mm; "
+                                                    "larger faces are subdivided (default 2 x grid step; 0: one ray per face)");
   c.add_option("--normal-smoothing", o.normalSmoothing, "Normal smoothing radius, mm (default: the larger of 2 x grid step and r_max / 10; 0 disables)");
   c.add_option("--dilation", o.dilation, "Dilation of the centerline voxels before the geodesic graph, mm (default 2 x grid step)");
   c.add_option("--geodesic-interval", o.geodesicInterval, "Geodesic interval between graph vertices, mm (default 3 x grid step)");
@@ -684,6 +709,11 @@ RunCenterline(const CenterlineOptions & o)
   {
     throw UsageError("--grid-step must be positive, got " + std::to_string(o.gridStep));
   }
+  if (!std::isfinite(o.sampleSpacing))
+  {
+    throw UsageError("--sample-spacing must be a distance in mm (0: one ray per face), got " +
+                     std::to_string(o.sampleSpacing));
+  }
   RenderOptions picture;
   if (!o.png.empty())
   {
@@ -744,7 +774,8 @@ RunCenterline(const CenterlineOptions & o)
   if (kind == InputKind::Volume)
     numberOfSteps += o.rmax > 0.0 ? 0 : 1;
   else
-    numberOfSteps += (o.orientation == "auto" || kind == InputKind::PointCloud ? 2 : 0) + 1;
+    numberOfSteps +=
+      (o.orientation == "auto" || o.orientation == "winding" || kind == InputKind::PointCloud ? 2 : 0) + 1;
   StepReporter steps(style, numberOfSteps);
   LoadedInput         in;
   in.kind = kind;
@@ -815,6 +846,7 @@ RunCenterline(const CenterlineOptions & o)
     vote->SetInput(points);
     vote->SetAccumulationImage(both->GetOutput());
     vote->SetMaximumRadius(rmax);
+    vote->SetPatchIds(in.patches); // empty unless --orientation winding: every point decides alone
     steps.Watch(vote, "orientation vote");
     vote->Update();
     points = vote->GetOutput();
@@ -943,6 +975,7 @@ RunCenterline(const CenterlineOptions & o)
                              { "confidenceThreshold", o.confidenceThreshold },
                              { "minimumAccumulation", static_cast<double>(o.minimumAccumulation) },
                              { "normalSmoothing", (kind == InputKind::Mesh || in.givenNormals) ? smoothing : 0.0 },
+                             { "sampleSpacing", in.sampleSpacing },
                              { "dilation", graph->GetEffectiveDilationDistance() },
                              { "geodesicInterval", graph->GetEffectiveGeodesicInterval() } };
   meta.textParameters = { { "input", fs::path(input).filename().string() },
@@ -1020,11 +1053,23 @@ RunCenterline(const CenterlineOptions & o)
   const auto & maxima = vote->GetRayMaxima();
   if (kind == InputKind::Mesh)
   {
-    std::vector<float> thickness(in.numberOfFaces, std::numeric_limits<float>::quiet_NaN());
+    // A face's thickness: the area-weighted mean over its rays that found a
+    // maximum (one ray, unless the face was subdivided).
+    std::vector<double> sum(in.numberOfFaces, 0.0);
+    std::vector<double> weight(in.numberOfFaces, 0.0);
     for (std::size_t i = 0; i < maxima.size() && i < in.faceIds.size(); ++i)
     {
-      if (maxima[i].Offset >= 0 && in.faceIds[i] < thickness.size())
-        thickness[in.faceIds[i]] = maxima[i].Distance;
+      if (maxima[i].Offset >= 0 && in.faceIds[i] < sum.size())
+      {
+        sum[in.faceIds[i]] += in.weights[i] * maxima[i].Distance;
+        weight[in.faceIds[i]] += in.weights[i];
+      }
+    }
+    std::vector<float> thickness(in.numberOfFaces, std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t f = 0; f < thickness.size(); ++f)
+    {
+      if (weight[f] > 0.0)
+        thickness[f] = static_cast<float>(sum[f] / weight[f]);
     }
     WriteThicknessVTP(*in.mesh, thickness, out.Path("thickness.vtp"));
   }

@@ -598,6 +598,36 @@ TEST(GoodRun, YBranchOneSidedNoisyMesh)
   EXPECT_TRUE(std::all_of(c, c + n, [](float v) { return v >= 0.0f && v <= 1.0f; }));
 }
 
+// A mesh 5 times coarser than the grid: one ray per face leaves few rays in
+// each voxel, the accumulation ties along them and the confident votes
+// scatter; rays at most 2 grid steps apart on each face (the default) keep
+// the tree.
+TEST(FaceSampling, CoarseMeshOnAFineGrid)
+{
+  const std::string mesh = Phantom("ybranch_coarse.off", { "ybranch", "--edge", "1.5" });
+  tubevote::testing::MetricOptions m;
+  m.EndMargin = YBranch().GetMaximumRadius();
+  const fs::path out = FreshDir("sampled");
+  const GoodRun  sampled = RunGood(mesh, out, { "--rmax", "3", "--grid-step", "0.3", "--quiet" });
+  ASSERT_TRUE(sampled.graph);
+  EXPECT_NEAR(NumericParameter(sampled.meta, "sampleSpacing"), 0.6, 1e-9);
+  const auto withSamples = tubevote::testing::EvaluateGraph(*sampled.graph, YBranch(), m);
+  const GoodRun single =
+    RunGood(mesh, FreshDir("single"), { "--rmax", "3", "--grid-step", "0.3", "--sample-spacing", "0", "--quiet" });
+  ASSERT_TRUE(single.graph);
+  const auto oneRay = tubevote::testing::EvaluateGraph(*single.graph, YBranch(), m);
+  std::cout << "sampled: " << withSamples << "\none ray per face: " << oneRay << std::endl;
+  ExpectMatchesTruth(*sampled.graph, YBranch(), 0.9, 0.9);
+  EXPECT_LT(withSamples.MaxDistance, 0.25 * YBranch().GetMaximumRadius()); // one ray per face: 0.74 mm
+  EXPECT_LT(withSamples.MeanRelativeRadiusError, 0.1);                     // one ray per face: 0.13
+  EXPECT_EQ(NumericParameter(single.meta, "sampleSpacing"), 0.0);
+
+  // The thickness of a subdivided face is the mean over its rays: about the
+  // radius (1.5-2 mm) on the faces whose rays found the axis.
+  const auto thickness = ReadBytes(out / "thickness.vtp");
+  EXPECT_NE(thickness.find("Name=\"Thickness\""), std::string::npos);
+}
+
 TEST(GoodRun, TorusMeshAndThickness)
 {
   const fs::path out = FreshDir("out");
@@ -728,21 +758,44 @@ TEST(Orientation, WindingDoesNotChangeTheTopology)
     { "inverted", Phantom("ybranch_flip_all.off", { "ybranch", "--flip", "all" }) },
     { "random", Phantom("ybranch_flip_random.off", { "ybranch", "--flip", "random", "--seed", "7" }) },
   };
-  std::vector<std::string> summaries;
-  for (const auto & m : meshes)
+  // auto (the default) votes per face; winding once per consistently wound
+  // patch (the whole tube for the first two, small patches for the third).
+  for (const std::string orientation : { "auto", "winding" })
   {
-    SCOPED_TRACE(m.first);
-    const fs::path out = FreshDir(m.first);
-    const GoodRun  g = RunGood(m.second, out, { "--rmax", "3", "--quiet" }); // --orientation auto: the default
-    ASSERT_TRUE(g.graph);
-    ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
-    std::ostringstream s;
-    s << g.graph->GetJunctions().size() << " junctions, " << g.graph->GetEndpoints().size() << " endpoints, "
-      << g.graph->GetNumberOfComponents() << " components, " << g.graph->GetNumberOfCycles() << " cycles";
-    summaries.push_back(s.str());
+    std::vector<std::string> summaries;
+    for (const auto & m : meshes)
+    {
+      SCOPED_TRACE(m.first + ", --orientation " + orientation);
+      const fs::path out = FreshDir(m.first + "_" + orientation);
+      const GoodRun  g = RunGood(m.second, out, { "--rmax", "3", "--orientation", orientation, "--quiet" });
+      ASSERT_TRUE(g.graph);
+      ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+      std::ostringstream s;
+      s << g.graph->GetJunctions().size() << " junctions, " << g.graph->GetEndpoints().size() << " endpoints, "
+        << g.graph->GetNumberOfComponents() << " components, " << g.graph->GetNumberOfCycles() << " cycles";
+      summaries.push_back(s.str());
+    }
+    EXPECT_EQ(summaries[1], summaries[0]) << orientation;
+    EXPECT_EQ(summaries[2], summaries[0]) << orientation;
   }
-  EXPECT_EQ(summaries[1], summaries[0]);
-  EXPECT_EQ(summaries[2], summaries[0]);
+}
+
+// --orientation winding on a one-sided noisy mesh wound inward: one vote for
+// the whole (consistently wound) surface turns every face, as the truth
+// says, and the graph matches the tree.
+TEST(Orientation, WindingTurnsAConsistentMeshAsAWhole)
+{
+  const std::string mesh =
+    Phantom("ybranch_onesided_noisy_inverted.off", { "ybranch", "--one-sided", "--noise", "0.05", "--flip", "all" });
+  const fs::path out = FreshDir("winding");
+  const GoodRun  g = RunGood(mesh, out, { "--rmax", "3", "--orientation", "winding", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+  // The same graph as when the winding is given: the vote turned every face.
+  const fs::path given = FreshDir("given");
+  const GoodRun  h = RunGood(mesh, given, { "--rmax", "3", "--orientation", "inward", "--quiet" });
+  ASSERT_TRUE(h.graph);
+  EXPECT_EQ(ReadBytes(out / "centerline.swc"), ReadBytes(given / "centerline.swc"));
 }
 
 // ====================================================== no partial output

@@ -63,6 +63,18 @@ operator<<(std::ostream & os, const NormalOrientationVoteFilterEnums::VoteMeasur
  * (Maximum 98.6-99.2%) and 99.7-99.9% of the faces more than 15 degrees off
  * the tangent plane, whatever the input winding; 100% on clean meshes.
  *
+ * Patches: with PatchIds set (one label per point, e.g. the winding patches
+ * of MeshToOrientedPointsFilter), the points of one label decide together,
+ * on the sum of their (consensus) margins, summed in point order; a patch
+ * whose sum is zero leaves each of its points to its own margin. This
+ * suits a mesh whose faces are wound consistently but unknown either way:
+ * the large, well-voting parts carry the thin or sparsely sampled ones, where
+ * the rays barely meet (a neuron mesh with 2-3 vertices around its thinnest
+ * neurites). A face folded by vertex noise keeps its winding's sign here,
+ * where the per-point vote may turn it; the normal smoothing that follows
+ * realigns it either way (itkNormalOrientationVoteFilterTest,
+ * WindingPatchesDecideTogether: 100% inward after smoothing).
+ *
  * The output is a new point set: the same points, the oriented normals; the
  * input is not modified. GetNumberOfFlippedNormals() counts the flips,
  * GetNumberOfTies() the points kept on a zero margin (zero normals
@@ -152,6 +164,23 @@ public:
   itkSetMacro(ConsensusRadius, double);
   itkGetConstMacro(ConsensusRadius, double);
 
+  /** One label per input point: points of one label are oriented together
+   * (see the class comment). Default empty: every point decides alone. */
+  void
+  SetPatchIds(const std::vector<IdentifierType> & ids)
+  {
+    if (ids != m_PatchIds)
+    {
+      m_PatchIds = ids;
+      this->Modified();
+    }
+  }
+  const std::vector<IdentifierType> &
+  GetPatchIds() const
+  {
+    return m_PatchIds;
+  }
+
   /** Results of the last update. */
   /** Consensus radius actually used, mm (0: off). */
   itkGetConstMacro(EffectiveConsensusRadius, double);
@@ -194,6 +223,7 @@ private:
   double          m_AccumulationDistance{ 0.0 };
   VoteMeasureEnum m_VoteMeasure{ VoteMeasureEnum::Sum };
   double          m_ConsensusRadius{ -1.0 };
+  std::vector<IdentifierType> m_PatchIds;
 
   SizeValueType       m_NumberOfFlippedNormals{ 0 };
   SizeValueType       m_NumberOfTies{ 0 };

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <unordered_map>
 
 namespace itk
 {
@@ -183,6 +184,11 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::VerifyPreconditions(
     itkExceptionMacro("ConsensusRadius is " << m_ConsensusRadius << " mm: it must be finite (negative = automatic, "
                                             << "0 = off)");
   }
+  if (!m_PatchIds.empty() && m_PatchIds.size() != this->GetInput()->GetNumberOfPoints())
+  {
+    itkExceptionMacro("PatchIds has " << m_PatchIds.size() << " labels for " << this->GetInput()->GetNumberOfPoints()
+                                      << " points: give one per point, or none");
+  }
   const double d = this->GetEffectiveAccumulationDistance();
   if (!std::isfinite(m_MaximumRadius) || m_MaximumRadius < 0.0 || !std::isfinite(m_AccumulationDistance) ||
       m_AccumulationDistance < 0.0 || !(d > 0.0))
@@ -300,6 +306,25 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
       nullptr);
   }
 
+  // Patches decide together on the sum of their margins (serial, in point
+  // order: the sums do not depend on the threads).
+  if (!m_PatchIds.empty())
+  {
+    std::unordered_map<IdentifierType, double> patchSum;
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      patchSum[m_PatchIds[i]] += m_Margins[i];
+    }
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      const double sum = patchSum[m_PatchIds[i]];
+      if (sum != 0.0)
+      {
+        m_Margins[i] = sum;
+      }
+    }
+  }
+
   // Serial, in point order: the output and the counts.
   auto outPoints = PointSetType::PointsContainer::New();
   auto outNormals = PointSetType::PointDataContainer::New();
@@ -365,6 +390,7 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::PrintSelf(std::ostre
   os << indent << "VoteMeasure: " << m_VoteMeasure << std::endl;
   os << indent << "ConsensusRadius: " << m_ConsensusRadius << " mm (last used " << m_EffectiveConsensusRadius
      << " mm)" << std::endl;
+  os << indent << "PatchIds: " << m_PatchIds.size() << " labels" << std::endl;
   os << indent << "NumberOfFlippedNormals: " << m_NumberOfFlippedNormals << std::endl;
   os << indent << "NumberOfTies: " << m_NumberOfTies << std::endl;
 }

@@ -8,12 +8,14 @@
 // The phantoms are meshes: their face normals come from the Sources module's
 // filter (header-only; nanoflann is a system header).
 #include "itkMeshToOrientedPointsFilter.h"
+#include "itkOrientedPointSetNormalSmoothingFilter.h"
 
 #include "tvTriangleMesh.h"
 #include "tvTubeTree.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -69,6 +71,7 @@ struct Phantom
   TubeTree                 tree;
   PointSetType::Pointer    points;
   double                   meanEdgeLength{ 0.0 };
+  std::vector<itk::IdentifierType> patches; // winding patch of each point
 };
 
 Phantom
@@ -98,6 +101,7 @@ MakePhantom(const Case & c)
   phantom.points = filter->GetOutput();
   phantom.points->DisconnectPipeline();
   phantom.meanEdgeLength = filter->GetMeanEdgeLength();
+  phantom.patches = filter->GetWindingPatchIds();
   return phantom;
 }
 
@@ -120,9 +124,14 @@ Vote(const Phantom &            phantom,
      const ImageType *          accumulation,
      VoteType::VoteMeasureEnum  measure,
      int                        workUnits = 0,
-     double                     consensusRadius = -1.0)
+     double                     consensusRadius = -1.0,
+     bool                       byPatch = false)
 {
   auto vote = VoteType::New();
+  if (byPatch)
+  {
+    vote->SetPatchIds(phantom.patches);
+  }
   vote->SetInput(phantom.points);
   vote->SetAccumulationImage(accumulation);
   vote->SetMaximumRadius(MaximumRadius);
@@ -134,6 +143,20 @@ Vote(const Phantom &            phantom,
   }
   vote->Update();
   return vote;
+}
+
+/** The oriented normals smoothed as the command line does next (radius 2
+ * mean edge lengths, unit weights). */
+PointSetType::Pointer
+Smoothed(const Phantom & phantom, const PointSetType * oriented)
+{
+  auto smooth = itk::OrientedPointSetNormalSmoothingFilter<PointSetType>::New();
+  smooth->SetInput(oriented);
+  smooth->SetNormalSmoothingRadius(2.0 * phantom.meanEdgeLength);
+  smooth->Update();
+  PointSetType::Pointer out = smooth->GetOutput();
+  out->DisconnectPipeline();
+  return out;
 }
 
 /** Cosine of the angle between the normal and the direction from the point
@@ -285,6 +308,53 @@ TEST(NormalOrientationVoteFilter, BitIdenticalForAnyNumberOfWorkUnits)
   }
 }
 
+// With the winding patches, a consistently wound mesh is oriented as a whole:
+// every face ends as its winding says (none flipped if outward wound, all if
+// inverted), even on the noisy one-sided phantoms where single faces lose the
+// per-point vote. A randomly flipped mesh has small patches. Either way the
+// normals end inward once smoothed, as in the command line.
+TEST(NormalOrientationVoteFilter, WindingPatchesDecideTogether)
+{
+  for (const Shape shape : { Shape::YBranch, Shape::Cylinder })
+  {
+    for (const Winding winding : { Winding::Outward, Winding::Inverted, Winding::Random })
+    {
+      const Case    c{ shape, true, winding, 0.3 };
+      const Phantom phantom = MakePhantom(c);
+      const auto    n = phantom.points->GetNumberOfPoints();
+      ASSERT_EQ(phantom.patches.size(), n);
+      const auto accumulation = Accumulate(phantom);
+      const auto alone = Vote(phantom, accumulation, VoteType::VoteMeasureEnum::Sum);
+      const auto patched = Vote(phantom, accumulation, VoteType::VoteMeasureEnum::Sum, 0, -1.0, true);
+      const auto name = CaseName(testing::TestParamInfo<Case>(c, 0));
+      std::cout << name << ": faces " << n << ", patches "
+                << 1 + *std::max_element(phantom.patches.begin(), phantom.patches.end()) << ", flipped per point "
+                << alone->GetNumberOfFlippedNormals() << ", per patch " << patched->GetNumberOfFlippedNormals()
+                << ", inward per point " << InwardFraction(phantom.tree, alone->GetOutput()) << ", per patch "
+                << InwardFraction(phantom.tree, patched->GetOutput()) << "; smoothed: per point "
+                << InwardFraction(phantom.tree, Smoothed(phantom, alone->GetOutput())) << ", per patch "
+                << InwardFraction(phantom.tree, Smoothed(phantom, patched->GetOutput())) << std::endl;
+      if (winding == Winding::Outward)
+      {
+        EXPECT_EQ(patched->GetNumberOfFlippedNormals(), 0u) << name;
+        EXPECT_GT(alone->GetNumberOfFlippedNormals(), 0u) << name << ": the per-point vote should err somewhere";
+      }
+      else if (winding == Winding::Inverted)
+      {
+        EXPECT_EQ(patched->GetNumberOfFlippedNormals(), n) << name;
+      }
+      // Faces folded by the noise keep their winding's sign; the smoothing
+      // that follows realigns them, as it does after the per-point vote.
+      EXPECT_GE(InwardFraction(phantom.tree, Smoothed(phantom, patched->GetOutput())), 0.99) << name;
+      // The patch path is serial and sums in point order.
+      const auto patchedOne = Vote(phantom, accumulation, VoteType::VoteMeasureEnum::Sum, 1, -1.0, true);
+      const auto patchedEight = Vote(phantom, accumulation, VoteType::VoteMeasureEnum::Sum, 8, -1.0, true);
+      EXPECT_EQ(patchedOne->GetMargins(), patched->GetMargins()) << name;
+      EXPECT_EQ(patchedEight->GetMargins(), patched->GetMargins()) << name;
+    }
+  }
+}
+
 TEST(NormalOrientationVoteFilter, InputIsNotModified)
 {
   const Phantom phantom = MakePhantom(Case{ Shape::Cylinder, false, Winding::Inverted, 0.0 });
@@ -352,6 +422,13 @@ TEST(NormalOrientationVoteFilter, PreconditionsThrow)
   negative->SetAccumulationDistance(-1.0);
   negative->SetMaximumRadius(MaximumRadius);
   EXPECT_THROW(negative->Update(), itk::ExceptionObject);
+
+  auto wrongPatches = VoteType::New();
+  wrongPatches->SetInput(phantom.points);
+  wrongPatches->SetAccumulationImage(accumulation);
+  wrongPatches->SetMaximumRadius(MaximumRadius);
+  wrongPatches->SetPatchIds(std::vector<itk::IdentifierType>(3, 0));
+  EXPECT_THROW(wrongPatches->Update(), itk::ExceptionObject);
 
   auto empty = VoteType::New();
   empty->SetInput(PointSetType::New());

@@ -70,10 +70,32 @@ operator<<(std::ostream & os, const MeshToOrientedPointsFilterEnums::Orientation
  * radii tilt the normals of a one-sided scan near its rim towards the
  * scanner: keep the radius below about 0.7 x the smallest tube radius.
  *
+ * Face sampling: a face casts one ray from its centroid (the paper), unless
+ * MaximumSampleSpacing (mm) is set and the face is larger. Each fan triangle
+ * whose longest edge exceeds it is then cut into k x k congruent
+ * sub-triangles, k = ceil(longest edge / spacing) (at most
+ * MaximumSubdivisions), and each sub-triangle's centroid is a sample with
+ * the face's normal. This samples the same planar faces more densely. On a
+ * grid much finer than the mesh it matters: few rays meet in each voxel, the
+ * accumulation ties all along the rays, and the confident votes land near
+ * the surface. (Hemibrain neuron crop, median edge 66 units, grid 14: recall
+ * 0.42 with one ray per face, 0.70 with k = 2.)
+ *
  * Per output point i, GetFaceIds()[i] is the id of its cell and
- * GetFaceAreas()[i] its area (mm^2). GetMeanEdgeLength() is the mean length
+ * GetFaceAreas()[i] its area (mm^2; a sample's sub-triangle area). GetMeanEdgeLength() is the mean length
  * of the face edges of the kept faces, each face counting its own edges (an
  * interior edge of a manifold mesh counts twice, a border edge once).
+ *
+ * Winding patches: GetWindingPatchIds()[i] labels the consistently wound
+ * patch of output point i. Two kept faces are in one patch when a chain of
+ * faces joins them in which each pair of neighbours shares an edge used by
+ * no other face and traverses it in opposite directions. One sign is right
+ * for a whole patch, so NormalOrientationVoteFilter can decide once per patch
+ * (its PatchIds): a scan whose triangles are wound consistently, either way,
+ * is then oriented as one piece, and the vote's errors on thin or sparsely
+ * sampled parts no longer flip single faces. Faces flipped at random, edges
+ * shared by three or more faces, and degenerate faces break patches. Labels
+ * run 0, 1, ... in the order of each patch's first output point.
  *
  * \pre The mesh has points and cells, and every coordinate is finite.
  *
@@ -119,6 +141,21 @@ public:
   itkSetMacro(NormalSmoothingRadius, double);
   itkGetConstMacro(NormalSmoothingRadius, double);
 
+  /** Largest distance between ray samples on a face (mm; see the class
+   * comment). Default 0: one sample per face, at its centroid. Negative:
+   * automatic, 2 x GetMeanEdgeLength() (only faces much larger than the
+   * typical one are split). */
+  itkSetMacro(MaximumSampleSpacing, double);
+  itkGetConstMacro(MaximumSampleSpacing, double);
+  /** Cap on k, the subdivisions per edge of one triangle (k^2 samples).
+   * Default 16. */
+  itkSetMacro(MaximumSubdivisions, SizeValueType);
+  itkGetConstMacro(MaximumSubdivisions, SizeValueType);
+  /** Faces sampled more than once in the last update, and the spacing used
+   * (mm; 0: off). */
+  itkGetConstMacro(NumberOfSampledFaces, SizeValueType);
+  itkGetConstMacro(EffectiveSampleSpacing, double);
+
   /** A face whose area is at most this fraction of the mean face area is
    * degenerate. Default: 1e-6 (dimensionless). */
   itkSetMacro(RelativeAreaTolerance, double);
@@ -141,6 +178,13 @@ public:
   {
     return m_FaceAreas;
   }
+  /** Per output point, its winding patch (see the class comment). */
+  const std::vector<IdentifierType> &
+  GetWindingPatchIds() const
+  {
+    return m_WindingPatchIds;
+  }
+  itkGetConstMacro(NumberOfWindingPatches, SizeValueType);
 
 protected:
   MeshToOrientedPointsFilter();
@@ -158,9 +202,26 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  /** Replaces the one-per-face arrays (centroids, normals, m_FaceIds,
+   * m_FaceAreas, m_WindingPatchIds) by the samples' (see the class
+   * comment); keptFaces[i] is the CSR face of entry i. */
+  void
+  SampleFaces(const std::vector<SizeValueType> & keptFaces,
+              const std::vector<SizeValueType> & offsets,
+              const std::vector<double> &        vertexCoordinates,
+              std::vector<double> &              centroids,
+              std::vector<double> &              normals);
+  /** Fills m_WindingPatchIds; keptFaces[i] is the CSR face of face i. */
+  void
+  ComputeWindingPatches(const std::vector<SizeValueType> &  keptFaces,
+                        const std::vector<SizeValueType> &  offsets,
+                        const std::vector<IdentifierType> & vertexIds);
+
   OrientationEnum m_Orientation{ OrientationEnum::Outward };
   double          m_NormalSmoothingRadius{ -1.0 };
   double          m_RelativeAreaTolerance{ 1e-6 };
+  double          m_MaximumSampleSpacing{ 0.0 };
+  SizeValueType   m_MaximumSubdivisions{ 16 };
 
   SizeValueType               m_NumberOfDegenerateFaces{ 0 };
   SizeValueType               m_NumberOfSkippedCells{ 0 };
@@ -168,6 +229,10 @@ private:
   double                      m_EffectiveNormalSmoothingRadius{ 0.0 };
   std::vector<IdentifierType> m_FaceIds;
   std::vector<double>         m_FaceAreas;
+  std::vector<IdentifierType> m_WindingPatchIds;
+  SizeValueType               m_NumberOfWindingPatches{ 0 };
+  SizeValueType               m_NumberOfSampledFaces{ 0 };
+  double                      m_EffectiveSampleSpacing{ 0.0 };
 };
 } // namespace itk
 

@@ -9,8 +9,10 @@
 #include "itkOrientedPointSetNormalSmoothingFilter.h"
 
 #include "itkCommonEnums.h"
+#include "itkDisjointSets.h"
 #include "itkMultiThreaderBase.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -60,6 +62,16 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::VerifyPreconditions() I
   {
     itkExceptionMacro("NormalSmoothingRadius is " << m_NormalSmoothingRadius
                                                   << ": it must be finite (negative = automatic, 0 = off).");
+  }
+  if (!std::isfinite(m_MaximumSampleSpacing))
+  {
+    itkExceptionMacro("MaximumSampleSpacing is " << m_MaximumSampleSpacing
+                                                 << " mm: it must be finite (0 = one sample per face, negative = "
+                                                 << "2 x the mean edge length).");
+  }
+  if (m_MaximumSubdivisions < 1)
+  {
+    itkExceptionMacro("MaximumSubdivisions must be at least 1.");
   }
   if (!(m_RelativeAreaTolerance >= 0.0) || std::isinf(m_RelativeAreaTolerance))
   {
@@ -112,6 +124,8 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
   m_EffectiveNormalSmoothingRadius = 0.0;
   m_FaceIds.clear();
   m_FaceAreas.clear();
+  m_WindingPatchIds.clear();
+  m_NumberOfWindingPatches = 0;
 
   // 1. Serial pass: flatten the polygonal cells (CSR of vertex ids and
   //    coordinates), in the container's order.
@@ -242,8 +256,10 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
   normals.reserve(3 * validCount);
   m_FaceIds.reserve(validCount);
   m_FaceAreas.reserve(validCount);
-  double        edgeSum = 0.0;
-  SizeValueType edgeCount = 0;
+  double                     edgeSum = 0.0;
+  SizeValueType              edgeCount = 0;
+  std::vector<SizeValueType> keptFaces; // index into offsets of each output point
+  keptFaces.reserve(validCount);
   for (SizeValueType f = 0; f < numberOfFaces; ++f)
   {
     const MeshFaceRecord & rec = faces[f];
@@ -252,6 +268,7 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
       ++m_NumberOfDegenerateFaces;
       continue;
     }
+    keptFaces.push_back(f);
     for (unsigned int d = 0; d < 3; ++d)
     {
       centroids.push_back(rec.m_Centroid[d]);
@@ -271,11 +288,19 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
                              << "or non-finite normal).");
   }
   m_MeanEdgeLength = edgeSum / static_cast<double>(edgeCount);
+  this->ComputeWindingPatches(keptFaces, offsets, vertexIds);
+  m_NumberOfSampledFaces = 0;
+  m_EffectiveSampleSpacing = m_MaximumSampleSpacing < 0.0 ? 2.0 * m_MeanEdgeLength : m_MaximumSampleSpacing;
+  if (m_EffectiveSampleSpacing > 0.0)
+  {
+    this->SampleFaces(keptFaces, offsets, vertexCoordinates, centroids, normals);
+  }
+  const SizeValueType numberOfSamples = m_FaceIds.size();
   this->UpdateProgress(0.4f);
 
   // 4. Area-weighted normal smoothing over the faces within the radius.
   const double radius = (m_NormalSmoothingRadius < 0.0) ? 2.0 * m_MeanEdgeLength : m_NormalSmoothingRadius;
-  if (radius > 0.0 && numberOfKept > 1)
+  if (radius > 0.0 && numberOfSamples > 1)
   {
     m_EffectiveNormalSmoothingRadius = radius;
     std::vector<double> smoothed;
@@ -288,9 +313,9 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
   OutputPointSetType * output = this->GetOutput();
   auto                 outPoints = OutputPointSetType::PointsContainer::New();
   auto                 outNormals = OutputPointSetType::PointDataContainer::New();
-  outPoints->Reserve(numberOfKept);
-  outNormals->Reserve(numberOfKept);
-  for (SizeValueType i = 0; i < numberOfKept; ++i)
+  outPoints->Reserve(numberOfSamples);
+  outNormals->Reserve(numberOfSamples);
+  for (SizeValueType i = 0; i < numberOfSamples; ++i)
   {
     OutputPointType  p;
     OutputNormalType n;
@@ -309,6 +334,194 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
 
 template <typename TInputMesh, typename TOutputPointSet>
 void
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::ComputeWindingPatches(
+  const std::vector<SizeValueType> &  keptFaces,
+  const std::vector<SizeValueType> &  offsets,
+  const std::vector<IdentifierType> & vertexIds)
+{
+  // Every boundary edge of every kept face, as (smaller vertex id, larger
+  // vertex id, face, traversed from the smaller id). Sorted, the uses of one
+  // edge are adjacent.
+  struct EdgeUse
+  {
+    IdentifierType lo;
+    IdentifierType hi;
+    IdentifierType face; // output point index
+    bool           forward;
+  };
+  std::vector<EdgeUse> uses;
+  uses.reserve(offsets.back());
+  for (SizeValueType i = 0; i < keptFaces.size(); ++i)
+  {
+    const SizeValueType begin = offsets[keptFaces[i]];
+    const SizeValueType n = offsets[keptFaces[i] + 1] - begin;
+    for (SizeValueType k = 0; k < n; ++k)
+    {
+      const IdentifierType a = vertexIds[begin + k];
+      const IdentifierType b = vertexIds[begin + (k + 1) % n];
+      uses.push_back(EdgeUse{ std::min(a, b), std::max(a, b), i, a < b });
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse & x, const EdgeUse & y) {
+    return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.face < y.face);
+  });
+  // Two faces are consistently wound across an edge they alone share when
+  // they traverse it in opposite directions.
+  TubeVoteDetail::DisjointSets<IdentifierType> patches(keptFaces.size());
+  for (std::size_t u = 0; u < uses.size();)
+  {
+    std::size_t end = u + 1;
+    while (end < uses.size() && uses[end].lo == uses[u].lo && uses[end].hi == uses[u].hi)
+    {
+      ++end;
+    }
+    if (end - u == 2 && uses[u].face != uses[u + 1].face && uses[u].forward != uses[u + 1].forward)
+    {
+      patches.Union(uses[u].face, uses[u + 1].face);
+    }
+    u = end;
+  }
+  // Labels 0, 1, ... in the order of each patch's first face.
+  m_WindingPatchIds.assign(keptFaces.size(), 0);
+  std::vector<IdentifierType> labelOfRoot(keptFaces.size(), NumericTraits<IdentifierType>::max());
+  for (IdentifierType i = 0; i < keptFaces.size(); ++i)
+  {
+    IdentifierType & label = labelOfRoot[patches.Find(i)];
+    if (label == NumericTraits<IdentifierType>::max())
+    {
+      label = m_NumberOfWindingPatches++;
+    }
+    m_WindingPatchIds[i] = label;
+  }
+}
+
+template <typename TInputMesh, typename TOutputPointSet>
+void
+MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::SampleFaces(const std::vector<SizeValueType> & keptFaces,
+                                                                    const std::vector<SizeValueType> & offsets,
+                                                                    const std::vector<double> & vertexCoordinates,
+                                                                    std::vector<double> &       centroids,
+                                                                    std::vector<double> &       normals)
+{
+  // Subdivisions of each fan triangle of each kept face: k = ceil(longest
+  // edge / spacing), at most MaximumSubdivisions. A face all of whose
+  // triangles need k = 1 keeps its one centroid sample.
+  const SizeValueType        faces = keptFaces.size();
+  const double               spacing = m_EffectiveSampleSpacing;
+  std::vector<SizeValueType> first(faces + 1, 0); // CSR of the samples of each face
+  std::vector<SizeValueType> triangleSplits;      // k per fan triangle, of the faces that split
+  std::vector<SizeValueType> splitsBegin(faces + 1, 0);
+  auto                       distance = [](const double * a, const double * b) {
+    return std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
+  };
+  for (SizeValueType i = 0; i < faces; ++i)
+  {
+    const SizeValueType begin = offsets[keptFaces[i]];
+    const SizeValueType n = offsets[keptFaces[i] + 1] - begin;
+    const double *      v = &vertexCoordinates[3 * begin];
+    SizeValueType       samples = 0;
+    bool                split = false;
+    const auto          mark = triangleSplits.size();
+    for (SizeValueType t = 1; t + 1 < n; ++t)
+    {
+      const double longest =
+        std::max({ distance(v, v + 3 * t), distance(v + 3 * t, v + 3 * (t + 1)), distance(v + 3 * (t + 1), v) });
+      const auto k = static_cast<SizeValueType>(
+        std::min<double>(static_cast<double>(m_MaximumSubdivisions), std::max(1.0, std::ceil(longest / spacing))));
+      triangleSplits.push_back(k);
+      samples += k * k;
+      split = split || k > 1;
+    }
+    if (!split)
+    {
+      triangleSplits.resize(mark);
+      samples = 1;
+    }
+    m_NumberOfSampledFaces += split ? 1 : 0;
+    splitsBegin[i + 1] = triangleSplits.size();
+    first[i + 1] = first[i] + samples;
+  }
+  if (m_NumberOfSampledFaces == 0)
+  {
+    return;
+  }
+
+  // The samples: the centroids of the k x k congruent sub-triangles of each
+  // fan triangle (k(k+1)/2 upright, k(k-1)/2 inverted), each with the face's
+  // normal, the sub-triangle's area, and the face's cell and patch. Faces
+  // are independent: filled in parallel, each into its own slots.
+  const SizeValueType         total = first[faces];
+  std::vector<double>         sampleCentroids(3 * total);
+  std::vector<double>         sampleNormals(3 * total);
+  std::vector<IdentifierType> sampleFaceIds(total);
+  std::vector<double>         sampleAreas(total);
+  std::vector<IdentifierType> samplePatches(total);
+  this->GetMultiThreader()->ParallelizeArray(
+    0,
+    faces,
+    [&](SizeValueType i) {
+      SizeValueType out = first[i];
+      auto          emit = [&](const double * c, double area) {
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          sampleCentroids[3 * out + d] = c[d];
+          sampleNormals[3 * out + d] = normals[3 * i + d];
+        }
+        sampleFaceIds[out] = m_FaceIds[i];
+        sampleAreas[out] = area;
+        samplePatches[out] = m_WindingPatchIds[i];
+        ++out;
+      };
+      if (splitsBegin[i + 1] == splitsBegin[i])
+      {
+        emit(&centroids[3 * i], m_FaceAreas[i]);
+        return;
+      }
+      const SizeValueType begin = offsets[keptFaces[i]];
+      const double *      v = &vertexCoordinates[3 * begin];
+      for (SizeValueType t = 0; t < splitsBegin[i + 1] - splitsBegin[i]; ++t)
+      {
+        const double * a = v;
+        const double * b = v + 3 * (t + 1);
+        const double * c = v + 3 * (t + 2);
+        const double   e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+        const double   e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+        const double   cross[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                  e1[0] * e2[1] - e1[1] * e2[0] };
+        const auto     k = triangleSplits[splitsBegin[i] + t];
+        const double   kk = static_cast<double>(k);
+        const double   area =
+          0.5 * std::sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]) / (kk * kk);
+        for (SizeValueType p = 0; p < k; ++p)
+        {
+          for (SizeValueType q = 0; p + q < k; ++q)
+          {
+            for (const double shift : { 1.0 / 3.0, 2.0 / 3.0 })
+            {
+              if (shift > 0.5 && p + q + 1 >= k)
+              {
+                continue; // the inverted sub-triangles stop one row earlier
+              }
+              const double s1 = (static_cast<double>(p) + shift) / kk;
+              const double s2 = (static_cast<double>(q) + shift) / kk;
+              const double sample[3] = { a[0] + s1 * e1[0] + s2 * e2[0], a[1] + s1 * e1[1] + s2 * e2[1],
+                                         a[2] + s1 * e1[2] + s2 * e2[2] };
+              emit(sample, area);
+            }
+          }
+        }
+      }
+    },
+    nullptr);
+  centroids.swap(sampleCentroids);
+  normals.swap(sampleNormals);
+  m_FaceIds.swap(sampleFaceIds);
+  m_FaceAreas.swap(sampleAreas);
+  m_WindingPatchIds.swap(samplePatches);
+}
+
+template <typename TInputMesh, typename TOutputPointSet>
+void
 MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
@@ -320,6 +533,10 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::PrintSelf(std::ostream 
   os << indent << "MeanEdgeLength: " << m_MeanEdgeLength << std::endl;
   os << indent << "EffectiveNormalSmoothingRadius: " << m_EffectiveNormalSmoothingRadius << std::endl;
   os << indent << "Number of faces output: " << m_FaceIds.size() << std::endl;
+  os << indent << "NumberOfWindingPatches: " << m_NumberOfWindingPatches << std::endl;
+  os << indent << "MaximumSampleSpacing: " << m_MaximumSampleSpacing << std::endl;
+  os << indent << "MaximumSubdivisions: " << m_MaximumSubdivisions << std::endl;
+  os << indent << "NumberOfSampledFaces: " << m_NumberOfSampledFaces << std::endl;
 }
 
 } // namespace itk

@@ -13,6 +13,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -49,7 +52,11 @@ ZStep()
 /** Open cylinder along z, radius 5 mm, height 20 mm, faces counter-clockwise
  * seen from outside (outward wound). Optional Gaussian vertex noise (mm). */
 MeshType::Pointer
-MakeCylinder(bool quads, double noise = 0.0, unsigned int seed = 7)
+MakeCylinder(bool                quads,
+             double              noise = 0.0,
+             unsigned int        seed = 7,
+             itk::IdentifierType flippedTriangle = itk::NumericTraits<itk::IdentifierType>::max(),
+             itk::IdentifierType firstPointId = 0)
 {
   auto                             mesh = MeshType::New();
   std::mt19937                     rng(seed);
@@ -70,7 +77,7 @@ MakeCylinder(bool quads, double noise = 0.0, unsigned int seed = 7)
           p[d] += noise * gauss(rng);
         }
       }
-      mesh->SetPoint(j * NTheta + i, p);
+      mesh->SetPoint(firstPointId + j * NTheta + i, p);
     }
   }
   itk::IdentifierType cellId = 0;
@@ -78,10 +85,10 @@ MakeCylinder(bool quads, double noise = 0.0, unsigned int seed = 7)
   {
     for (unsigned int i = 0; i < NTheta; ++i)
     {
-      const itk::IdentifierType v00 = j * NTheta + i;
-      const itk::IdentifierType v10 = j * NTheta + (i + 1) % NTheta;
-      const itk::IdentifierType v01 = (j + 1) * NTheta + i;
-      const itk::IdentifierType v11 = (j + 1) * NTheta + (i + 1) % NTheta;
+      const itk::IdentifierType v00 = firstPointId + j * NTheta + i;
+      const itk::IdentifierType v10 = firstPointId + j * NTheta + (i + 1) % NTheta;
+      const itk::IdentifierType v01 = firstPointId + (j + 1) * NTheta + i;
+      const itk::IdentifierType v11 = firstPointId + (j + 1) * NTheta + (i + 1) % NTheta;
       MeshType::CellAutoPointer cell;
       if (quads)
       {
@@ -94,10 +101,11 @@ MakeCylinder(bool quads, double noise = 0.0, unsigned int seed = 7)
       }
       else
       {
+        const bool flip = cellId == flippedTriangle;
         cell.TakeOwnership(new TriangleType);
         cell->SetPointId(0, v00);
-        cell->SetPointId(1, v10);
-        cell->SetPointId(2, v11);
+        cell->SetPointId(1, flip ? v11 : v10);
+        cell->SetPointId(2, flip ? v10 : v11);
         mesh->SetCell(cellId++, cell);
         cell.TakeOwnership(new TriangleType);
         cell->SetPointId(0, v00);
@@ -273,6 +281,170 @@ TEST(MeshToOrientedPointsFilter, SmoothingReducesNoiseOnNoisyCylinder)
   EXPECT_LT(smoothStats.mean, 0.4 * rawStats.mean);
 }
 
+// Winding patches: faces joined across edges that only they share and that
+// they traverse in opposite directions.
+TEST(MeshToOrientedPointsFilter, WindingPatches)
+{
+  auto patchesOf = [](const MeshType * mesh) {
+    auto filter = FilterType::New();
+    filter->SetInput(mesh);
+    filter->SetNormalSmoothingRadius(0.0);
+    filter->Update();
+    EXPECT_EQ(filter->GetWindingPatchIds().size(), filter->GetOutput()->GetNumberOfPoints());
+    return std::make_pair(filter->GetNumberOfWindingPatches(), filter->GetWindingPatchIds());
+  };
+  const auto faces = static_cast<itk::IdentifierType>(2 * NTheta * NZ);
+  // A consistently wound cylinder is one patch, in triangles or quads.
+  for (const bool quads : { false, true })
+  {
+    const auto [count, ids] = patchesOf(MakeCylinder(quads));
+    EXPECT_EQ(count, 1u);
+    EXPECT_EQ(std::count(ids.begin(), ids.end(), 0u), static_cast<std::ptrdiff_t>(ids.size()));
+  }
+  // One triangle wound the other way is a patch of its own.
+  {
+    const itk::IdentifierType flipped = 122; // the first triangle of a quad
+    const auto [count, ids] = patchesOf(MakeCylinder(false, 0.0, 7, flipped));
+    EXPECT_EQ(count, 2u);
+    EXPECT_EQ(ids[flipped], 1u);
+    EXPECT_EQ(std::count(ids.begin(), ids.end(), 1u), 1);
+  }
+  // Two cylinders that share no vertex: two patches, labelled in face order.
+  {
+    auto mesh = MakeCylinder(false);
+    const auto first = mesh->GetNumberOfPoints();
+    auto       second = MakeCylinder(false, 0.0, 7, itk::NumericTraits<itk::IdentifierType>::max(), first);
+    for (auto it = second->GetPoints()->Begin(); it != second->GetPoints()->End(); ++it)
+    {
+      if (it.Index() >= first) // the ids below are the vector container's zero fill
+      {
+        mesh->SetPoint(it.Index(), it.Value());
+      }
+    }
+    for (auto it = second->GetCells()->Begin(); it != second->GetCells()->End(); ++it)
+    {
+      AddTriangle(mesh, it.Value()->GetPointIds()[0], it.Value()->GetPointIds()[1], it.Value()->GetPointIds()[2]);
+    }
+    const auto [count, ids] = patchesOf(mesh);
+    EXPECT_EQ(count, 2u);
+    ASSERT_EQ(ids.size(), 2 * faces);
+    EXPECT_EQ(std::count(ids.begin(), ids.begin() + faces, 0u), static_cast<std::ptrdiff_t>(faces));
+    EXPECT_EQ(std::count(ids.begin() + faces, ids.end(), 1u), static_cast<std::ptrdiff_t>(faces));
+  }
+  // A fin on an edge makes it non-manifold: the fin joins nothing, and the
+  // cylinder stays one patch through its other edges.
+  {
+    auto                mesh = MakeCylinder(false);
+    MeshType::PointType tip;
+    tip[0] = 2.0 * Radius;
+    tip[1] = 0.0;
+    tip[2] = 0.5 * ZStep();
+    const auto tipId = mesh->GetNumberOfPoints();
+    mesh->SetPoint(tipId, tip);
+    AddTriangle(mesh, NTheta, 0, tipId); // the edge (0, NTheta) of the first column
+    const auto [count, ids] = patchesOf(mesh);
+    EXPECT_EQ(count, 2u);
+    EXPECT_EQ(ids.back(), 1u);
+  }
+}
+
+// Face sampling: k x k sub-triangle centroids per triangle, with the face's
+// normal, cell, patch and a k^-2 share of its area.
+TEST(MeshToOrientedPointsFilter, FaceSamplingSubdividesLargeFaces)
+{
+  const auto mesh = MakeCylinder(false);
+  auto       reference = FilterType::New();
+  reference->SetInput(mesh);
+  reference->SetNormalSmoothingRadius(0.0);
+  reference->Update();
+  const auto * one = reference->GetOutput();
+  const auto   faces = one->GetNumberOfPoints();
+  // Longest edge of every triangle: the diagonal of a 0.327 x 0.5 mm quad.
+  const double chord = 2.0 * Radius * std::sin(0.5 * ThetaStep());
+  const double diagonal = std::hypot(chord, ZStep());
+  for (const unsigned int k : { 2u, 3u, 5u })
+  {
+    auto filter = FilterType::New();
+    filter->SetInput(mesh);
+    filter->SetNormalSmoothingRadius(0.0);
+    filter->SetMaximumSampleSpacing(diagonal / k * (1.0 + 1e-5)); // float coordinates
+    filter->Update();
+    const auto * out = filter->GetOutput();
+    ASSERT_EQ(out->GetNumberOfPoints(), k * k * faces) << k;
+    EXPECT_EQ(filter->GetNumberOfSampledFaces(), faces);
+    ASSERT_EQ(filter->GetFaceIds().size(), out->GetNumberOfPoints());
+    ASSERT_EQ(filter->GetFaceAreas().size(), out->GetNumberOfPoints());
+    ASSERT_EQ(filter->GetWindingPatchIds().size(), out->GetNumberOfPoints());
+    double worstCentroid = 0.0;
+    double worstArea = 0.0;
+    for (itk::IdentifierType f = 0; f < faces; ++f)
+    {
+      // The samples of face f follow each other; their mean is its centroid,
+      // their areas sum to its area, their normal is its normal.
+      PointSetType::PointType::VectorType mean(0.0);
+      double                              area = 0.0;
+      for (itk::IdentifierType j = f * k * k; j < (f + 1) * k * k; ++j)
+      {
+        ASSERT_EQ(filter->GetFaceIds()[j], reference->GetFaceIds()[f]);
+        EXPECT_EQ(filter->GetWindingPatchIds()[j], 0u);
+        EXPECT_EQ(out->GetPointData()->ElementAt(j), one->GetPointData()->ElementAt(f));
+        mean += out->GetPoint(j).GetVectorFromOrigin() / static_cast<double>(k * k);
+        area += filter->GetFaceAreas()[j];
+      }
+      worstCentroid = std::max(worstCentroid, (one->GetPoint(f).GetVectorFromOrigin() - mean).GetNorm());
+      worstArea = std::max(worstArea, std::abs(area - reference->GetFaceAreas()[f]) / reference->GetFaceAreas()[f]);
+    }
+    EXPECT_LT(worstCentroid, 1e-5) << k;
+    EXPECT_LT(worstArea, 1e-9) << k;
+    // The samples are spread over the face: no two coincide.
+    std::vector<std::array<float, 3>> first;
+    for (itk::IdentifierType j = 0; j < k * k; ++j)
+    {
+      const auto p = out->GetPoint(j);
+      first.push_back({ p[0], p[1], p[2] });
+    }
+    std::sort(first.begin(), first.end());
+    EXPECT_EQ(std::unique(first.begin(), first.end()), first.end()) << k;
+  }
+  // Faces within the spacing keep their one centroid sample: the output is
+  // the unsampled one.
+  {
+    auto filter = FilterType::New();
+    filter->SetInput(mesh);
+    filter->SetNormalSmoothingRadius(0.0);
+    filter->SetMaximumSampleSpacing(1.01 * diagonal);
+    filter->Update();
+    EXPECT_EQ(filter->GetNumberOfSampledFaces(), 0u);
+    EXPECT_TRUE(itk::testing::IdenticalOrientedPoints(*filter->GetOutput(), *one));
+  }
+  // Negative: 2 x the mean edge length. A tiny spacing stops at the cap.
+  {
+    auto filter = FilterType::New();
+    filter->SetInput(mesh);
+    filter->SetMaximumSampleSpacing(-1.0);
+    filter->Update();
+    EXPECT_DOUBLE_EQ(filter->GetEffectiveSampleSpacing(), 2.0 * filter->GetMeanEdgeLength());
+    filter->SetMaximumSampleSpacing(1e-6);
+    filter->SetMaximumSubdivisions(4);
+    filter->Update();
+    EXPECT_EQ(filter->GetOutput()->GetNumberOfPoints(), 16 * faces);
+    filter->SetMaximumSampleSpacing(std::numeric_limits<double>::quiet_NaN());
+    EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+    filter->SetMaximumSampleSpacing(1.0);
+    filter->SetMaximumSubdivisions(0);
+    EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  }
+  // Quads are fan-triangulated: two triangles of k x k samples each.
+  {
+    auto filter = FilterType::New();
+    filter->SetInput(MakeCylinder(true));
+    filter->SetNormalSmoothingRadius(0.0);
+    filter->SetMaximumSampleSpacing(diagonal / 2 * (1.0 + 1e-5));
+    filter->Update();
+    EXPECT_EQ(filter->GetOutput()->GetNumberOfPoints(), 8 * NTheta * NZ);
+  }
+}
+
 TEST(MeshToOrientedPointsFilter, ResultIndependentOfThreadCount)
 {
   const double chord = 2.0 * Radius * std::sin(0.5 * ThetaStep());
@@ -282,6 +454,7 @@ TEST(MeshToOrientedPointsFilter, ResultIndependentOfThreadCount)
   {
     auto filter = FilterType::New();
     filter->SetInput(mesh);
+    filter->SetMaximumSampleSpacing(0.5 * chord); // the sampling runs in parallel too
     filter->SetNumberOfWorkUnits(threads);
     filter->Update();
     PointSetType::Pointer out = filter->GetOutput();
