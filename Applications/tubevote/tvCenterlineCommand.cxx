@@ -184,6 +184,7 @@ LoadMesh(const std::string & path, const CenterlineOptions & o, StepReporter & s
   faces->SetOrientation(o.orientation == "inward" ? MeshFilter::OrientationEnum::Inward
                                                   : MeshFilter::OrientationEnum::Outward);
   faces->SetNormalSmoothingRadius(0.0); // smoothing runs after the orientation
+  faces->SetComputeWindingPatches(o.orientation == "winding");
   // Rays at most 2 grid steps apart on a face (negative: the filter's 2 x
   // mean edge length, which is 2 grid steps for the default grid).
   faces->SetMaximumSampleSpacing(o.sampleSpacing >= 0.0 ? o.sampleSpacing

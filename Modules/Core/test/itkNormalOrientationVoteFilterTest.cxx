@@ -97,6 +97,7 @@ MakePhantom(const Case & c)
   filter->SetInput(tubevote::testing::ToITKMesh(mesh));
   filter->SetOrientation(MeshFilterType::OrientationEnum::Outward);
   filter->SetNormalSmoothingRadius(0.0);
+  filter->ComputeWindingPatchesOn();
   filter->Update();
   phantom.points = filter->GetOutput();
   phantom.points->DisconnectPipeline();

@@ -17,7 +17,8 @@ namespace tubevote
 /** Geometry and pixels of a gzip NRRD written by WriteNrrdOnGrid(): the
  * full grid (size, spacing, origin, direction, as in itk::ImageBase) and the
  * box of it that holds data (start and size in grid indices), zero outside.
- * Pixels: the box, x fastest, BytesPerPixel each, little-endian. */
+ * Pixels: the box, x fastest, BytesPerPixel each, little-endian; rows
+ * BoxPitch[0] bytes apart and slices BoxPitch[1] bytes apart (0: packed). */
 struct NrrdOnGrid
 {
   std::array<std::size_t, 3>           GridSize{};
@@ -28,6 +29,7 @@ struct NrrdOnGrid
   std::array<std::size_t, 3>           BoxSize{};
   std::array<double, 3>                BoxSpacing{ { 1.0, 1.0, 1.0 } }; // must equal Spacing
   const void *                         BoxPixels{ nullptr };
+  std::array<std::size_t, 2>           BoxPitch{}; // bytes between rows, between slices; 0: packed
   std::size_t                          BytesPerPixel{ 0 };
   std::string                          TypeName; // NRRD "type:", e.g. "float"
 };
@@ -48,7 +50,12 @@ struct NrrdOnGrid
  *   as an independent deflate segment ended by a sync flush (the technique
  *   of pigz), on the threads of itk::MultiThreaderBase, and the segments
  *   are concatenated in order; the CRC-32 is combined with crc32_combine.
- *   The bytes do not depend on the number of threads. */
+ *   The bytes do not depend on the number of threads.
+ * The box is first shrunk to the bounding box of its nonzero pixels (one
+ * parallel pass), so that the zeros around the data are written as copies
+ * too: a mesh's maps span the points' box plus twice the ray length, and
+ * their votes lie near the centerline (100k-face tree: the three maps took
+ * 0.11 s of a 0.57 s run to compress). */
 void
 WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path);
 

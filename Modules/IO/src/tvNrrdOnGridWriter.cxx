@@ -12,9 +12,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -33,6 +35,35 @@ struct Segment
 /** Level 1: the maps are mostly zero, and level 1 compresses them nearly
  * as well as the default level, several times faster. */
 constexpr int compressionLevel = 1;
+
+/** CRC-32 of [data, data + size): 4 KiB chunks that are all zero are
+ * combined from the CRC of a zero chunk (crc32_combine) instead of being
+ * read byte by byte. The maps are mostly zero, and the CRC was as costly as
+ * the compression. */
+uLong
+Crc32SkippingZeros(const unsigned char * data, std::size_t size)
+{
+  constexpr std::size_t chunk = 4096;
+  static const uLong    zeroChunkCrc = [] {
+    const std::vector<unsigned char> zeros(chunk, 0);
+    return crc32(0L, zeros.data(), static_cast<uInt>(chunk));
+  }();
+  uLong       crc = crc32(0L, Z_NULL, 0);
+  std::size_t i = 0;
+  for (; i + chunk <= size; i += chunk)
+  {
+    bool zero = true;
+    for (std::size_t w = 0; w < chunk && zero; w += sizeof(std::uint64_t))
+    {
+      std::uint64_t word;
+      std::memcpy(&word, data + i + w, sizeof(word));
+      zero = word == 0;
+    }
+    crc = zero ? crc32_combine(crc, zeroChunkCrc, static_cast<z_off_t>(chunk))
+               : crc32(crc, data + i, static_cast<uInt>(chunk));
+  }
+  return crc32(crc, data + i, static_cast<uInt>(size - i));
+}
 
 /** A raw deflate stream, set up once and reset for each segment:
  * deflateReset() is deflateEnd() then deflateInit() without freeing and
@@ -77,7 +108,7 @@ public:
     {
       throw InputError(path, "cannot write image: zlib failed on a slice");
     }
-    out.Crc = crc32(0L, data, static_cast<uInt>(size));
+    out.Crc = Crc32SkippingZeros(data, size);
   }
 
 private:
@@ -149,6 +180,133 @@ Check(const NrrdOnGrid & nrrd, const std::string & path)
   {
     throw InputError(path, "cannot write image: a slice of the grid is over 2 GB");
   }
+  const std::size_t rowBytes = nrrd.BoxSize[0] * nrrd.BytesPerPixel;
+  const std::size_t rowPitch = nrrd.BoxPitch[0] > 0 ? nrrd.BoxPitch[0] : rowBytes;
+  if (rowPitch < rowBytes || (nrrd.BoxPitch[1] > 0 && nrrd.BoxPitch[1] < rowPitch * nrrd.BoxSize[1]))
+  {
+    throw InputError(path, "cannot write image: the box's rows or slices overlap (pitch too small)");
+  }
+}
+
+/** Index of the first (last, if \a last) nonzero byte of [data, data +
+ * size), or size if all are zero. Word at a time: most rows are empty. */
+std::size_t
+NonzeroByte(const unsigned char * data, std::size_t size, bool last)
+{
+  constexpr std::size_t word = sizeof(std::uint64_t);
+  if (!last)
+  {
+    std::size_t i = 0;
+    for (; i + word <= size; i += word)
+    {
+      std::uint64_t w;
+      std::memcpy(&w, data + i, word);
+      if (w != 0)
+      {
+        break;
+      }
+    }
+    for (; i < size; ++i)
+    {
+      if (data[i] != 0)
+      {
+        return i;
+      }
+    }
+    return size;
+  }
+  std::size_t i = size;
+  for (; i >= word; i -= word)
+  {
+    std::uint64_t w;
+    std::memcpy(&w, data + i - word, word);
+    if (w != 0)
+    {
+      break;
+    }
+  }
+  for (; i > 0; --i)
+  {
+    if (data[i - 1] != 0)
+    {
+      return i - 1;
+    }
+  }
+  return size;
+}
+
+/** The same file, with the box shrunk to the bounding box of its nonzero
+ * pixels (a one-voxel box at its start if all are zero). Parallel over z
+ * slices; the result does not depend on the threads. */
+NrrdOnGrid
+ShrinkToNonzero(const NrrdOnGrid & nrrd)
+{
+  const std::size_t bpp = nrrd.BytesPerPixel;
+  const std::size_t rowPitch = nrrd.BoxPitch[0] > 0 ? nrrd.BoxPitch[0] : nrrd.BoxSize[0] * bpp;
+  const std::size_t slicePitch = nrrd.BoxPitch[1] > 0 ? nrrd.BoxPitch[1] : rowPitch * nrrd.BoxSize[1];
+  const auto *      box = static_cast<const unsigned char *>(nrrd.BoxPixels);
+  struct Extent
+  {
+    std::size_t lo[2]{ std::numeric_limits<std::size_t>::max(), std::numeric_limits<std::size_t>::max() };
+    std::size_t hi[2]{ 0, 0 };
+    bool        any{ false };
+  };
+  std::vector<Extent> slices(nrrd.BoxSize[2]);
+  auto                threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0,
+    nrrd.BoxSize[2],
+    [&](itk::SizeValueType z) {
+      Extent & e = slices[z];
+      for (std::size_t y = 0; y < nrrd.BoxSize[1]; ++y)
+      {
+        const unsigned char * row = box + z * slicePitch + y * rowPitch;
+        const std::size_t     rowBytes = nrrd.BoxSize[0] * bpp;
+        const std::size_t     first = NonzeroByte(row, rowBytes, false);
+        if (first == rowBytes)
+        {
+          continue;
+        }
+        const std::size_t lastByte = NonzeroByte(row, rowBytes, true);
+        e.any = true;
+        e.lo[0] = std::min(e.lo[0], first / bpp);
+        e.hi[0] = std::max(e.hi[0], lastByte / bpp);
+        e.lo[1] = std::min(e.lo[1], y);
+        e.hi[1] = std::max(e.hi[1], y);
+      }
+    },
+    nullptr);
+  std::size_t lo[3] = { std::numeric_limits<std::size_t>::max(), std::numeric_limits<std::size_t>::max(),
+                        std::numeric_limits<std::size_t>::max() };
+  std::size_t hi[3] = { 0, 0, 0 };
+  for (std::size_t z = 0; z < slices.size(); ++z)
+  {
+    if (!slices[z].any)
+    {
+      continue;
+    }
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      lo[k] = std::min(lo[k], slices[z].lo[k]);
+      hi[k] = std::max(hi[k], slices[z].hi[k]);
+    }
+    lo[2] = std::min(lo[2], z);
+    hi[2] = z;
+  }
+  NrrdOnGrid shrunk = nrrd;
+  if (lo[2] == std::numeric_limits<std::size_t>::max()) // all zero
+  {
+    lo[0] = lo[1] = lo[2] = 0;
+    hi[0] = hi[1] = hi[2] = 0;
+  }
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    shrunk.BoxStart[k] = nrrd.BoxStart[k] + lo[k];
+    shrunk.BoxSize[k] = hi[k] - lo[k] + 1;
+  }
+  shrunk.BoxPixels = box + lo[2] * slicePitch + lo[1] * rowPitch + lo[0] * bpp;
+  shrunk.BoxPitch = { { rowPitch, slicePitch } };
+  return shrunk;
 }
 } // namespace
 
@@ -159,9 +317,10 @@ IsNrrdPath(const std::string & path)
 }
 
 void
-WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
+WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
 {
-  Check(nrrd, path);
+  Check(input, path);
+  const NrrdOnGrid nrrd = ShrinkToNonzero(input);
   // The uncompressed stream: the grid, x fastest. It is a zero run, then
   // for each z slice of the box its span (from its first box row to its
   // last, zero between the rows), with a zero run between two spans and
@@ -174,7 +333,8 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
   const std::size_t sliceBytes = rowBytes * nrrd.GridSize[1];
   const std::size_t boxRowBytes = nrrd.BoxSize[0] * bpp;
   const auto *      box = static_cast<const unsigned char *>(nrrd.BoxPixels);
-  const std::size_t boxSliceBytes = boxRowBytes * nrrd.BoxSize[1];
+  const std::size_t boxRowPitch = nrrd.BoxPitch[0];   // set by ShrinkToNonzero
+  const std::size_t boxSlicePitch = nrrd.BoxPitch[1];
   const std::size_t spanBytes = (nrrd.BoxSize[1] - 1) * rowBytes + boxRowBytes;
   const std::size_t before = nrrd.BoxStart[1] * rowBytes + nrrd.BoxStart[0] * bpp; // in a slice, before the span
   const std::size_t boxEnd = nrrd.BoxStart[2] + nrrd.BoxSize[2];
@@ -243,11 +403,17 @@ WriteNrrdOnGrid(const NrrdOnGrid & nrrd, const std::string & path)
           auto & buffer = buffers[unit];
           for (std::size_t k = unit; k < count; k += units)
           {
+            const unsigned char * src = box + (z + k - nrrd.BoxStart[2]) * boxSlicePitch;
+            if (boxRowPitch == rowBytes && boxRowBytes == rowBytes)
+            {
+              // Whole grid rows, contiguous: the span is in the box already.
+              deflaters[unit].Compress(src, spanBytes, spans[k], path);
+              continue;
+            }
             buffer.assign(spanBytes, 0);
-            const unsigned char * src = box + (z + k - nrrd.BoxStart[2]) * boxSliceBytes;
             for (std::size_t y = 0; y < nrrd.BoxSize[1]; ++y)
             {
-              std::memcpy(buffer.data() + y * rowBytes, src + y * boxRowBytes, boxRowBytes);
+              std::memcpy(buffer.data() + y * rowBytes, src + y * boxRowPitch, boxRowBytes);
             }
             deflaters[unit].Compress(buffer.data(), spanBytes, spans[k], path);
           }

@@ -12,9 +12,12 @@
 #include "itkImage.h"
 #include "itkImageFileReader.h"
 #include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 using tubevote::testing::ExpectInputError;
@@ -256,4 +259,56 @@ TEST(ImageIO, NrrdOnGridRejectsABoxOffTheGridAndUnwritablePaths)
   const auto fine = MakeCrop<float>(grid.GetPointer(), { { 0, 0, 0 } }, { { 2, 2, 2 } });
   ExpectInputError([&] { tubevote::WriteNrrdOnGrid(fine.GetPointer(), grid.GetPointer(), dir / "no/folder/d.nrrd"); },
                    { "d.nrrd" });
+}
+
+// The writer shrinks the box to its nonzero pixels: a map that is zero but
+// for a small blob, or zero everywhere, reads back exactly; a box whose
+// rows overlap (pitch below the row length) is refused.
+TEST(ImageIO, NrrdOnGridZeroMarginsInsideTheBox)
+{
+  TempDir    dir;
+  using ImageType = itk::Image<float, 3>;
+  const auto grid = MakeGrid<float>({ { 40, 30, 20 } });
+  auto       map = ImageType::New();
+  map->CopyInformation(grid);
+  map->SetRegions(grid->GetLargestPossibleRegion());
+  map->Allocate(true);
+  const ImageType::RegionType blob({ { 7, 11, 5 } }, { { 3, 4, 2 } });
+  for (itk::ImageRegionIterator<ImageType> it(map, blob); !it.IsAtEnd(); ++it)
+  {
+    const auto i = it.GetIndex();
+    it.Set(static_cast<float>(1 + i[0] + 3 * i[1] + 7 * i[2]));
+  }
+  map->SetPixel({ { 39, 29, 19 } }, -0.0f); // nonzero bytes: kept, in the box
+  auto read = [](const std::string & path) {
+    auto reader = itk::ImageFileReader<ImageType>::New();
+    reader->SetFileName(path);
+    reader->Update();
+    return ImageType::Pointer(reader->GetOutput());
+  };
+  tubevote::WriteNrrdOnGrid(map.GetPointer(), grid.GetPointer(), dir / "blob.nrrd");
+  const auto back = read(dir / "blob.nrrd");
+  std::size_t wrong = 0;
+  for (itk::ImageRegionConstIterator<ImageType> a(map, map->GetLargestPossibleRegion()),
+       b(back, back->GetLargestPossibleRegion());
+       !a.IsAtEnd(); ++a, ++b)
+  {
+    wrong += std::memcmp(&a.Value(), &b.Value(), sizeof(float)) != 0;
+  }
+  EXPECT_EQ(wrong, 0u);
+
+  map->FillBuffer(0.0f);
+  tubevote::WriteNrrdOnGrid(map.GetPointer(), grid.GetPointer(), dir / "zero.nrrd");
+  const auto zero = read(dir / "zero.nrrd");
+  const float * z = zero->GetBufferPointer();
+  EXPECT_TRUE(std::all_of(z, z + zero->GetLargestPossibleRegion().GetNumberOfPixels(), [](float v) { return v == 0.0f; }));
+
+  tubevote::NrrdOnGrid nrrd;
+  nrrd.GridSize = { { 4, 4, 4 } };
+  nrrd.BoxSize = { { 4, 4, 4 } };
+  nrrd.BoxPixels = map->GetBufferPointer();
+  nrrd.BytesPerPixel = 4;
+  nrrd.TypeName = "float";
+  nrrd.BoxPitch = { { 8, 0 } };
+  ExpectInputError([&] { tubevote::WriteNrrdOnGrid(nrrd, dir / "e.nrrd"); }, { "e.nrrd", "pitch" });
 }

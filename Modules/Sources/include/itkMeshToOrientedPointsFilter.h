@@ -86,8 +86,8 @@ operator<<(std::ostream & os, const MeshToOrientedPointsFilterEnums::Orientation
  * of the face edges of the kept faces, each face counting its own edges (an
  * interior edge of a manifold mesh counts twice, a border edge once).
  *
- * Winding patches: GetWindingPatchIds()[i] labels the consistently wound
- * patch of output point i. Two kept faces are in one patch when a chain of
+ * Winding patches (with ComputeWindingPatches on): GetWindingPatchIds()[i]
+ * labels the consistently wound patch of output point i. Two kept faces are in one patch when a chain of
  * faces joins them in which each pair of neighbours shares an edge used by
  * no other face and traverses it in opposite directions. One sign is right
  * for a whole patch, so NormalOrientationVoteFilter can decide once per patch
@@ -178,7 +178,12 @@ public:
   {
     return m_FaceAreas;
   }
-  /** Per output point, its winding patch (see the class comment). */
+  /** Label the winding patches (a sort of the face edges). Default off. */
+  itkSetMacro(ComputeWindingPatches, bool);
+  itkGetConstMacro(ComputeWindingPatches, bool);
+  itkBooleanMacro(ComputeWindingPatches);
+  /** Per output point, its winding patch (see the class comment); empty
+   * unless ComputeWindingPatches is on. */
   const std::vector<IdentifierType> &
   GetWindingPatchIds() const
   {
@@ -222,6 +227,7 @@ private:
   double          m_RelativeAreaTolerance{ 1e-6 };
   double          m_MaximumSampleSpacing{ 0.0 };
   SizeValueType   m_MaximumSubdivisions{ 16 };
+  bool            m_ComputeWindingPatches{ false };
 
   SizeValueType               m_NumberOfDegenerateFaces{ 0 };
   SizeValueType               m_NumberOfSkippedCells{ 0 };

@@ -288,7 +288,10 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
                              << "or non-finite normal).");
   }
   m_MeanEdgeLength = edgeSum / static_cast<double>(edgeCount);
-  this->ComputeWindingPatches(keptFaces, offsets, vertexIds);
+  if (m_ComputeWindingPatches)
+  {
+    this->ComputeWindingPatches(keptFaces, offsets, vertexIds);
+  }
   m_NumberOfSampledFaces = 0;
   m_EffectiveSampleSpacing = m_MaximumSampleSpacing < 0.0 ? 2.0 * m_MeanEdgeLength : m_MaximumSampleSpacing;
   if (m_EffectiveSampleSpacing > 0.0)
@@ -455,7 +458,7 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::SampleFaces(const std::
   std::vector<double>         sampleNormals(3 * total);
   std::vector<IdentifierType> sampleFaceIds(total);
   std::vector<double>         sampleAreas(total);
-  std::vector<IdentifierType> samplePatches(total);
+  std::vector<IdentifierType> samplePatches(m_WindingPatchIds.empty() ? 0 : total);
   this->GetMultiThreader()->ParallelizeArray(
     0,
     faces,
@@ -469,7 +472,10 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::SampleFaces(const std::
         }
         sampleFaceIds[out] = m_FaceIds[i];
         sampleAreas[out] = area;
-        samplePatches[out] = m_WindingPatchIds[i];
+        if (!m_WindingPatchIds.empty())
+        {
+          samplePatches[out] = m_WindingPatchIds[i];
+        }
         ++out;
       };
       if (splitsBegin[i + 1] == splitsBegin[i])
@@ -533,6 +539,7 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::PrintSelf(std::ostream 
   os << indent << "MeanEdgeLength: " << m_MeanEdgeLength << std::endl;
   os << indent << "EffectiveNormalSmoothingRadius: " << m_EffectiveNormalSmoothingRadius << std::endl;
   os << indent << "Number of faces output: " << m_FaceIds.size() << std::endl;
+  os << indent << "ComputeWindingPatches: " << m_ComputeWindingPatches << std::endl;
   os << indent << "NumberOfWindingPatches: " << m_NumberOfWindingPatches << std::endl;
   os << indent << "MaximumSampleSpacing: " << m_MaximumSampleSpacing << std::endl;
   os << indent << "MaximumSubdivisions: " << m_MaximumSubdivisions << std::endl;

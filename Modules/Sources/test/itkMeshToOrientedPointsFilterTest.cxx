@@ -289,6 +289,7 @@ TEST(MeshToOrientedPointsFilter, WindingPatches)
     auto filter = FilterType::New();
     filter->SetInput(mesh);
     filter->SetNormalSmoothingRadius(0.0);
+    filter->ComputeWindingPatchesOn();
     filter->Update();
     EXPECT_EQ(filter->GetWindingPatchIds().size(), filter->GetOutput()->GetNumberOfPoints());
     return std::make_pair(filter->GetNumberOfWindingPatches(), filter->GetWindingPatchIds());
@@ -357,6 +358,7 @@ TEST(MeshToOrientedPointsFilter, FaceSamplingSubdividesLargeFaces)
   reference->SetInput(mesh);
   reference->SetNormalSmoothingRadius(0.0);
   reference->Update();
+  EXPECT_TRUE(reference->GetWindingPatchIds().empty()); // off by default
   const auto * one = reference->GetOutput();
   const auto   faces = one->GetNumberOfPoints();
   // Longest edge of every triangle: the diagonal of a 0.327 x 0.5 mm quad.
@@ -367,6 +369,7 @@ TEST(MeshToOrientedPointsFilter, FaceSamplingSubdividesLargeFaces)
     auto filter = FilterType::New();
     filter->SetInput(mesh);
     filter->SetNormalSmoothingRadius(0.0);
+    filter->ComputeWindingPatchesOn();
     filter->SetMaximumSampleSpacing(diagonal / k * (1.0 + 1e-5)); // float coordinates
     filter->Update();
     const auto * out = filter->GetOutput();
