@@ -185,12 +185,18 @@ LoadMesh(const std::string & path, const CenterlineOptions & o, StepReporter & s
                                                   : MeshFilter::OrientationEnum::Outward);
   faces->SetNormalSmoothingRadius(0.0); // smoothing runs after the orientation
   faces->SetComputeWindingPatches(o.orientation == "winding");
-  // Rays at most 2 grid steps apart on a face (negative: the filter's 2 x
-  // mean edge length, which is 2 grid steps for the default grid).
-  faces->SetMaximumSampleSpacing(o.sampleSpacing >= 0.0 ? o.sampleSpacing
-                                                        : (o.gridStep > 0.0 ? 2.0 * o.gridStep : -1.0));
+  faces->SetMaximumSampleSpacing(o.sampleSpacing >= 0.0 ? o.sampleSpacing : 0.0);
   steps.Watch(faces, "face normals");
   faces->Update();
+  // Default sampling: one ray per face (the paper) at the default grid, the
+  // mean edge length; rays at most 2 grid steps apart when --grid-step is
+  // finer than the mesh, where one ray per face leaves too few rays per
+  // voxel (Validation.md, case 5). That case runs the faces again.
+  if (o.sampleSpacing < 0.0 && o.gridStep > 0.0 && o.gridStep < faces->GetMeanEdgeLength())
+  {
+    faces->SetMaximumSampleSpacing(2.0 * o.gridStep);
+    faces->Update();
+  }
   in.points = faces->GetOutput();
   in.faceIds = faces->GetFaceIds();
   in.weights = faces->GetFaceAreas();
@@ -627,7 +633,8 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
                                                "(default auto)")
     ->check(CLI::IsMember({ "auto", "winding", "outward", "inward" }));
   c.add_option("--sample-spacing", o.sampleSpacing, "Meshes: largest distance between the rays cast from one face, mm; "
-                                                    "larger faces are subdivided (default 2 x grid step; 0: one ray per face)");
+                                                    "larger faces are subdivided (default: 2 x grid step when --grid-step "
+                                                    "is finer than the mean edge, else 0: one ray per face)");
   c.add_option("--normal-smoothing", o.normalSmoothing, "Normal smoothing radius, mm (default: the larger of 2 x grid step and r_max / 10; 0 disables)");
   c.add_option("--dilation", o.dilation, "Dilation of the centerline voxels before the geodesic graph, mm (default 2 x grid step)");
   c.add_option("--geodesic-interval", o.geodesicInterval, "Geodesic interval between graph vertices, mm (default 3 x grid step)");

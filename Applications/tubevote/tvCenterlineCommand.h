@@ -32,7 +32,7 @@ struct CenterlineOptions
   unsigned    minimumAccumulation{ 3 };
   std::string orientation{ "auto" };
   double      normalSmoothing{ -1.0 }; // < 0: 2 x grid step
-  double      sampleSpacing{ -1.0 };   // meshes, mm; < 0: 2 x grid step; 0: one ray per face
+  double      sampleSpacing{ -1.0 };   // meshes, mm; < 0: 2 x grid step if finer than the mesh, else 0; 0: one ray per face
   double      dilation{ 0.0 };
   double      geodesicInterval{ 0.0 };
   std::string startRule{ "accumulation" };
