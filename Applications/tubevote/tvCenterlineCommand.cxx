@@ -167,7 +167,7 @@ struct LoadedInput
 };
 
 void
-LoadMesh(const std::string & path, const CenterlineOptions & o, StepReporter & steps, LoadedInput & in)
+LoadMesh(const std::string & path, const CenterlineOptions & o, double budget, StepReporter & steps, LoadedInput & in)
 {
   steps.Begin("read mesh");
   MeshReadReport report;
@@ -186,6 +186,9 @@ LoadMesh(const std::string & path, const CenterlineOptions & o, StepReporter & s
   faces->SetNormalSmoothingRadius(0.0); // smoothing runs after the orientation
   faces->SetComputeWindingPatches(o.orientation == "winding");
   faces->SetMaximumSampleSpacing(o.sampleSpacing >= 0.0 ? o.sampleSpacing : 0.0);
+  // Refuse a sampling whose rays alone would not fit in the memory budget
+  // (each costs about 200 bytes through the pipeline).
+  faces->SetMaximumNumberOfSamples(static_cast<itk::SizeValueType>(std::max(1.0, budget / 200.0)));
   steps.Watch(faces, "face normals");
   faces->Update();
   // Default sampling: one ray per face (the paper) at the default grid, the
@@ -788,7 +791,7 @@ RunCenterline(const CenterlineOptions & o)
   LoadedInput         in;
   in.kind = kind;
   if (kind == InputKind::Mesh)
-    LoadMesh(input, o, steps, in);
+    LoadMesh(input, o, budget, steps, in);
   else if (kind == InputKind::PointCloud)
     LoadPointCloud(input, o, steps, in);
   else

@@ -458,6 +458,8 @@ BadCases()
     { "UnknownOption", { "@cube.off", "--rmax", "1", "--frobnicate" }, "--frobnicate" },
     { "MaxMemoryNotANumber", { "@cube.off", "--rmax", "1", "--max-memory", "lots" }, "--max-memory" },
     { "TinyMemoryBudget", { "@cube.off", "--rmax", "1", "--max-memory", "1k" }, "budget" },
+    { "SampleSpacingNotANumber", { "@cube.off", "--rmax", "1", "--sample-spacing", "nan" }, "--sample-spacing" },
+    { "TinySampleSpacing", { "@cube.off", "--rmax", "1", "--sample-spacing", "1e-9", "--max-memory", "3k" }, "sample spacing" },
   };
   return cases;
 }
@@ -719,7 +721,7 @@ TEST(GoodRun, HelpNamesEveryOptionWithItsUnit)
   const std::vector<std::pair<std::string, std::string>> options = {
     { "--rmax", "mm" },          { "--output-dir", "folder" },      { "--grid-step", "mm" },
     { "--confidence-threshold", "[0, 1]" }, { "--min-accumulation", "rays" }, { "--orientation", "auto" },
-    { "--normal-smoothing", "mm" }, { "--dilation", "mm" },         { "--geodesic-interval", "mm" },
+    { "--normal-smoothing", "mm" }, { "--sample-spacing", "mm" }, { "--dilation", "mm" },         { "--geodesic-interval", "mm" },
     { "--start-rule", "accumulation" }, { "--no-cleanup", "" },      { "--spur-length", "radii" },
     { "--bridge-gap", "radii" },   { "--bridge-angle", "degrees" }, { "--min-length", "mm" },
     { "--label", "label" },        { "--threshold", "value" },      { "--inside", "below" },

@@ -151,6 +151,11 @@ public:
    * Default 16. */
   itkSetMacro(MaximumSubdivisions, SizeValueType);
   itkGetConstMacro(MaximumSubdivisions, SizeValueType);
+  /** Largest number of output points the sampling may make; more throws
+   * before anything is allocated (a tiny spacing on a big mesh). Default 0:
+   * no limit. */
+  itkSetMacro(MaximumNumberOfSamples, SizeValueType);
+  itkGetConstMacro(MaximumNumberOfSamples, SizeValueType);
   /** Faces sampled more than once in the last update, and the spacing used
    * (mm; 0: off). */
   itkGetConstMacro(NumberOfSampledFaces, SizeValueType);
@@ -228,6 +233,7 @@ private:
   double          m_MaximumSampleSpacing{ 0.0 };
   SizeValueType   m_MaximumSubdivisions{ 16 };
   bool            m_ComputeWindingPatches{ false };
+  SizeValueType   m_MaximumNumberOfSamples{ 0 };
 
   SizeValueType               m_NumberOfDegenerateFaces{ 0 };
   SizeValueType               m_NumberOfSkippedCells{ 0 };

@@ -454,6 +454,12 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::SampleFaces(const std::
   // normal, the sub-triangle's area, and the face's cell and patch. Faces
   // are independent: filled in parallel, each into its own slots.
   const SizeValueType         total = first[faces];
+  if (m_MaximumNumberOfSamples > 0 && total > m_MaximumNumberOfSamples)
+  {
+    itkExceptionMacro("A sample spacing of " << spacing << " mm would cast " << total << " rays from the "
+                                             << faces << " faces, over the limit of " << m_MaximumNumberOfSamples
+                                             << ": use a larger sample spacing");
+  }
   std::vector<double>         sampleCentroids(3 * total);
   std::vector<double>         sampleNormals(3 * total);
   std::vector<IdentifierType> sampleFaceIds(total);
@@ -543,6 +549,7 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::PrintSelf(std::ostream 
   os << indent << "NumberOfWindingPatches: " << m_NumberOfWindingPatches << std::endl;
   os << indent << "MaximumSampleSpacing: " << m_MaximumSampleSpacing << std::endl;
   os << indent << "MaximumSubdivisions: " << m_MaximumSubdivisions << std::endl;
+  os << indent << "MaximumNumberOfSamples: " << m_MaximumNumberOfSamples << std::endl;
   os << indent << "NumberOfSampledFaces: " << m_NumberOfSampledFaces << std::endl;
 }
 

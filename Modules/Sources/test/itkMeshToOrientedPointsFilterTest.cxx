@@ -431,6 +431,9 @@ TEST(MeshToOrientedPointsFilter, FaceSamplingSubdividesLargeFaces)
     filter->SetMaximumSubdivisions(4);
     filter->Update();
     EXPECT_EQ(filter->GetOutput()->GetNumberOfPoints(), 16 * faces);
+    filter->SetMaximumNumberOfSamples(16 * faces - 1); // one short: refused
+    EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+    filter->SetMaximumNumberOfSamples(0);
     filter->SetMaximumSampleSpacing(std::numeric_limits<double>::quiet_NaN());
     EXPECT_THROW(filter->Update(), itk::ExceptionObject);
     filter->SetMaximumSampleSpacing(1.0);
