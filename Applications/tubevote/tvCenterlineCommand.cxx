@@ -166,6 +166,14 @@ struct LoadedInput
   std::vector<std::string>    notes;
 };
 
+/** Meshes and clouds with normals: whether the normals' signs are voted
+ * (auto, winding) rather than given (outward, inward). */
+bool
+VotesOrientation(const CenterlineOptions & o)
+{
+  return o.orientation == "auto" || o.orientation == "winding";
+}
+
 void
 LoadMesh(const std::string & path, const CenterlineOptions & o, double budget, StepReporter & steps, LoadedInput & in)
 {
@@ -203,11 +211,8 @@ LoadMesh(const std::string & path, const CenterlineOptions & o, double budget, S
   in.points = faces->GetOutput();
   in.faceIds = faces->GetFaceIds();
   in.weights = faces->GetFaceAreas();
-  in.oriented = o.orientation != "auto" && o.orientation != "winding";
-  if (o.orientation == "winding")
-  {
-    in.patches = faces->GetWindingPatchIds(); // the vote decides once per consistently wound patch
-  }
+  in.oriented = !VotesOrientation(o);
+  in.patches = faces->GetWindingPatchIds(); // empty unless --orientation winding
   in.gridStep = faces->GetMeanEdgeLength();
   in.sampleSpacing = faces->GetEffectiveSampleSpacing();
   if (faces->GetNumberOfSampledFaces() > 0)
@@ -241,7 +246,7 @@ LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReport
       }
     }
     in.points = cloud;
-    in.oriented = o.orientation != "auto" && o.orientation != "winding";
+    in.oriented = !VotesOrientation(o);
     in.givenNormals = true;
     if (o.orientation == "winding")
     {
@@ -785,8 +790,7 @@ RunCenterline(const CenterlineOptions & o)
   if (kind == InputKind::Volume)
     numberOfSteps += o.rmax > 0.0 ? 0 : 1;
   else
-    numberOfSteps +=
-      (o.orientation == "auto" || o.orientation == "winding" || kind == InputKind::PointCloud ? 2 : 0) + 1;
+    numberOfSteps += (VotesOrientation(o) || kind == InputKind::PointCloud ? 2 : 0) + 1;
   StepReporter steps(style, numberOfSteps);
   LoadedInput         in;
   in.kind = kind;

@@ -624,10 +624,37 @@ TEST(FaceSampling, CoarseMeshOnAFineGrid)
   EXPECT_LT(withSamples.MeanRelativeRadiusError, 0.1);                     // one ray per face: 0.13
   EXPECT_EQ(NumericParameter(single.meta, "sampleSpacing"), 0.0);
 
-  // The thickness of a subdivided face is the mean over its rays: about the
-  // radius (1.5-2 mm) on the faces whose rays found the axis.
-  const auto thickness = ReadBytes(out / "thickness.vtp");
-  EXPECT_NE(thickness.find("Name=\"Thickness\""), std::string::npos);
+  // The thickness of a subdivided face is the area-weighted mean over its
+  // rays: within a quarter of the local radius (1.5-2 mm) of it on most
+  // faces.
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((out / "thickness.vtp").string().c_str());
+  reader->Update();
+  vtkPolyData *  surface = reader->GetOutput();
+  vtkDataArray * thickness = surface->GetCellData()->GetArray("Thickness");
+  ASSERT_NE(thickness, nullptr);
+  ASSERT_EQ(thickness->GetNumberOfTuples(), surface->GetNumberOfCells());
+  const TubeTree tree = YBranch();
+  vtkIdType      close = 0;
+  for (vtkIdType c = 0; c < surface->GetNumberOfCells(); ++c)
+  {
+    vtkIdType         n = 0;
+    const vtkIdType * ids = nullptr;
+    surface->GetCellPoints(c, n, ids);
+    tubevote::testing::Point3 centroid{ 0.0 };
+    for (vtkIdType j = 0; j < n; ++j)
+    {
+      double x[3];
+      surface->GetPoint(ids[j], x);
+      for (int k = 0; k < 3; ++k)
+        centroid[k] += x[k] / static_cast<double>(n);
+    }
+    const double r = tree.FindClosestAxisPoint(centroid).Point.Radius;
+    const double t = thickness->GetTuple1(c);
+    close += std::isfinite(t) && std::abs(t - r) <= 0.25 * r;
+  }
+  EXPECT_GE(static_cast<double>(close) / surface->GetNumberOfCells(), 0.8)
+    << close << " of " << surface->GetNumberOfCells() << " faces have a thickness within r / 4 of the local radius";
 }
 
 TEST(GoodRun, TorusMeshAndThickness)

@@ -11,6 +11,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -36,6 +37,53 @@ struct Segment
  * as well as the default level, several times faster. */
 constexpr int compressionLevel = 1;
 
+/** Index of the first (last, if \a last) nonzero byte of [data, data +
+ * size), or size if all are zero. Word at a time: most rows are empty. */
+std::size_t
+NonzeroByte(const unsigned char * data, std::size_t size, bool last)
+{
+  constexpr std::size_t word = sizeof(std::uint64_t);
+  if (!last)
+  {
+    std::size_t i = 0;
+    for (; i + word <= size; i += word)
+    {
+      std::uint64_t w;
+      std::memcpy(&w, data + i, word);
+      if (w != 0)
+      {
+        break;
+      }
+    }
+    for (; i < size; ++i)
+    {
+      if (data[i] != 0)
+      {
+        return i;
+      }
+    }
+    return size;
+  }
+  std::size_t i = size;
+  for (; i >= word; i -= word)
+  {
+    std::uint64_t w;
+    std::memcpy(&w, data + i - word, word);
+    if (w != 0)
+    {
+      break;
+    }
+  }
+  for (; i > 0; --i)
+  {
+    if (data[i - 1] != 0)
+    {
+      return i - 1;
+    }
+  }
+  return size;
+}
+
 /** CRC-32 of [data, data + size): 4 KiB chunks that are all zero are
  * combined from the CRC of a zero chunk (crc32_combine) instead of being
  * read byte by byte. The maps are mostly zero, and the CRC was as costly as
@@ -52,13 +100,7 @@ Crc32SkippingZeros(const unsigned char * data, std::size_t size)
   std::size_t i = 0;
   for (; i + chunk <= size; i += chunk)
   {
-    bool zero = true;
-    for (std::size_t w = 0; w < chunk && zero; w += sizeof(std::uint64_t))
-    {
-      std::uint64_t word;
-      std::memcpy(&word, data + i + w, sizeof(word));
-      zero = word == 0;
-    }
+    const bool zero = NonzeroByte(data + i, chunk, false) == chunk;
     crc = zero ? crc32_combine(crc, zeroChunkCrc, static_cast<z_off_t>(chunk))
                : crc32(crc, data + i, static_cast<uInt>(chunk));
   }
@@ -157,6 +199,15 @@ Header(const NrrdOnGrid & nrrd)
   return h.str();
 }
 
+/** Bytes between the box's rows and between its slices (BoxPitch, or packed
+ * where 0). */
+std::array<std::size_t, 2>
+Pitches(const NrrdOnGrid & nrrd)
+{
+  const std::size_t rowPitch = nrrd.BoxPitch[0] > 0 ? nrrd.BoxPitch[0] : nrrd.BoxSize[0] * nrrd.BytesPerPixel;
+  return { { rowPitch, nrrd.BoxPitch[1] > 0 ? nrrd.BoxPitch[1] : rowPitch * nrrd.BoxSize[1] } };
+}
+
 void
 Check(const NrrdOnGrid & nrrd, const std::string & path)
 {
@@ -180,59 +231,11 @@ Check(const NrrdOnGrid & nrrd, const std::string & path)
   {
     throw InputError(path, "cannot write image: a slice of the grid is over 2 GB");
   }
-  const std::size_t rowBytes = nrrd.BoxSize[0] * nrrd.BytesPerPixel;
-  const std::size_t rowPitch = nrrd.BoxPitch[0] > 0 ? nrrd.BoxPitch[0] : rowBytes;
-  if (rowPitch < rowBytes || (nrrd.BoxPitch[1] > 0 && nrrd.BoxPitch[1] < rowPitch * nrrd.BoxSize[1]))
+  const auto pitch = Pitches(nrrd);
+  if (pitch[0] < nrrd.BoxSize[0] * nrrd.BytesPerPixel || pitch[1] < pitch[0] * nrrd.BoxSize[1])
   {
     throw InputError(path, "cannot write image: the box's rows or slices overlap (pitch too small)");
   }
-}
-
-/** Index of the first (last, if \a last) nonzero byte of [data, data +
- * size), or size if all are zero. Word at a time: most rows are empty. */
-std::size_t
-NonzeroByte(const unsigned char * data, std::size_t size, bool last)
-{
-  constexpr std::size_t word = sizeof(std::uint64_t);
-  if (!last)
-  {
-    std::size_t i = 0;
-    for (; i + word <= size; i += word)
-    {
-      std::uint64_t w;
-      std::memcpy(&w, data + i, word);
-      if (w != 0)
-      {
-        break;
-      }
-    }
-    for (; i < size; ++i)
-    {
-      if (data[i] != 0)
-      {
-        return i;
-      }
-    }
-    return size;
-  }
-  std::size_t i = size;
-  for (; i >= word; i -= word)
-  {
-    std::uint64_t w;
-    std::memcpy(&w, data + i - word, word);
-    if (w != 0)
-    {
-      break;
-    }
-  }
-  for (; i > 0; --i)
-  {
-    if (data[i - 1] != 0)
-    {
-      return i - 1;
-    }
-  }
-  return size;
 }
 
 /** The same file, with the box shrunk to the bounding box of its nonzero
@@ -242,8 +245,9 @@ NrrdOnGrid
 ShrinkToNonzero(const NrrdOnGrid & nrrd)
 {
   const std::size_t bpp = nrrd.BytesPerPixel;
-  const std::size_t rowPitch = nrrd.BoxPitch[0] > 0 ? nrrd.BoxPitch[0] : nrrd.BoxSize[0] * bpp;
-  const std::size_t slicePitch = nrrd.BoxPitch[1] > 0 ? nrrd.BoxPitch[1] : rowPitch * nrrd.BoxSize[1];
+  const auto        pitch = Pitches(nrrd);
+  const std::size_t rowPitch = pitch[0];
+  const std::size_t slicePitch = pitch[1];
   const auto *      box = static_cast<const unsigned char *>(nrrd.BoxPixels);
   struct Extent
   {
