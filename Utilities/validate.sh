@@ -8,6 +8,7 @@
 # (cmake --build BUILD_DIR --target tubevote tvCompareCenterline).
 # DATA_DIR defaults to <repo>/../shared/data (or $TUBEVOTE_SHARED_DATA).
 # Outputs go to a temporary folder, removed at the end (KEEP=1 keeps it).
+# EXTRA_OPTIONS (e.g. --no-refine) is added to every tubevote command line.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -37,7 +38,7 @@ run() {
   local start end sec line
   start=$(date +%s.%N)
   # shellcheck disable=SC2086
-  "$tv" centerline "$data/$input" $options -q -o "$work/$name"
+  "$tv" centerline "$data/$input" $options ${EXTRA_OPTIONS:-} -q -o "$work/$name"
   end=$(date +%s.%N)
   sec=$(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.1f", b - a}')
   if [[ "$reference" == - ]]; then

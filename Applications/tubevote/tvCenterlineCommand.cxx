@@ -650,6 +650,8 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
                                             "(default accumulation)")
     ->check(CLI::IsMember({ "accumulation", "radius" }));
   c.add_flag("--no-cleanup", o.noCleanup, "Keep the raw geodesic graph (no spur pruning, merging, bridging, smoothing)");
+  c.add_flag("--no-refine", o.noRefine, "Keep the vertices at the centroids of their confident voxels (no move across the "
+                                        "branch to the rays' least-squares centre, finer than the grid)");
   c.add_option("--spur-length", o.spurFactor, "Prune terminal branches shorter than this many radii (default 2)");
   c.add_option("--bridge-gap", o.gapFactor, "Bridge gaps up to this many radii between fragment ends (default 4)");
   c.add_option("--bridge-angle", o.gapAngle, "Largest angle of a bridge to its endpoint's direction, degrees (default 45)");
@@ -786,7 +788,7 @@ RunCenterline(const CenterlineOptions & o)
 
   const ProgressStyle style = ChooseStyle(o);
   // Steps shown: reading and normals, orientation, smoothing, the vote, writing.
-  std::size_t numberOfSteps = (o.noCleanup ? 3 : 4) + 1 + 2;
+  std::size_t numberOfSteps = (o.noCleanup ? 3 : 4) + (o.noRefine ? 0 : 1) + 1 + 2;
   if (kind == InputKind::Volume)
     numberOfSteps += o.rmax > 0.0 ? 0 : 1;
   else
@@ -968,6 +970,10 @@ RunCenterline(const CenterlineOptions & o)
   steps.Watch(vote->GetConfidenceFilter(), "confidence");
   steps.Watch(graph, "geodesic graph");
   steps.Watch(cleanup, "clean-up");
+  vote->SetRefinement(!o.noRefine);
+  auto * refinement = vote->GetRefinementFilter();
+  if (!o.noRefine)
+    steps.Watch(refinement, "refinement");
   vote->Update();
 
   // Outputs.
@@ -996,7 +1002,8 @@ RunCenterline(const CenterlineOptions & o)
   meta.textParameters = { { "input", fs::path(input).filename().string() },
                           { "orientation", o.orientation },
                           { "startRule", o.startRule },
-                          { "cleanup", o.noCleanup ? "off" : "on" } };
+                          { "cleanup", o.noCleanup ? "off" : "on" },
+                          { "refinement", o.noRefine ? "off" : "on" } };
   for (unsigned int k = 0; k < 3; ++k)
     meta.referenceAxis[k] = referenceAxis[k];
   meta.extraction = {
@@ -1162,6 +1169,11 @@ RunCenterline(const CenterlineOptions & o)
       s << "  clean-up:    " << cleanup->GetNumberOfPrunedBranches() << " spurs pruned, "
         << cleanup->GetNumberOfMergedJunctions() << " junctions merged, " << cleanup->GetNumberOfBridges()
         << " gaps bridged, " << cleanup->GetNumberOfDroppedComponents() << " short components dropped\n";
+    }
+    if (!o.noRefine)
+    {
+      s << "  refinement:  " << refinement->GetNumberOfMovedVertices() << " vertices moved across their branch, median "
+        << refinement->GetMedianDisplacement() << " mm\n";
     }
     if (graph->GetNumberOfDroppedComponents() > 0)
     {

@@ -37,6 +37,7 @@ struct CenterlineOptions
   double      geodesicInterval{ 0.0 };
   std::string startRule{ "accumulation" };
   bool        noCleanup{ false };
+  bool        noRefine{ false };
   double      spurFactor{ 2.0 };
   double      gapFactor{ 4.0 };
   double      gapAngle{ 45.0 };

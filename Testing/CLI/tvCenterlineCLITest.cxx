@@ -657,6 +657,39 @@ TEST(FaceSampling, CoarseMeshOnAFineGrid)
     << close << " of " << surface->GetNumberOfCells() << " faces have a thickness within r / 4 of the local radius";
 }
 
+// On a grid coarse for the tube (r = 1.5-2 mm, grid 0.8 mm) the vertices
+// move across the branches to the rays' centre by default; --no-refine keeps
+// the barycentres. The topology is the same.
+TEST(Refinement, OnByDefaultOffWithNoRefine)
+{
+  const std::string mesh = Phantom("ybranch.off", { "ybranch" });
+  tubevote::testing::MetricOptions m;
+  m.EndMargin = YBranch().GetMaximumRadius();
+  const std::vector<std::string> options = { "--rmax", "3", "--grid-step", "0.8", "--quiet" };
+  const GoodRun                  refined = RunGood(mesh, FreshDir("refined"), options);
+  auto                           plainOptions = options;
+  plainOptions.push_back("--no-refine");
+  const GoodRun plain = RunGood(mesh, FreshDir("plain"), plainOptions);
+  ASSERT_TRUE(refined.graph);
+  ASSERT_TRUE(plain.graph);
+  auto text = [](const GoodRun & g) {
+    for (const auto & p : g.meta.textParameters)
+      if (p.first == "refinement")
+        return p.second;
+    return std::string("missing");
+  };
+  EXPECT_EQ(text(refined), "on");
+  EXPECT_EQ(text(plain), "off");
+  const auto a = tubevote::testing::EvaluateGraph(*refined.graph, YBranch(), m);
+  const auto b = tubevote::testing::EvaluateGraph(*plain.graph, YBranch(), m);
+  std::cout << "refined: " << a << "\nbarycentres: " << b << std::endl;
+  EXPECT_EQ(a.NumberOfJunctions, b.NumberOfJunctions);
+  EXPECT_EQ(a.NumberOfEndpoints, b.NumberOfEndpoints);
+  EXPECT_EQ(a.NumberOfComponents, 1u);
+  EXPECT_LT(a.MeanDistance, b.MeanDistance);
+  EXPECT_GE(a.Recall, b.Recall);
+}
+
 TEST(GoodRun, TorusMeshAndThickness)
 {
   const fs::path out = FreshDir("out");
@@ -749,7 +782,7 @@ TEST(GoodRun, HelpNamesEveryOptionWithItsUnit)
     { "--rmax", "mm" },          { "--output-dir", "folder" },      { "--grid-step", "mm" },
     { "--confidence-threshold", "[0, 1]" }, { "--min-accumulation", "rays" }, { "--orientation", "auto" },
     { "--normal-smoothing", "mm" }, { "--sample-spacing", "mm" }, { "--dilation", "mm" },         { "--geodesic-interval", "mm" },
-    { "--start-rule", "accumulation" }, { "--no-cleanup", "" },      { "--spur-length", "radii" },
+    { "--start-rule", "accumulation" }, { "--no-cleanup", "" },      { "--no-refine", "grid" },      { "--spur-length", "radii" },
     { "--bridge-gap", "radii" },   { "--bridge-angle", "degrees" }, { "--min-length", "mm" },
     { "--label", "label" },        { "--threshold", "value" },      { "--inside", "below" },
     { "--sigma", "mm" },           { "--threads", "threads" },      { "--max-memory", "512M" },

@@ -7,6 +7,7 @@
 
 #include "itkAccumulationConfidenceImageFilter.h"
 #include "itkCenterlineGraphCleanupFilter.h"
+#include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkNormalAccumulationImageFilter.h"
 #include "itkProcessObject.h"
@@ -20,11 +21,13 @@ namespace itk
  * A mini-pipeline, in the spirit of CGAL's one-call skeletonization:
  * NormalAccumulationImageFilter -> AccumulationConfidenceImageFilter ->
  * ConfidenceToCenterlineGraphFilter -> CenterlineGraphCleanupFilter (when
- * Cleanup is on, the default). SetMaximumRadius() / SetAccumulationDistance()
+ * Cleanup is on, the default) -> CenterlineGraphRayRefinementFilter (when
+ * Refinement is on, the default; its GridStep is set from the accumulation
+ * grid). SetMaximumRadius() / SetAccumulationDistance()
  * set the ray length of both ray-casting steps, so they always agree. Every
  * other parameter is set on the step itself, reached through
- * GetAccumulationFilter(), GetConfidenceFilter(), GetGraphFilter() and
- * GetCleanupFilter(); a user who needs another wiring can build the same
+ * GetAccumulationFilter(), GetConfidenceFilter(), GetGraphFilter(),
+ * GetCleanupFilter() and GetRefinementFilter(); a user who needs another wiring can build the same
  * pipeline by hand from those classes.
  *
  * Outputs: 0 the (cleaned) CenterlineGraph, 1 the accumulation image,
@@ -32,7 +35,8 @@ namespace itk
  * per-point ray maxima (thickness).
  *
  * \sa NormalAccumulationImageFilter, AccumulationConfidenceImageFilter,
- *     ConfidenceToCenterlineGraphFilter, CenterlineGraphCleanupFilter
+ *     ConfidenceToCenterlineGraphFilter, CenterlineGraphCleanupFilter,
+ *     CenterlineGraphRayRefinementFilter
  * \ingroup TubeVoteGraph
  */
 template <typename TPointSet = OrientedPointSet3>
@@ -56,6 +60,7 @@ public:
   using FloatImageType = typename ConfidenceFilterType::OutputImageType;
   using GraphFilterType = ConfidenceToCenterlineGraphFilter<FloatImageType, AccumulationImageType, FloatImageType>;
   using CleanupFilterType = CenterlineGraphCleanupFilter;
+  using RefinementFilterType = CenterlineGraphRayRefinementFilter<TPointSet>;
   using GraphType = CenterlineGraph;
   using RayMaximumObjectType = typename ConfidenceFilterType::RayMaximumObjectType;
 
@@ -87,6 +92,13 @@ public:
   itkGetConstMacro(Cleanup, bool);
   itkBooleanMacro(Cleanup);
 
+  /** Move the vertices across their branches to the rays' least-squares
+   * centre, finer than the grid (CenterlineGraphRayRefinementFilter), as the
+   * last step. Default on. */
+  itkSetMacro(Refinement, bool);
+  itkGetConstMacro(Refinement, bool);
+  itkBooleanMacro(Refinement);
+
   AccumulationFilterType *
   GetAccumulationFilter()
   {
@@ -106,6 +118,11 @@ public:
   GetCleanupFilter()
   {
     return m_CleanupFilter;
+  }
+  RefinementFilterType *
+  GetRefinementFilter()
+  {
+    return m_RefinementFilter;
   }
 
   GraphType *
@@ -160,7 +177,9 @@ private:
   typename ConfidenceFilterType::Pointer   m_ConfidenceFilter{ ConfidenceFilterType::New() };
   typename GraphFilterType::Pointer        m_GraphFilter{ GraphFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
+  typename RefinementFilterType::Pointer   m_RefinementFilter{ RefinementFilterType::New() };
   bool                                     m_Cleanup{ true };
+  bool                                     m_Refinement{ true };
 };
 } // namespace itk
 

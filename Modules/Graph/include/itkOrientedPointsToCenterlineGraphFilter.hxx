@@ -75,6 +75,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_ConfidenceFilter->GetMTime());
   t = std::max(t, m_GraphFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
+  t = std::max(t, m_RefinementFilter->GetMTime());
   return t;
 }
 
@@ -98,8 +99,9 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   progress->SetMiniPipelineFilter(this);
   progress->RegisterInternalFilter(m_AccumulationFilter, 0.35f);
   progress->RegisterInternalFilter(m_ConfidenceFilter, 0.35f);
-  progress->RegisterInternalFilter(m_GraphFilter, 0.25f);
-  progress->RegisterInternalFilter(m_CleanupFilter, 0.05f);
+  progress->RegisterInternalFilter(m_GraphFilter, 0.24f);
+  progress->RegisterInternalFilter(m_CleanupFilter, 0.04f);
+  progress->RegisterInternalFilter(m_RefinementFilter, 0.02f);
 
   // A private copy of the input keeps the internal pipeline apart from the
   // caller's.
@@ -114,17 +116,24 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   m_GraphFilter->SetRadiusImage(m_ConfidenceFilter->GetRadiusOutput());
   m_GraphFilter->Update();
 
-  GraphType * graph = this->GetOutput();
+  const GraphType * extracted = m_GraphFilter->GetOutput();
   if (m_Cleanup)
   {
-    m_CleanupFilter->SetInput(m_GraphFilter->GetOutput());
+    m_CleanupFilter->SetInput(extracted);
     m_CleanupFilter->Update();
-    graph->DeepCopy(m_CleanupFilter->GetOutput());
+    extracted = m_CleanupFilter->GetOutput();
   }
-  else
+  if (m_Refinement)
   {
-    graph->DeepCopy(m_GraphFilter->GetOutput());
+    const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
+    m_RefinementFilter->SetGridStep(*std::max_element(spacing.Begin(), spacing.End()));
+    m_RefinementFilter->SetInput(extracted);
+    m_RefinementFilter->SetPointSet(points);
+    m_RefinementFilter->SetRayMaxima(m_ConfidenceFilter->GetRayMaximaOutput());
+    m_RefinementFilter->Update();
+    extracted = m_RefinementFilter->GetOutput();
   }
+  this->GetOutput()->DeepCopy(extracted);
   this->ProcessObject::GetOutput(1)->Graft(m_AccumulationFilter->GetOutput());
   this->ProcessObject::GetOutput(2)->Graft(m_ConfidenceFilter->GetConfidenceOutput());
   this->ProcessObject::GetOutput(3)->Graft(m_ConfidenceFilter->GetRadiusOutput());
@@ -138,6 +147,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, I
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "Cleanup: " << (m_Cleanup ? "On" : "Off") << std::endl;
+  os << indent << "Refinement: " << (m_Refinement ? "On" : "Off") << std::endl;
   os << indent << "AccumulationFilter:" << std::endl;
   m_AccumulationFilter->Print(os, indent.GetNextIndent());
   os << indent << "ConfidenceFilter:" << std::endl;
@@ -146,6 +156,8 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, I
   m_GraphFilter->Print(os, indent.GetNextIndent());
   os << indent << "CleanupFilter:" << std::endl;
   m_CleanupFilter->Print(os, indent.GetNextIndent());
+  os << indent << "RefinementFilter:" << std::endl;
+  m_RefinementFilter->Print(os, indent.GetNextIndent());
 }
 } // namespace itk
 

@@ -56,3 +56,43 @@ TEST(OrientedPointsToCenterlineGraphFilter, OneCallMatchesTheTruthAndExposesTheM
   filter->Update();
   EXPECT_LT(filter->GetGraphFilter()->GetNumberOfCenterlineVoxels(), static_cast<itk::SizeValueType>(m.NumberOfVertices * 10));
 }
+
+TEST(OrientedPointsToCenterlineGraphFilter, RefinementBringsAThinTubeNearerItsAxis)
+{
+  // A tube 1 mm in radius, oblique to a 0.8 mm grid: the barycentres of the
+  // confident voxels are quantised by the grid; the refinement moves the
+  // vertices to the rays' centre. Same topology either way.
+  const TubeTree  tree = TubeTree::MakeCylinder(24.0, 1.0, TubeTree::MakeVector(0.3, 0.5, 1.0));
+  SamplingOptions sampling;
+  sampling.Spacing = 0.2;
+  auto points = SampleOrientedPoints(tree, sampling);
+
+  using Filter = itk::OrientedPointsToCenterlineGraphFilter<>;
+  auto filter = Filter::New();
+  filter->SetInput(points);
+  filter->SetMaximumRadius(2.0);
+  Filter::AccumulationFilterType::SpacingType spacing;
+  spacing.Fill(0.8);
+  filter->GetAccumulationFilter()->SetSpacing(spacing);
+  MetricOptions options;
+  options.EndMargin = 2.0;
+  options.Tolerance = 0.5;
+
+  filter->RefinementOff();
+  filter->Update();
+  const auto before = EvaluateGraph(*filter->GetOutput(), tree, options);
+  filter->RefinementOn();
+  filter->Update();
+  const auto after = EvaluateGraph(*filter->GetOutput(), tree, options);
+  std::cout << "without refinement: " << before << "\nwith refinement: " << after << std::endl;
+  EXPECT_EQ(filter->GetRefinementFilter()->GetGridStep(), 0.8);
+  EXPECT_GT(filter->GetRefinementFilter()->GetNumberOfMovedVertices(), after.NumberOfVertices / 2);
+  EXPECT_EQ(after.NumberOfComponents, 1u) << after;
+  EXPECT_EQ(after.NumberOfEndpoints, 2u) << after;
+  EXPECT_EQ(after.NumberOfVertices, before.NumberOfVertices);
+  // Measured: 0.13 mm -> 0.06 mm. The largest distance is at the tube's
+  // open ends, past the truth, and does not change.
+  EXPECT_LT(after.MeanDistance, 0.6 * before.MeanDistance);
+  EXPECT_LT(after.MeanDistance, 0.08);
+  EXPECT_GE(after.Precision, before.Precision);
+}

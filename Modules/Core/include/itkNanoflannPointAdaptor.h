@@ -20,10 +20,11 @@ namespace TubeVoteDetail
  * (x0 y0 z0 x1 y1 z1 ...), in physical space (mm), doubles.
  *
  * The adaptor only references the array, which must outlive the tree.
- * Used by MeshToOrientedPointsFilter and PointCloudNormalEstimationFilter
- * for fixed-radius and k-nearest-neighbour queries.
+ * Used by MeshToOrientedPointsFilter, PointCloudNormalEstimationFilter and
+ * CenterlineGraphRayRefinementFilter for fixed-radius and
+ * k-nearest-neighbour queries.
  *
- * \ingroup TubeVoteSources
+ * \ingroup TubeVoteCore
  */
 struct FlatPointArrayAdaptor
 {

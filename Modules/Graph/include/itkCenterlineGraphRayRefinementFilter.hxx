@@ -1,0 +1,414 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkCenterlineGraphRayRefinementFilter_hxx
+#define itkCenterlineGraphRayRefinementFilter_hxx
+
+#include "itkMultiThreaderBase.h"
+#include "itkNanoflannPointAdaptor.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace itk
+{
+template <typename TPointSet>
+CenterlineGraphRayRefinementFilter<TPointSet>::CenterlineGraphRayRefinementFilter()
+{
+  this->SetNumberOfRequiredInputs(3);
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphRayRefinementFilter<TPointSet>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  const PointSetType * points = this->GetPointSet();
+  if (points == nullptr || points->GetPoints() == nullptr)
+  {
+    itkExceptionMacro("The oriented point set is not set.");
+  }
+  const SizeValueType n = points->GetNumberOfPoints();
+  if (n > 0 && (points->GetPointData() == nullptr || points->GetPointData()->Size() != n))
+  {
+    itkExceptionMacro("The point set has " << n << " points but "
+                                           << (points->GetPointData() ? points->GetPointData()->Size() : 0)
+                                           << " normals.");
+  }
+  if (this->GetRayMaxima() == nullptr || this->GetRayMaxima()->Get().size() != n)
+  {
+    itkExceptionMacro("The ray maxima must hold one entry per point ("
+                      << n << "), got " << (this->GetRayMaxima() ? this->GetRayMaxima()->Get().size() : 0) << ".");
+  }
+  if (!(m_GridStep >= 0.0) || !std::isfinite(m_GridStep) || !(m_CaptureDistance >= 0.0) ||
+      !std::isfinite(m_CaptureDistance) || !(m_MaximumDisplacement >= 0.0) || !std::isfinite(m_MaximumDisplacement))
+  {
+    itkExceptionMacro("GridStep, CaptureDistance and MaximumDisplacement must be finite and >= 0, got "
+                      << m_GridStep << ", " << m_CaptureDistance << ", " << m_MaximumDisplacement << ".");
+  }
+  if (!(this->GetEffectiveCaptureDistance() > 0.0) || !(this->GetEffectiveMaximumDisplacement() > 0.0))
+  {
+    itkExceptionMacro("Set GridStep, or both CaptureDistance and MaximumDisplacement, to a positive length (mm).");
+  }
+  if (!(m_RayCentreNoise >= 0.0) || !std::isfinite(m_RayCentreNoise))
+  {
+    itkExceptionMacro("RayCentreNoise must be finite and >= 0, got " << m_RayCentreNoise << ".");
+  }
+  if (m_RayCentreNoise > 0.0 && !(m_GridStep > 0.0))
+  {
+    itkExceptionMacro("RayCentreNoise > 0 needs GridStep (mm); set GridStep or RayCentreNoise 0.");
+  }
+  if (!(m_MinimumDirectionWeight >= 0.0 && m_MinimumDirectionWeight <= 1.0))
+  {
+    itkExceptionMacro("MinimumDirectionWeight must be in [0, 1], got " << m_MinimumDirectionWeight << ".");
+  }
+  if (m_NumberOfIterations < 1)
+  {
+    itkExceptionMacro("NumberOfIterations must be at least 1.");
+  }
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
+{
+  this->CopyInputToOutput();
+  GraphType *          output = this->GetOutput();
+  const PointSetType * points = this->GetPointSet();
+  const auto &         maxima = this->GetRayMaxima()->Get();
+  const SizeValueType  numberOfRays = points->GetNumberOfPoints();
+  const std::size_t    numberOfVertices = output->GetNumberOfVertices();
+  m_NumberOfMovedVertices = 0;
+  m_MedianDisplacement = 0.0;
+  if (numberOfVertices == 0 || numberOfRays == 0)
+  {
+    this->UpdateProgress(1.0f);
+    return;
+  }
+
+  const double capture = this->GetEffectiveCaptureDistance();
+  const double maximumMove = this->GetEffectiveMaximumDisplacement();
+  const auto & vertices = output->GetVertices();
+  const auto   adjacency = output->GetAdjacency();
+
+  std::vector<double> vertexCoordinates(3 * numberOfVertices);
+  for (std::size_t v = 0; v < numberOfVertices; ++v)
+  {
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      vertexCoordinates[3 * v + k] = vertices[v].Position[k];
+    }
+  }
+  TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &vertexCoordinates };
+  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+
+  // 1. Each ray with a maximum: its unit direction, and its nearest vertex
+  // when the maximum lies within the capture distance (each ray writes only
+  // its own slots).
+  const auto *                      coords = points->GetPoints();
+  const auto *                      normals = points->GetPointData();
+  constexpr std::size_t             none = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t>          owner(numberOfRays, none);
+  std::vector<std::array<double, 3>> direction(numberOfRays);
+  MultiThreaderBase *               threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  threader->ParallelizeArray(
+    0,
+    numberOfRays,
+    [&](SizeValueType i) {
+      const RayMaximum & m = maxima[i];
+      if (m.Offset < 0 || !(m.Distance >= 0.0f))
+      {
+        return;
+      }
+      const auto & p = coords->ElementAt(i);
+      const auto & nv = normals->ElementAt(i);
+      double       norm = 0.0;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        norm += static_cast<double>(nv[k]) * static_cast<double>(nv[k]);
+      }
+      norm = std::sqrt(norm);
+      if (!(norm > 0.0) || !std::isfinite(norm))
+      {
+        return;
+      }
+      double query[3];
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        direction[i][k] = static_cast<double>(nv[k]) / norm;
+        query[k] = static_cast<double>(p[k]) + static_cast<double>(m.Distance) * direction[i][k];
+      }
+      std::size_t nearest = 0;
+      double      d2 = 0.0;
+      if (tree.knnSearch(query, 1, &nearest, &d2) == 1 && d2 <= capture * capture)
+      {
+        owner[i] = nearest;
+      }
+    },
+    nullptr);
+  this->UpdateProgress(0.4f);
+
+  // 2. The rays of each vertex, in ray order (counting sort).
+  std::vector<std::size_t> first(numberOfVertices + 1, 0);
+  for (const std::size_t v : owner)
+  {
+    if (v != none)
+    {
+      ++first[v + 1];
+    }
+  }
+  for (std::size_t v = 0; v < numberOfVertices; ++v)
+  {
+    first[v + 1] += first[v];
+  }
+  std::vector<std::size_t> rays(first[numberOfVertices]);
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < owner.size(); ++i)
+    {
+      if (owner[i] != none)
+      {
+        rays[fill[owner[i]]++] = i;
+      }
+    }
+  }
+
+  // 3. The new position of each vertex, from the input positions only.
+  const double                       cauchy = 0.5 * capture;
+  std::vector<std::array<double, 3>> displacement(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
+  std::vector<std::array<double, 3>> tangent(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
+  std::vector<bool>                  moved(numberOfVertices, false);
+  threader->ParallelizeArray(
+    0,
+    numberOfVertices,
+    [&](SizeValueType v) {
+      const auto & nb = adjacency[v];
+      const auto   count = first[v + 1] - first[v];
+      if ((nb.size() != 1 && nb.size() != 2) || count < m_MinimumNumberOfRays)
+      {
+        return;
+      }
+      const auto & p = vertices[v].Position;
+      const auto & a = vertices[nb[0]].Position;
+      const auto & b = nb.size() == 2 ? vertices[nb[1]].Position : p;
+      double       t[3];
+      double       tn = 0.0;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        t[k] = b[k] - a[k];
+        tn += t[k] * t[k];
+      }
+      tn = std::sqrt(tn);
+      if (!(tn > 0.0))
+      {
+        return;
+      }
+      for (double & c : t)
+      {
+        c /= tn;
+      }
+      // An orthonormal basis (e1, e2) of the plane across the branch.
+      const unsigned int axis = std::abs(t[0]) < 0.6 ? 0 : 1;
+      double             e1[3] = { 0.0, 0.0, 0.0 };
+      e1[axis] = 1.0;
+      const double dot = e1[0] * t[0] + e1[1] * t[1] + e1[2] * t[2];
+      double       e1n = 0.0;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        e1[k] -= dot * t[k];
+        e1n += e1[k] * e1[k];
+      }
+      e1n = std::sqrt(e1n);
+      for (double & c : e1)
+      {
+        c /= e1n;
+      }
+      const double e2[3] = { t[1] * e1[2] - t[2] * e1[1], t[2] * e1[0] - t[0] * e1[2], t[0] * e1[1] - t[1] * e1[0] };
+
+      // In the plane, ray i is the line u_i + s a_i seen from p: with
+      // x = p + y1 e1 + y2 e2, |(I - n n^T)(x - o)|^2 is quadratic in y, with
+      // Hessian I2 - a a^T and gradient term E^T (o - p) - a (n . (o - p)).
+      // The 2 x 2 normal equations are solved in closed form.
+      double y[2] = { 0.0, 0.0 };
+      for (unsigned int it = 0; it < m_NumberOfIterations; ++it)
+      {
+        double h00 = 0.0, h01 = 0.0, h11 = 0.0, g0 = 0.0, g1 = 0.0, weightSum = 0.0;
+        for (std::size_t r = first[v]; r < first[v + 1]; ++r)
+        {
+          const std::size_t i = rays[r];
+          const auto &      n = direction[i];
+          const auto &      o = coords->ElementAt(i);
+          double            u[3];
+          for (unsigned int k = 0; k < 3; ++k)
+          {
+            u[k] = static_cast<double>(o[k]) - p[k];
+          }
+          const double a0 = n[0] * e1[0] + n[1] * e1[1] + n[2] * e1[2];
+          const double a1 = n[0] * e2[0] + n[1] * e2[1] + n[2] * e2[2];
+          const double nu = n[0] * u[0] + n[1] * u[1] + n[2] * u[2];
+          const double b0 = (u[0] * e1[0] + u[1] * e1[1] + u[2] * e1[2]) - a0 * nu;
+          const double b1 = (u[0] * e2[0] + u[1] * e2[1] + u[2] * e2[2]) - a1 * nu;
+          double       w = 1.0;
+          if (it > 0)
+          {
+            // Squared distance from the current x to the line: y^T H y - 2 b^T y + |u|^2 - nu^2.
+            const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+            const double yHy = y[0] * y[0] + y[1] * y[1] - (a0 * y[0] + a1 * y[1]) * (a0 * y[0] + a1 * y[1]);
+            const double d2 = std::max(0.0, yHy - 2.0 * (b0 * y[0] + b1 * y[1]) + uu - nu * nu);
+            w = 1.0 / (1.0 + d2 / (cauchy * cauchy));
+          }
+          h00 += w * (1.0 - a0 * a0);
+          h01 += w * (-a0 * a1);
+          h11 += w * (1.0 - a1 * a1);
+          g0 += w * b0;
+          g1 += w * b1;
+          weightSum += w;
+        }
+        // Truncated least squares: the eigen-directions of the 2 x 2 matrix
+        // whose weight is below MinimumDirectionWeight x the total weight
+        // are left alone (closed form: no library call is needed for 2 x 2).
+        const double mean = 0.5 * (h00 + h11);
+        const double spread = std::sqrt(0.25 * (h00 - h11) * (h00 - h11) + h01 * h01);
+        const double mu[2] = { mean + spread, mean - spread };
+        double       q[2][2];
+        if (std::abs(h01) > 1e-12 * std::max(1.0, mean))
+        {
+          const double qx = mu[0] - h11, qy = h01, qn = std::sqrt(qx * qx + qy * qy);
+          q[0][0] = qx / qn;
+          q[0][1] = qy / qn;
+        }
+        else
+        {
+          q[0][0] = h00 >= h11 ? 1.0 : 0.0;
+          q[0][1] = h00 >= h11 ? 0.0 : 1.0;
+        }
+        q[1][0] = -q[0][1];
+        q[1][1] = q[0][0];
+        const double threshold = std::max(m_MinimumDirectionWeight * weightSum, 1e-12);
+        y[0] = y[1] = 0.0;
+        for (unsigned int j = 0; j < 2; ++j)
+        {
+          if (mu[j] >= threshold)
+          {
+            const double c = (q[j][0] * g0 + q[j][1] * g1) / mu[j];
+            y[0] += c * q[j][0];
+            y[1] += c * q[j][1];
+          }
+        }
+        const double length = std::sqrt(y[0] * y[0] + y[1] * y[1]);
+        if (length > maximumMove)
+        {
+          y[0] *= maximumMove / length;
+          y[1] *= maximumMove / length;
+        }
+      }
+      // Inverse-variance blend with the barycentre: the rays' centre errs by
+      // about RayCentreNoise x r, the barycentre by about a grid step.
+      if (m_RayCentreNoise > 0.0 && vertices[v].Radius > 0.0)
+      {
+        const double ratio = m_RayCentreNoise * vertices[v].Radius / m_GridStep;
+        const double alpha = 1.0 / (1.0 + ratio * ratio);
+        y[0] *= alpha;
+        y[1] *= alpha;
+      }
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        displacement[v][k] = y[0] * e1[k] + y[1] * e2[k];
+        tangent[v][k] = t[k];
+      }
+      moved[v] = true;
+    },
+    nullptr);
+  this->UpdateProgress(0.8f);
+
+  // 4. Smoothing of the displacements along the branches (Jacobi sweeps).
+  for (unsigned int sweep = 0; sweep < m_SmoothingIterations; ++sweep)
+  {
+    std::vector<std::array<double, 3>> next = displacement;
+    for (std::size_t v = 0; v < numberOfVertices; ++v)
+    {
+      if (!moved[v])
+      {
+        continue;
+      }
+      std::array<double, 3> sum = displacement[v];
+      double                count = 1.0;
+      for (const auto u : adjacency[v])
+      {
+        if (moved[u])
+        {
+          for (unsigned int k = 0; k < 3; ++k)
+          {
+            sum[k] += displacement[u][k];
+          }
+          count += 1.0;
+        }
+      }
+      const auto & t = tangent[v];
+      double       along = 0.0;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        sum[k] /= count;
+        along += sum[k] * t[k];
+      }
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        next[v][k] = sum[k] - along * t[k];
+      }
+    }
+    displacement.swap(next);
+  }
+
+  std::vector<double> moves;
+  for (std::size_t v = 0; v < numberOfVertices; ++v)
+  {
+    if (!moved[v])
+    {
+      continue;
+    }
+    GraphType::Vertex vertex = vertices[v];
+    double            length2 = 0.0;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      vertex.Position[k] += displacement[v][k];
+      length2 += displacement[v][k] * displacement[v][k];
+    }
+    output->SetVertex(static_cast<VertexIdType>(v), vertex);
+    moves.push_back(std::sqrt(length2));
+  }
+  m_NumberOfMovedVertices = moves.size();
+  if (!moves.empty())
+  {
+    std::nth_element(moves.begin(), moves.begin() + moves.size() / 2, moves.end());
+    m_MedianDisplacement = moves[moves.size() / 2];
+  }
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphRayRefinementFilter<TPointSet>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "GridStep: " << m_GridStep << std::endl;
+  os << indent << "CaptureDistance: " << m_CaptureDistance << " (effective " << this->GetEffectiveCaptureDistance()
+     << ")" << std::endl;
+  os << indent << "MaximumDisplacement: " << m_MaximumDisplacement << " (effective "
+     << this->GetEffectiveMaximumDisplacement() << ")" << std::endl;
+  os << indent << "MinimumNumberOfRays: " << m_MinimumNumberOfRays << std::endl;
+  os << indent << "MinimumDirectionWeight: " << m_MinimumDirectionWeight << std::endl;
+  os << indent << "NumberOfIterations: " << m_NumberOfIterations << std::endl;
+  os << indent << "SmoothingIterations: " << m_SmoothingIterations << std::endl;
+  os << indent << "RayCentreNoise: " << m_RayCentreNoise << std::endl;
+  os << indent << "NumberOfMovedVertices: " << m_NumberOfMovedVertices << std::endl;
+  os << indent << "MedianDisplacement: " << m_MedianDisplacement << std::endl;
+}
+} // namespace itk
+
+#endif
