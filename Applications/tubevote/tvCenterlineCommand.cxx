@@ -48,6 +48,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -1028,6 +1029,46 @@ RunCenterline(const CenterlineOptions & o)
   if (!o.outputModel.empty())
     WriteCenterlineGraphVTP(*result, out.Path("", o.outputModel));
 
+  // thickness.vtp is written on its own thread (VTK's zlib is serial) while
+  // the maps are compressed on ITK's pool: the step takes the longer of the
+  // two, not their sum. The task only reads the run's results.
+  const auto &      maxima = vote->GetRayMaxima();
+  const std::string thicknessPath = out.Path("thickness.vtp");
+  auto              thicknessTask = std::async(std::launch::async, [&]() {
+      if (kind == InputKind::Mesh)
+      {
+        // A face's thickness: the area-weighted mean over its rays that found a
+        // maximum (one ray, unless the face was subdivided).
+        std::vector<double> sum(in.numberOfFaces, 0.0);
+        std::vector<double> weight(in.numberOfFaces, 0.0);
+        for (std::size_t i = 0; i < maxima.size() && i < in.faceIds.size(); ++i)
+        {
+          if (maxima[i].Offset >= 0 && in.faceIds[i] < sum.size())
+          {
+            sum[in.faceIds[i]] += in.weights[i] * maxima[i].Distance;
+            weight[in.faceIds[i]] += in.weights[i];
+          }
+        }
+        std::vector<float> thickness(in.numberOfFaces, std::numeric_limits<float>::quiet_NaN());
+        for (std::size_t f = 0; f < thickness.size(); ++f)
+        {
+          if (weight[f] > 0.0)
+            thickness[f] = static_cast<float>(sum[f] / weight[f]);
+        }
+        WriteThicknessVTP(*in.mesh, thickness, thicknessPath);
+      }
+      else
+      {
+        std::vector<float> thickness(maxima.size(), std::numeric_limits<float>::quiet_NaN());
+        for (std::size_t i = 0; i < maxima.size(); ++i)
+        {
+          if (maxima[i].Offset >= 0)
+            thickness[i] = maxima[i].Distance;
+        }
+        WriteThicknessVTP(*points, thickness, thicknessPath);
+      }
+  });
+
   // Maps of a volume lie on the input grid, so that they overlay it. They
   // were computed on the foreground box: a NRRD is written on the grid
   // straight from the box (WriteNrrdOnGrid, which also gzips the slices in
@@ -1071,40 +1112,7 @@ RunCenterline(const CenterlineOptions & o)
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
     writeMap(labels.GetPointer(), out.Path("", o.labelmapOut));
   }
-
-  const auto & maxima = vote->GetRayMaxima();
-  if (kind == InputKind::Mesh)
-  {
-    // A face's thickness: the area-weighted mean over its rays that found a
-    // maximum (one ray, unless the face was subdivided).
-    std::vector<double> sum(in.numberOfFaces, 0.0);
-    std::vector<double> weight(in.numberOfFaces, 0.0);
-    for (std::size_t i = 0; i < maxima.size() && i < in.faceIds.size(); ++i)
-    {
-      if (maxima[i].Offset >= 0 && in.faceIds[i] < sum.size())
-      {
-        sum[in.faceIds[i]] += in.weights[i] * maxima[i].Distance;
-        weight[in.faceIds[i]] += in.weights[i];
-      }
-    }
-    std::vector<float> thickness(in.numberOfFaces, std::numeric_limits<float>::quiet_NaN());
-    for (std::size_t f = 0; f < thickness.size(); ++f)
-    {
-      if (weight[f] > 0.0)
-        thickness[f] = static_cast<float>(sum[f] / weight[f]);
-    }
-    WriteThicknessVTP(*in.mesh, thickness, out.Path("thickness.vtp"));
-  }
-  else
-  {
-    std::vector<float> thickness(maxima.size(), std::numeric_limits<float>::quiet_NaN());
-    for (std::size_t i = 0; i < maxima.size(); ++i)
-    {
-      if (maxima[i].Offset >= 0)
-        thickness[i] = maxima[i].Distance;
-    }
-    WriteThicknessVTP(*points, thickness, out.Path("thickness.vtp"));
-  }
+  thicknessTask.get(); // rethrows the task's error, if any
 
   // Summary numbers.
   const auto   branches = itk::MeasureBranches(result);

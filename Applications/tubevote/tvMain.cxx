@@ -16,6 +16,8 @@
 
 #include "itkMacro.h"
 
+#include <vtkSMPTools.h>
+
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -66,6 +68,11 @@ int
 main(int argc, char ** argv)
 {
   tubevote::InstallInterruptHandler();
+  // VTK only reads and writes files here (the work runs on ITK's pool). Its
+  // TBB backend would start a second thread pool on the first writer's
+  // array-range pass: 40-60 ms of a 0.8 s run on a 100k-face mesh
+  // (Performance.md), for ranges of a few thousand values.
+  vtkSMPTools::SetBackend("Sequential");
   CLI::App app{ "TubeVote " TUBEVOTE_VERSION ": centerline, radius and branching graph of tubular shapes from "
                 "meshes, point clouds and segmented volumes, by confidence vote in a normal-accumulation map "
                 "(Kerautret et al., ICPR 2016).",
