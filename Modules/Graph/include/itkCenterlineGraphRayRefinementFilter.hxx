@@ -107,42 +107,44 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
   TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
 
-  // 1. Each ray with a maximum: its unit direction, and its nearest vertex
-  // when the maximum lies within the capture distance (each ray writes only
-  // its own slots).
-  const auto *                      coords = points->GetPoints();
-  const auto *                      normals = points->GetPointData();
-  constexpr std::size_t             none = std::numeric_limits<std::size_t>::max();
-  std::vector<std::size_t>          owner(numberOfRays, none);
-  std::vector<std::array<double, 3>> direction(numberOfRays);
-  MultiThreaderBase *               threader = this->GetMultiThreader();
+  // 1. Each ray with a maximum: its nearest vertex, when the maximum lies
+  // within the capture distance (each ray writes only its own slot).
+  const auto * coords = points->GetPoints();
+  const auto * normals = points->GetPointData();
+  // The unit direction of ray i; {0, 0, 0} for a zero or non-finite normal.
+  auto unitNormal = [normals](SizeValueType i) {
+    const auto &          nv = normals->ElementAt(i);
+    std::array<double, 3> n{ static_cast<double>(nv[0]), static_cast<double>(nv[1]), static_cast<double>(nv[2]) };
+    const double          norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(norm > 0.0) || !std::isfinite(norm))
+    {
+      return std::array<double, 3>{ 0.0, 0.0, 0.0 };
+    }
+    for (double & c : n)
+    {
+      c /= norm;
+    }
+    return n;
+  };
+  constexpr std::size_t    none = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> owner(numberOfRays, none);
+  MultiThreaderBase *      threader = this->GetMultiThreader();
   threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   threader->ParallelizeArray(
     0,
     numberOfRays,
     [&](SizeValueType i) {
       const RayMaximum & m = maxima[i];
-      if (m.Offset < 0 || !(m.Distance >= 0.0f))
+      const auto         n = unitNormal(i);
+      if (m.Offset < 0 || !(m.Distance >= 0.0f) || (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0))
       {
         return;
       }
       const auto & p = coords->ElementAt(i);
-      const auto & nv = normals->ElementAt(i);
-      double       norm = 0.0;
+      double       query[3];
       for (unsigned int k = 0; k < 3; ++k)
       {
-        norm += static_cast<double>(nv[k]) * static_cast<double>(nv[k]);
-      }
-      norm = std::sqrt(norm);
-      if (!(norm > 0.0) || !std::isfinite(norm))
-      {
-        return;
-      }
-      double query[3];
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        direction[i][k] = static_cast<double>(nv[k]) / norm;
-        query[k] = static_cast<double>(p[k]) + static_cast<double>(m.Distance) * direction[i][k];
+        query[k] = static_cast<double>(p[k]) + static_cast<double>(m.Distance) * n[k];
       }
       std::size_t nearest = 0;
       double      d2 = 0.0;
@@ -183,7 +185,8 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
   const double                       cauchy = 0.5 * capture;
   std::vector<std::array<double, 3>> displacement(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
   std::vector<std::array<double, 3>> tangent(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
-  std::vector<bool>                  moved(numberOfVertices, false);
+  // Written from the worker threads: bytes, not std::vector<bool>'s bits.
+  std::vector<unsigned char>         moved(numberOfVertices, 0);
   threader->ParallelizeArray(
     0,
     numberOfVertices,
@@ -242,7 +245,7 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
         for (std::size_t r = first[v]; r < first[v + 1]; ++r)
         {
           const std::size_t i = rays[r];
-          const auto &      n = direction[i];
+          const auto        n = unitNormal(i);
           const auto &      o = coords->ElementAt(i);
           double            u[3];
           for (unsigned int k = 0; k < 3; ++k)
@@ -322,7 +325,7 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
         displacement[v][k] = y[0] * e1[k] + y[1] * e2[k];
         tangent[v][k] = t[k];
       }
-      moved[v] = true;
+      moved[v] = 1;
     },
     nullptr);
   this->UpdateProgress(0.8f);
