@@ -3,6 +3,7 @@
 // MESH: .off .ply .stl .obj .vtk .vtp of unknown winding; RMAX: largest tube radius, mm.
 #include "itkAccumulationConfidenceImageFilter.h"
 #include "itkCenterlineGraphCleanupFilter.h"
+#include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkMeshToOrientedPointsFilter.h"
 #include "itkNormalAccumulationImageFilter.h"
@@ -69,9 +70,16 @@ main(int argc, char * argv[])
     // 8. Clean-up: prune spurs, merge junctions, bridge gaps, smooth.
     auto cleanup = itk::CenterlineGraphCleanupFilter::New();
     cleanup->SetInput(graph->GetOutput());
-    cleanup->Update();
-    // 9. Write the graph as centerline.json (vertices, edges, branches, summary).
-    const itk::CenterlineGraph * result = cleanup->GetOutput();
+    // 9. Refinement: each vertex moves across its branch to the least-squares
+    // centre of the rays that voted near it (finer than the grid).
+    auto refine = itk::CenterlineGraphRayRefinementFilter<PointSet>::New();
+    refine->SetInput(cleanup->GetOutput());
+    refine->SetPointSet(smooth->GetOutput());
+    refine->SetRayMaxima(confidence->GetRayMaximaOutput());
+    refine->SetGridStep(spacing[0]);
+    refine->Update();
+    // 10. Write the graph as centerline.json (vertices, edges, branches, summary).
+    const itk::CenterlineGraph * result = refine->GetOutput();
     tubevote::WriteCenterlineGraphJSON(*result, argv[3]);
 
     std::cout << "points: " << smooth->GetOutput()->GetNumberOfPoints() << "\n"
