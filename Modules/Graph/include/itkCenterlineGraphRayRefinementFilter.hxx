@@ -27,23 +27,6 @@ void
 CenterlineGraphRayRefinementFilter<TPointSet>::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
-  const PointSetType * points = this->GetPointSet();
-  if (points == nullptr || points->GetPoints() == nullptr)
-  {
-    itkExceptionMacro("The oriented point set is not set.");
-  }
-  const SizeValueType n = points->GetNumberOfPoints();
-  if (n > 0 && (points->GetPointData() == nullptr || points->GetPointData()->Size() != n))
-  {
-    itkExceptionMacro("The point set has " << n << " points but "
-                                           << (points->GetPointData() ? points->GetPointData()->Size() : 0)
-                                           << " normals.");
-  }
-  if (this->GetRayMaxima() == nullptr || this->GetRayMaxima()->Get().size() != n)
-  {
-    itkExceptionMacro("The ray maxima must hold one entry per point ("
-                      << n << "), got " << (this->GetRayMaxima() ? this->GetRayMaxima()->Get().size() : 0) << ".");
-  }
   if (!(m_GridStep >= 0.0) || !std::isfinite(m_GridStep) || !(m_CaptureDistance >= 0.0) ||
       !std::isfinite(m_CaptureDistance) || !(m_MaximumDisplacement >= 0.0) || !std::isfinite(m_MaximumDisplacement))
   {
@@ -76,9 +59,27 @@ template <typename TPointSet>
 void
 CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
 {
+  const PointSetType * points = this->GetPointSet();
+  // The inputs' contents are known only once the upstream filters have run
+  // (VerifyPreconditions comes before), so they are checked here.
+  if (points->GetPoints() == nullptr)
+  {
+    itkExceptionMacro("The oriented point set has no points container.");
+  }
+  const SizeValueType n = points->GetNumberOfPoints();
+  if (n > 0 && (points->GetPointData() == nullptr || points->GetPointData()->Size() != n))
+  {
+    itkExceptionMacro("The point set has " << n << " points but "
+                                           << (points->GetPointData() ? points->GetPointData()->Size() : 0)
+                                           << " normals.");
+  }
+  if (this->GetRayMaxima()->Get().size() != n)
+  {
+    itkExceptionMacro("The ray maxima must hold one entry per point (" << n << "), got "
+                                                                       << this->GetRayMaxima()->Get().size() << ".");
+  }
   this->CopyInputToOutput();
   GraphType *          output = this->GetOutput();
-  const PointSetType * points = this->GetPointSet();
   const auto &         maxima = this->GetRayMaxima()->Get();
   const SizeValueType  numberOfRays = points->GetNumberOfPoints();
   const std::size_t    numberOfVertices = output->GetNumberOfVertices();
