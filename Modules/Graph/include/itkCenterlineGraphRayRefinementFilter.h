@@ -43,9 +43,6 @@ namespace itk
  *   MinimumDirectionWeight x sum_i w_i is left alone, so that a vertex whose
  *   rays are nearly parallel (a one-sided scan) moves across them but does
  *   not slide along them; the other directions are solved exactly.
- * - SmoothingIterations Jacobi sweeps then average each moved vertex's
- *   displacement with its moved neighbours', projected back across the
- *   branch.
  * - The move, capped at MaximumDisplacement, is scaled by
  *   1 / (1 + (RayCentreNoise x r / GridStep)^2),
  *   r the vertex radius: an inverse-variance blend of the two estimates, as
@@ -53,8 +50,11 @@ namespace itk
  *   the radius as lever arm) and the barycentre by about a grid step. So a
  *   tube a few voxels wide moves nearly all the way, and a thick tube on a
  *   fine grid, whose barycentre is already good, hardly moves.
- * - Junctions (degree >= 3),
- *   isolated vertices and vertices with too few rays keep their position.
+ * - SmoothingIterations Jacobi sweeps then average each moved vertex's
+ *   displacement with its moved neighbours', projected back across the
+ *   branch.
+ * - Junctions (degree >= 3), isolated vertices and vertices with too few
+ *   rays keep their position.
  * - The topology, the radii and every other vertex field are unchanged.
  *
  * All vertices move at once, from the input positions: the result does not
