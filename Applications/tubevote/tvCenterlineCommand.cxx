@@ -975,6 +975,66 @@ RunCenterline(const CenterlineOptions & o)
   auto * refinement = vote->GetRefinementFilter();
   if (!o.noRefine)
     steps.Watch(refinement, "refinement");
+
+  Outputs out(outputDir);
+  // Maps of a volume lie on the input grid, so that they overlay it. They
+  // were computed on the foreground box: a NRRD is written on the grid
+  // straight from the box (WriteNrrdOnGrid, which also gzips the slices in
+  // parallel); other formats go through a zero image of the whole grid and
+  // ITK's writer. Meshes: the map's own grid.
+  auto writeMap = [&](auto * image, const std::string & path) {
+    using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
+    const itk::ImageBase<3> * grid = kind == InputKind::Volume ? static_cast<const itk::ImageBase<3> *>(in.grid.GetPointer())
+                                                               : static_cast<const itk::ImageBase<3> *>(image);
+    if (tubevote::IsNrrdPath(path))
+    {
+      tubevote::WriteNrrdOnGrid(image, grid, path);
+      return;
+    }
+    typename ImageType::Pointer full;
+    if (kind == InputKind::Volume)
+    {
+      full = PasteIntoGrid<ImageType>(image, in.grid);
+    }
+    else
+    {
+      // A view of the pixels without the vote's pipeline (the writer would
+      // otherwise update it).
+      full = ImageType::New();
+      full->Graft(image);
+    }
+    tubevote::WriteImageFile(full.GetPointer(), path);
+  };
+  // The three maps are final once the confidence filter has run, and only
+  // read after it: they are written on their own thread while the graph is
+  // extracted, cleaned and refined, so the run takes the longer of the two
+  // and not their sum (Performance.md). The paths are taken here, on the
+  // main thread; the task only writes. Were the graph to fail, the future's
+  // destructor waits for the task before `out` removes the temporary files.
+  std::future<void> mapsTask;
+  vote->GetConfidenceFilter()->AddObserver(itk::EndEvent(), [&](const itk::EventObject &) {
+    const auto * accumulationMap = vote->GetAccumulationFilter()->GetOutput();
+    const auto * confidenceMap = vote->GetConfidenceFilter()->GetConfidenceOutput();
+    const auto * radiusMap = vote->GetConfidenceFilter()->GetRadiusOutput();
+    struct MapPaths
+    {
+      std::string inFolder, explicitPath; // explicitPath: --output-<map>, or empty
+    };
+    const MapPaths paths[3] = { { out.Path("accumulation.nrrd"), o.outputAccumulation.empty() ? "" : out.Path("", o.outputAccumulation) },
+                                { out.Path("confidence.nrrd"), o.outputConfidence.empty() ? "" : out.Path("", o.outputConfidence) },
+                                { out.Path("radius.nrrd"), o.outputRadius.empty() ? "" : out.Path("", o.outputRadius) } };
+    mapsTask = std::async(std::launch::async, [=, &writeMap]() {
+      writeMap(accumulationMap, paths[0].inFolder);
+      if (!paths[0].explicitPath.empty())
+        writeMap(accumulationMap, paths[0].explicitPath);
+      writeMap(confidenceMap, paths[1].inFolder);
+      if (!paths[1].explicitPath.empty())
+        writeMap(confidenceMap, paths[1].explicitPath);
+      writeMap(radiusMap, paths[2].inFolder);
+      if (!paths[2].explicitPath.empty())
+        writeMap(radiusMap, paths[2].explicitPath);
+    });
+  });
   vote->Update();
 
   // Outputs.
@@ -987,7 +1047,6 @@ RunCenterline(const CenterlineOptions & o)
     tagged = TagGraphLabel(*result, static_cast<int>(std::lround(std::stod(o.label))));
     result = tagged;
   }
-  Outputs                      out(outputDir);
   GraphFileMetadata            meta;
   meta.units = "mm";
   meta.coordinateSystem = "LPS";
@@ -1069,50 +1128,16 @@ RunCenterline(const CenterlineOptions & o)
       }
   });
 
-  // Maps of a volume lie on the input grid, so that they overlay it. They
-  // were computed on the foreground box: a NRRD is written on the grid
-  // straight from the box (WriteNrrdOnGrid, which also gzips the slices in
-  // parallel); other formats go through a zero image of the whole grid and
-  // ITK's writer. Meshes: the map's own grid.
-  auto writeMap = [&](auto * image, const std::string & path) {
-    using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
-    const itk::ImageBase<3> * grid = kind == InputKind::Volume ? static_cast<const itk::ImageBase<3> *>(in.grid.GetPointer())
-                                                               : static_cast<const itk::ImageBase<3> *>(image);
-    if (tubevote::IsNrrdPath(path))
-    {
-      tubevote::WriteNrrdOnGrid(image, grid, path);
-      return;
-    }
-    typename ImageType::Pointer full;
-    if (kind == InputKind::Volume)
-    {
-      full = PasteIntoGrid<ImageType>(image, in.grid);
-    }
-    else
-    {
-      // A view of the pixels without the vote's pipeline (the writer would
-      // otherwise update it).
-      full = ImageType::New();
-      full->Graft(image);
-    }
-    tubevote::WriteImageFile(full.GetPointer(), path);
-  };
-  // Each map in the output folder, and again where --output-<map> asks.
-  auto writeMapTo = [&](auto * image, const char * name, const std::string & explicitPath) {
-    writeMap(image, out.Path(name));
-    if (!explicitPath.empty())
-      writeMap(image, out.Path("", explicitPath));
-  };
-  writeMapTo(vote->GetAccumulationOutput(), "accumulation.nrrd", o.outputAccumulation);
-  writeMapTo(vote->GetConfidenceOutput(), "confidence.nrrd", o.outputConfidence);
-  writeMapTo(vote->GetRadiusOutput(), "radius.nrrd", o.outputRadius);
   if (!o.labelmapOut.empty()) // volumes only (checked with the options)
   {
     // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
     writeMap(labels.GetPointer(), out.Path("", o.labelmapOut));
   }
-  thicknessTask.get(); // rethrows the task's error, if any
+  thicknessTask.get(); // rethrow the tasks' errors, if any
+  if (!mapsTask.valid())
+    throw std::logic_error("the maps were not written: the confidence filter did not run");
+  mapsTask.get();
 
   // Summary numbers.
   const auto   branches = itk::MeasureBranches(result);
