@@ -6,6 +6,7 @@
 #define itkNormalOrientationVoteFilter_hxx
 
 #include "itkNormalOrientationVoteFilter.h"
+#include "itkCellNeighbourhood.h"
 #include "itkDigitalRayTraversal.h"
 #include "itkMultiThreaderBase.h"
 #include "itkNormalAccumulationImageFilter.h"
@@ -18,118 +19,6 @@
 
 namespace itk
 {
-namespace TubeVoteDetail
-{
-/** Fixed-radius neighbours of points by bucketing them in cubic cells of the
- * radius' size (physical space): a query visits the 3^D cells around the
- * point's own, in a fixed order, so results do not depend on threads. */
-template <unsigned int VDimension>
-class CellNeighbourhood
-{
-public:
-  using KeyType = std::array<std::int64_t, VDimension>;
-
-  template <typename TPoints>
-  CellNeighbourhood(const TPoints * points, double radius)
-    : m_SquaredRadius(radius * radius)
-  {
-    const SizeValueType n = points->Size();
-    m_Keys.resize(n);
-    m_Order.resize(n);
-    for (SizeValueType i = 0; i < n; ++i)
-    {
-      const auto & p = points->ElementAt(i);
-      for (unsigned int k = 0; k < VDimension; ++k)
-      {
-        const double c = std::floor(static_cast<double>(p[k]) / radius);
-        m_Keys[i][k] = static_cast<std::int64_t>(std::min(1e15, std::max(-1e15, c)));
-      }
-      m_Order[i] = i;
-    }
-    std::sort(m_Order.begin(), m_Order.end(), [this](SizeValueType a, SizeValueType b) {
-      return m_Keys[a] != m_Keys[b] ? m_Keys[a] < m_Keys[b] : a < b;
-    });
-    m_SortedKeys.resize(n);
-    for (SizeValueType i = 0; i < n; ++i)
-    {
-      m_SortedKeys[i] = m_Keys[m_Order[i]];
-    }
-  }
-
-  /** The point at position `rank` of the cell order (by cell, then id):
-   * walking the ranks visits the points cell by cell. */
-  SizeValueType
-  PointAtRank(SizeValueType rank) const
-  {
-    return m_Order[rank];
-  }
-
-  /** The 3^D cells around point i's own, in a fixed order, as ranges of
-   * ranks. Points of one cell share them: a walk in rank order looks them up
-   * once per cell instead of once per point. */
-  using RangeType = std::pair<SizeValueType, SizeValueType>;
-  static constexpr unsigned int NumberOfCells = VDimension == 1 ? 3 : (VDimension == 2 ? 9 : 27);
-  using RangesType = std::array<RangeType, NumberOfCells>;
-  void
-  NeighbourCells(SizeValueType i, RangesType & ranges) const
-  {
-    static_assert(VDimension <= 3, "CellNeighbourhood handles 1 to 3 dimensions.");
-    for (unsigned int c = 0; c < NumberOfCells; ++c)
-    {
-      KeyType      key = m_Keys[i];
-      unsigned int code = c;
-      for (unsigned int k = 0; k < VDimension; ++k, code /= 3)
-      {
-        key[k] += static_cast<std::int64_t>(code % 3) - 1;
-      }
-      const auto range = std::equal_range(m_SortedKeys.begin(), m_SortedKeys.end(), key);
-      ranges[c] = RangeType(static_cast<SizeValueType>(range.first - m_SortedKeys.begin()),
-                            static_cast<SizeValueType>(range.second - m_SortedKeys.begin()));
-    }
-  }
-
-  /** Whether points i and j (ids) fall in the same cell. */
-  bool
-  SameCell(SizeValueType i, SizeValueType j) const
-  {
-    return m_Keys[i] == m_Keys[j];
-  }
-
-  /** Calls visit(j) for every point j (i included) within the radius of i,
-   * among the cells `ranges` (NeighbourCells(i)), in their fixed order. */
-  template <typename TPoints, typename TVisitor>
-  void
-  ForEachNeighbour(const TPoints * points, SizeValueType i, const RangesType & ranges, TVisitor && visit) const
-  {
-    const auto & p = points->ElementAt(i);
-    for (const RangeType & range : ranges)
-    {
-      for (SizeValueType r = range.first; r < range.second; ++r)
-      {
-        const SizeValueType j = m_Order[r];
-        const auto &        q = points->ElementAt(j);
-        double              d2 = 0.0;
-        for (unsigned int k = 0; k < VDimension; ++k)
-        {
-          const double d = static_cast<double>(q[k]) - static_cast<double>(p[k]);
-          d2 += d * d;
-        }
-        if (d2 <= m_SquaredRadius)
-        {
-          visit(j);
-        }
-      }
-    }
-  }
-
-private:
-  double                     m_SquaredRadius;
-  std::vector<KeyType>       m_Keys;
-  std::vector<SizeValueType> m_Order;
-  std::vector<KeyType>       m_SortedKeys;
-};
-} // namespace TubeVoteDetail
-
 template <typename TPointSet, typename TAccumulationImage>
 NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::NormalOrientationVoteFilter()
 {
@@ -270,7 +159,21 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
     std::vector<double> own;
     own.swap(m_Margins);
     m_Margins.assign(n, 0.0);
-    const TubeVoteDetail::CellNeighbourhood<ImageDimension> neighbourhood(coords, radius);
+    const TubeVoteDetail::CellNeighbourhood<ImageDimension> neighbourhood(
+      n, radius, [coords](SizeValueType i, unsigned int k) { return coords->ElementAt(i)[k]; });
+    // The normals and margins in the cell order, so that the scans of the
+    // neighbour cells read contiguous memory.
+    std::vector<double> sortedNormals(n * ImageDimension);
+    std::vector<double> sortedMargins(n);
+    for (SizeValueType rank = 0; rank < n; ++rank)
+    {
+      const SizeValueType i = neighbourhood.GetPointAtRank(rank);
+      for (unsigned int k = 0; k < ImageDimension; ++k)
+      {
+        sortedNormals[rank * ImageDimension + k] = static_cast<double>(normals->ElementAt(i)[k]);
+      }
+      sortedMargins[rank] = own[i];
+    }
     // Walked in cell order, so that the points of a cell share one lookup
     // of their neighbour cells; each point's sum runs over the same cells in
     // the same order whatever the chunk, so it does not depend on threads.
@@ -280,27 +183,24 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
       [&](SizeValueType chunk) {
         const SizeValueType end = std::min(n, (chunk + 1) * chunkSize);
         typename TubeVoteDetail::CellNeighbourhood<ImageDimension>::RangesType ranges;
-        SizeValueType                                                          rangesOf = n;
         for (SizeValueType rank = chunk * chunkSize; rank < end; ++rank)
         {
-          const SizeValueType i = neighbourhood.PointAtRank(rank);
-          if (rangesOf == n || !neighbourhood.SameCell(i, rangesOf))
+          if (rank == chunk * chunkSize || !neighbourhood.SameCell(rank, rank - 1))
           {
-            neighbourhood.NeighbourCells(i, ranges);
-            rangesOf = i;
+            neighbourhood.NeighbourCells(rank, ranges);
           }
-          const auto & ni = normals->ElementAt(i);
-          double       sum = 0.0;
-          neighbourhood.ForEachNeighbour(coords, i, ranges, [&](SizeValueType j) {
-            const auto & nj = normals->ElementAt(j);
-            double       dot = 0.0;
+          const double * ni = &sortedNormals[rank * ImageDimension];
+          double         sum = 0.0;
+          neighbourhood.ForEachNeighbour(rank, ranges, [&](SizeValueType s) {
+            const double * nj = &sortedNormals[s * ImageDimension];
+            double         dot = 0.0;
             for (unsigned int k = 0; k < ImageDimension; ++k)
             {
-              dot += static_cast<double>(ni[k]) * static_cast<double>(nj[k]);
+              dot += ni[k] * nj[k];
             }
-            sum += dot * own[j];
+            sum += dot * sortedMargins[s];
           });
-          m_Margins[i] = sum;
+          m_Margins[neighbourhood.GetPointAtRank(rank)] = sum;
         }
       },
       nullptr);

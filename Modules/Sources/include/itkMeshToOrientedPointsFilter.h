@@ -53,8 +53,9 @@ operator<<(std::ostream & os, const MeshToOrientedPointsFilterEnums::Orientation
  * al., ICPR 2016; see METHOD.md, "Noisy normals"), so by default every normal
  * is replaced by the area-weighted mean of the oriented normals of all faces
  * whose centroids lie within NormalSmoothingRadius of its centroid, then
- * renormalised. Neighbours come from a KD-tree (nanoflann) and are summed in
- * face order, so the output is bit-identical for any number of work units.
+ * renormalised. Neighbours come from cubic cells of the radius' size
+ * (CellNeighbourhood) and are summed in the cells' fixed order, so the output
+ * is bit-identical for any number of work units.
  * The loop is the one of OrientedPointSetNormalSmoothingFilter. When the
  * winding is unknown, set NormalSmoothingRadius to 0, orient the raw normals
  * with NormalOrientationVoteFilter, then smooth them with that filter.

@@ -50,9 +50,10 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
  * NormalOrientationVoteFilter -> this filter (radius 2 x GetMeanEdgeLength(),
  * weights GetFaceAreas()).
  *
- * Neighbours come from a KD-tree (nanoflann) over the points and are summed in
- * the tree's order, fixed by the points; every point writes only its own
- * normal, so the output is bit-identical for any number of work units. The points are copied
+ * Neighbours come from cubic cells of the radius' size (CellNeighbourhood,
+ * which says why not a k-d tree) and are summed in the cells' fixed order;
+ * every point writes only its own normal, so the output is bit-identical for
+ * any number of work units. The points are copied
  * unchanged, and the input is never modified. A zero normal (a point that
  * casts no ray) stays zero and adds nothing to its neighbours.
  *

@@ -6,7 +6,7 @@
 #define itkOrientedPointSetNormalSmoothingFilter_hxx
 
 #include "itkOrientedPointSetNormalSmoothingFilter.h"
-#include "itkNanoflannPointAdaptor.h"
+#include "itkCellNeighbourhood.h"
 #include "itkNormalRayGeometry.h"
 
 #include "itkImageRegion.h"
@@ -32,29 +32,44 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
   {
     return;
   }
-  FlatPointArrayAdaptor adaptor;
-  adaptor.m_Coordinates = &coordinates;
-  const FlatPointKdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  const double          squaredRadius = radius * radius;
-  const bool            unitWeights = weights.empty();
-
-  auto smoothRange = [&](std::size_t first, std::size_t last) {
-    std::vector<std::pair<std::size_t, double>> matches;
-    const nanoflann::SearchParams                params(32, 0.0F, false);
-    for (std::size_t i = first; i < last; ++i)
+  // Strictly within the radius (the open ball), as the k-d tree's radius
+  // search that this replaced.
+  const CellNeighbourhood<3> neighbourhood(
+    n, radius, [&coordinates](SizeValueType i, unsigned int k) { return coordinates[3 * i + k]; }, false);
+  // The weighted normals in the cell order: the scans of the neighbour
+  // cells read contiguous memory.
+  const bool          unitWeights = weights.empty();
+  std::vector<double> sortedWeighted(3 * n);
+  for (SizeValueType rank = 0; rank < n; ++rank)
+  {
+    const SizeValueType j = neighbourhood.GetPointAtRank(rank);
+    const double        w = unitWeights ? 1.0 : weights[j];
+    for (unsigned int d = 0; d < 3; ++d)
     {
-      tree.radiusSearch(&coordinates[3 * i], squaredRadius, matches, params);
-      double sum[3] = { 0.0, 0.0, 0.0 };
-      for (const auto & match : matches)
+      sortedWeighted[3 * rank + d] = w * normals[3 * j + d];
+    }
+  }
+
+  // Ranks [first, last): each point's sum runs over the same cells in the
+  // same order whatever the chunk, so it does not depend on threads.
+  auto smoothRange = [&](std::size_t first, std::size_t last) {
+    CellNeighbourhood<3>::RangesType ranges;
+    for (std::size_t rank = first; rank < last; ++rank)
+    {
+      if (rank == first || !neighbourhood.SameCell(rank, rank - 1))
       {
-        const double   w = unitWeights ? 1.0 : weights[match.first];
-        const double * nj = &normals[3 * match.first];
-        sum[0] += w * nj[0];
-        sum[1] += w * nj[1];
-        sum[2] += w * nj[2];
+        neighbourhood.NeighbourCells(rank, ranges);
       }
-      const double norm = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
-      const double own = unitWeights ? 1.0 : weights[i];
+      double sum[3] = { 0.0, 0.0, 0.0 };
+      neighbourhood.ForEachNeighbour(rank, ranges, [&](SizeValueType s) {
+        const double * wn = &sortedWeighted[3 * s];
+        sum[0] += wn[0];
+        sum[1] += wn[1];
+        sum[2] += wn[2];
+      });
+      const std::size_t i = neighbourhood.GetPointAtRank(rank);
+      const double      norm = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+      const double      own = unitWeights ? 1.0 : weights[i];
       // The neighbours cancel out (e.g. both sides of a thin sheet): keep the input normal.
       if (norm > 1e-12 * own && std::isfinite(norm))
       {

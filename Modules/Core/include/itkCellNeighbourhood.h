@@ -1,0 +1,200 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkCellNeighbourhood_h
+#define itkCellNeighbourhood_h
+
+#include "itkIntTypes.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace itk
+{
+namespace TubeVoteDetail
+{
+/** \brief Fixed-radius neighbours of points, bucketed in cubic cells of the
+ * radius' size (physical space).
+ *
+ * The points are kept in cell order (by cell, then by id): their "rank".
+ * A query visits the 3^D cells around the point's own in a fixed order, and
+ * each cell is a contiguous run of ranks, so the results come in a fixed
+ * order whatever the threads, and callers that keep their per-point data in
+ * rank order (GetPointAtRank) scan contiguous memory.
+ *
+ * Hand-written rather than nanoflann's radiusSearch: the queries here are
+ * all the points themselves, at one radius of about two point spacings, on
+ * a surface of even density. Walked in rank order, the neighbour cells are
+ * looked up once per cell, and the scans hit the cache; on the 100k-face
+ * benchmark the normal smoothing took a third of the k-d tree's time
+ * (Documentation/Performance.md, sixth round).
+ *
+ * Used by NormalOrientationVoteFilter (the consensus) and
+ * OrientedPointSetNormalSmoothingFilter / MeshToOrientedPointsFilter (the
+ * normal smoothing).
+ *
+ * \ingroup TubeVoteCore
+ */
+template <unsigned int VDimension>
+class CellNeighbourhood
+{
+public:
+  static_assert(VDimension >= 1 && VDimension <= 3, "CellNeighbourhood handles 1 to 3 dimensions.");
+  using RangeType = std::pair<SizeValueType, SizeValueType>;
+  /** A cell and its two neighbours along x are one run of ranks, so a point
+   * has 3^(D-1) ranges to scan. */
+  static constexpr unsigned int NumberOfRanges = VDimension == 1 ? 1 : (VDimension == 2 ? 3 : 9);
+  using RangesType = std::array<RangeType, NumberOfRanges>;
+
+  /** n points; coordinate(i, k) gives coordinate k of point i (mm), finite.
+   * The radius must be positive and finite. Neighbours lie within the
+   * closed ball of the radius, or the open one when `closed` is false. */
+  template <typename TCoordinate>
+  CellNeighbourhood(SizeValueType n, double radius, TCoordinate && coordinate, bool closed = true)
+    : m_SquaredRadius(radius * radius)
+    , m_Closed(closed)
+  {
+    // Cells of the radius' size, or larger when the extent would need more
+    // than 2^21 - 4 of them along an axis (the key packs 21 bits per axis,
+    // with a free cell at each end, so that the neighbours of a border cell
+    // never wrap around). Larger cells only mean more candidates.
+    double lo[VDimension];
+    double hi[VDimension];
+    for (unsigned int k = 0; k < VDimension; ++k)
+    {
+      lo[k] = std::numeric_limits<double>::infinity();
+      hi[k] = -std::numeric_limits<double>::infinity();
+    }
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      for (unsigned int k = 0; k < VDimension; ++k)
+      {
+        const double c = static_cast<double>(coordinate(i, k));
+        lo[k] = std::min(lo[k], c);
+        hi[k] = std::max(hi[k], c);
+      }
+    }
+    constexpr double maximumCells = static_cast<double>((std::uint64_t{ 1 } << BitsPerAxis) - 4);
+    double           cell = radius;
+    for (unsigned int k = 0; k < VDimension && n > 0; ++k)
+    {
+      cell = std::max(cell, (hi[k] - lo[k]) / maximumCells);
+    }
+    std::vector<std::pair<std::uint64_t, SizeValueType>> keyed(n);
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      std::uint64_t key = 0;
+      for (unsigned int k = 0; k < VDimension; ++k)
+      {
+        const double c = std::floor((static_cast<double>(coordinate(i, k)) - lo[k]) / cell);
+        const auto   field = static_cast<std::uint64_t>(std::min(maximumCells, std::max(0.0, c))) + 1;
+        key |= field << (BitsPerAxis * k);
+      }
+      keyed[i] = { key, i };
+    }
+    std::sort(keyed.begin(), keyed.end());
+    m_Order.resize(n);
+    m_SortedKeys.resize(n);
+    m_SortedCoordinates.resize(n * VDimension);
+    for (SizeValueType r = 0; r < n; ++r)
+    {
+      m_SortedKeys[r] = keyed[r].first;
+      m_Order[r] = keyed[r].second;
+      for (unsigned int k = 0; k < VDimension; ++k)
+      {
+        m_SortedCoordinates[r * VDimension + k] = static_cast<double>(coordinate(m_Order[r], k));
+      }
+    }
+  }
+
+  SizeValueType
+  GetNumberOfPoints() const
+  {
+    return m_Order.size();
+  }
+
+  /** The id of the point at position `rank` of the cell order. */
+  SizeValueType
+  GetPointAtRank(SizeValueType rank) const
+  {
+    return m_Order[rank];
+  }
+
+  /** Whether the points at two ranks fall in the same cell. */
+  bool
+  SameCell(SizeValueType rankA, SizeValueType rankB) const
+  {
+    return m_SortedKeys[rankA] == m_SortedKeys[rankB];
+  }
+
+  /** The 3^D cells around the cell of the point at `rank`, as ranges of
+   * ranks in a fixed order (x fastest, then y, then z). Points of one cell
+   * share them: a walk in rank order looks them up once per cell
+   * (SameCell). */
+  void
+  NeighbourCells(SizeValueType rank, RangesType & ranges) const
+  {
+    const std::uint64_t key = m_SortedKeys[rank];
+    constexpr std::uint64_t xOne = 1;
+    for (unsigned int c = 0; c < NumberOfRanges; ++c)
+    {
+      // The other axes' offsets of this run: each of y and z in -1, 0, 1.
+      std::uint64_t shifted = key;
+      unsigned int  code = c;
+      for (unsigned int k = 1; k < VDimension; ++k, code /= 3)
+      {
+        const std::uint64_t unit = std::uint64_t{ 1 } << (BitsPerAxis * k);
+        shifted = code % 3 == 0 ? shifted - unit : (code % 3 == 2 ? shifted + unit : shifted);
+      }
+      const auto first = std::lower_bound(m_SortedKeys.begin(), m_SortedKeys.end(), shifted - xOne);
+      const auto last = std::upper_bound(first, m_SortedKeys.end(), shifted + xOne);
+      ranges[c] = RangeType(static_cast<SizeValueType>(first - m_SortedKeys.begin()),
+                            static_cast<SizeValueType>(last - m_SortedKeys.begin()));
+    }
+  }
+
+  /** Calls visit(s) for the rank s of every point (itself included) within
+   * the radius (closed or open ball) of the point at `rank`, among `ranges` (its NeighbourCells),
+   * in their fixed order. */
+  template <typename TVisitor>
+  void
+  ForEachNeighbour(SizeValueType rank, const RangesType & ranges, TVisitor && visit) const
+  {
+    const double * p = &m_SortedCoordinates[rank * VDimension];
+    for (const RangeType & range : ranges)
+    {
+      for (SizeValueType s = range.first; s < range.second; ++s)
+      {
+        const double * q = &m_SortedCoordinates[s * VDimension];
+        double         d2 = 0.0;
+        for (unsigned int k = 0; k < VDimension; ++k)
+        {
+          const double d = q[k] - p[k];
+          d2 += d * d;
+        }
+        if (d2 < m_SquaredRadius || (m_Closed && d2 == m_SquaredRadius))
+        {
+          visit(s);
+        }
+      }
+    }
+  }
+
+private:
+  static constexpr unsigned int BitsPerAxis = 21;
+  double                        m_SquaredRadius;
+  bool                          m_Closed;
+  std::vector<SizeValueType>    m_Order;             // rank -> point id
+  std::vector<std::uint64_t>    m_SortedKeys;        // per rank: the packed cell
+  std::vector<double>           m_SortedCoordinates; // per rank, VDimension each
+};
+} // namespace TubeVoteDetail
+} // namespace itk
+
+#endif

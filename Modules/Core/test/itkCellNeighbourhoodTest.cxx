@@ -1,0 +1,154 @@
+/*=========================================================================
+ *  TubeVote: tests of the fixed-radius cell neighbourhood against brute
+ *  force.
+ *=========================================================================*/
+#include "itkCellNeighbourhood.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace
+{
+template <unsigned int D>
+using Points = std::vector<std::array<double, D>>;
+
+// Every point's neighbours by the cells, as ids, against all pairs within
+// the radius; each neighbour comes once, and the ranks of one query come
+// in increasing order within each range.
+template <unsigned int D>
+void
+ExpectSameAsBruteForce(const Points<D> & points, double radius, bool closed = true)
+{
+  const itk::TubeVoteDetail::CellNeighbourhood<D> cells(
+    points.size(), radius, [&points](itk::SizeValueType i, unsigned int k) { return points[i][k]; }, closed);
+  ASSERT_EQ(cells.GetNumberOfPoints(), points.size());
+  std::set<itk::SizeValueType> ids;
+  for (itk::SizeValueType r = 0; r < points.size(); ++r)
+  {
+    ids.insert(cells.GetPointAtRank(r));
+  }
+  ASSERT_EQ(ids.size(), points.size()) << "the ranks are a permutation of the ids";
+
+  typename itk::TubeVoteDetail::CellNeighbourhood<D>::RangesType ranges;
+  std::size_t                                                   pairs = 0;
+  for (itk::SizeValueType rank = 0; rank < points.size(); ++rank)
+  {
+    cells.NeighbourCells(rank, ranges);
+    const itk::SizeValueType i = cells.GetPointAtRank(rank);
+    std::vector<itk::SizeValueType> found;
+    cells.ForEachNeighbour(rank, ranges, [&](itk::SizeValueType s) { found.push_back(cells.GetPointAtRank(s)); });
+    const std::set<itk::SizeValueType> foundSet(found.begin(), found.end());
+    EXPECT_EQ(foundSet.size(), found.size()) << "a neighbour visited twice";
+    std::set<itk::SizeValueType> truth;
+    for (itk::SizeValueType j = 0; j < points.size(); ++j)
+    {
+      double d2 = 0.0;
+      for (unsigned int k = 0; k < D; ++k)
+      {
+        d2 += (points[i][k] - points[j][k]) * (points[i][k] - points[j][k]);
+      }
+      if (d2 < radius * radius || (closed && d2 == radius * radius))
+      {
+        truth.insert(j);
+      }
+    }
+    ASSERT_EQ(foundSet, truth) << "point " << i;
+    pairs += truth.size();
+    if (rank > 0 && cells.SameCell(rank, rank - 1))
+    {
+      typename itk::TubeVoteDetail::CellNeighbourhood<D>::RangesType previous;
+      cells.NeighbourCells(rank - 1, previous);
+      EXPECT_EQ(previous, ranges) << "points of one cell share their neighbour cells";
+    }
+  }
+  EXPECT_GT(pairs, 2 * points.size()) << "the test must have neighbours to find";
+}
+
+template <unsigned int D>
+Points<D>
+RandomPoints(std::size_t n, double extent, unsigned int seed)
+{
+  std::mt19937                           rng(seed);
+  std::uniform_real_distribution<double> u(-extent, extent);
+  Points<D>                              points(n);
+  for (auto & p : points)
+  {
+    for (unsigned int k = 0; k < D; ++k)
+    {
+      p[k] = u(rng);
+    }
+  }
+  return points;
+}
+
+TEST(CellNeighbourhood, MatchesBruteForceIn3D)
+{
+  auto points = RandomPoints<3>(3000, 5.0, 1);
+  // Points on a sphere too (a surface, as in use), and exact duplicates.
+  std::mt19937                     rng(2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i)
+  {
+    std::array<double, 3> p{ g(rng), g(rng), g(rng) };
+    const double          norm = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    for (auto & c : p)
+    {
+      c *= 3.0 / norm;
+    }
+    points.push_back(p);
+  }
+  points.push_back(points[10]);
+  ExpectSameAsBruteForce<3>(points, 0.8);
+}
+
+TEST(CellNeighbourhood, MatchesBruteForceIn2DAnd1D)
+{
+  ExpectSameAsBruteForce<2>(RandomPoints<2>(3000, 5.0, 3), 0.4);
+  ExpectSameAsBruteForce<1>(RandomPoints<1>(2000, 5.0, 4), 0.02);
+}
+
+TEST(CellNeighbourhood, PointsAtExactlyTheRadiusAreNeighboursOfTheClosedBallOnly)
+{
+  // A grid of step 1 with radius 1: each inner point has its 6 face
+  // neighbours, which lie on cell borders, in the closed ball and none in
+  // the open one (only itself: the brute force's pair count check fails
+  // there, so count directly).
+  Points<3> points;
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x)
+        points.push_back({ double(x), double(y), double(z) });
+  ExpectSameAsBruteForce<3>(points, 1.0);
+  const itk::TubeVoteDetail::CellNeighbourhood<3> open(
+    points.size(), 1.0, [&points](itk::SizeValueType i, unsigned int k) { return points[i][k]; }, false);
+  itk::TubeVoteDetail::CellNeighbourhood<3>::RangesType ranges;
+  for (itk::SizeValueType rank = 0; rank < points.size(); ++rank)
+  {
+    open.NeighbourCells(rank, ranges);
+    std::size_t count = 0;
+    open.ForEachNeighbour(rank, ranges, [&](itk::SizeValueType s) {
+      ++count;
+      EXPECT_EQ(s, rank);
+    });
+    EXPECT_EQ(count, 1u);
+  }
+}
+
+TEST(CellNeighbourhood, HugeExtentForTheRadiusStillFindsAll)
+{
+  // Two clusters 1e9 mm apart with a 1e-3 mm radius: more cells than the
+  // key holds along x, so the cells grow; the answers must not change.
+  Points<3> points = RandomPoints<3>(500, 2e-3, 5);
+  for (std::size_t i = 0; i < 500; ++i)
+  {
+    auto p = points[i];
+    p[0] += 1e9;
+    points.push_back(p);
+  }
+  ExpectSameAsBruteForce<3>(points, 1e-3);
+}
+} // namespace
