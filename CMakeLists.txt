@@ -93,6 +93,11 @@ if(TubeVote_BUILD_APPLICATIONS)
     # tubevote render / --png (Applications/tubevote/tvRender.cxx)
     RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType InteractionStyle
     FiltersGeneral FiltersModeling FiltersSources IOImage)
+  # The file-format modules: all that TubeVoteIO and the tubevote executable
+  # link. The rendering ones are linked by tubevote's rendering module only
+  # (Applications/tubevote/tvRenderModule.h), and by the tests.
+  set(TubeVote_VTK_IO_LIBRARIES VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOCore
+    VTK::IOXML VTK::IOLegacy VTK::IOPLY VTK::IOGeometry VTK::FiltersCore)
   add_subdirectory(Modules/IO)
   add_subdirectory(Applications)
   if(TubeVote_BUILD_FUZZERS)

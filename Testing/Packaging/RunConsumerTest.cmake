@@ -24,7 +24,7 @@ endfunction()
 
 run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${BUILD_TYPE})
 foreach(file include/TubeVote/itkNormalAccumulationImageFilter.hxx include/TubeVote/itkCenterlineGraph.h
-             include/TubeVote/tvCenterlineGraphIO.h bin/tubevote)
+             include/TubeVote/tvCenterlineGraphIO.h bin/tubevote lib/tubevote/libtubevote-render.so)
   if(NOT EXISTS ${prefix}/${file})
     message(FATAL_ERROR "not installed: ${file}")
   endif()
@@ -44,3 +44,23 @@ run("run consumer" ${consumer})
 message(STATUS "${last_output}")
 run("installed tubevote --version" ${prefix}/bin/tubevote --version)
 message(STATUS "${last_output}")
+
+# The installed tubevote finds its rendering module (loaded on first use,
+# from ../lib/tubevote): `centerline --png` of a phantom draws a PNG. Without
+# any OpenGL context the command says so ("cannot create an OpenGL"), which
+# is accepted; a module that cannot be loaded is not.
+set(phantom_mesh ${WORK_DIR}/ybranch.off)
+run("phantom" ${BUILD_DIR}/bin/tvMakePhantom ybranch ${phantom_mesh})
+execute_process(COMMAND ${prefix}/bin/tubevote centerline ${phantom_mesh} --rmax 3 -o ${WORK_DIR}/ybranch
+  --png ${WORK_DIR}/ybranch.png --png-size 320x240 --quiet
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0)
+  if(NOT EXISTS ${WORK_DIR}/ybranch.png)
+    message(FATAL_ERROR "installed tubevote centerline --png exited 0 but wrote no PNG")
+  endif()
+  message(STATUS "installed tubevote centerline --png: ok")
+elseif(err MATCHES "cannot create an OpenGL" AND NOT err MATCHES "rendering module")
+  message(STATUS "installed tubevote centerline --png: no OpenGL context here (${err}); the module loaded")
+else()
+  message(FATAL_ERROR "installed tubevote centerline --png failed (${rc}): ${err}")
+endif()

@@ -3,7 +3,7 @@
 # Without a DISPLAY the code starts its own Xvfb; the tests skip (and say
 # why) only when no OpenGL context can be created at all.
 set(_app ${PROJECT_SOURCE_DIR}/Applications/tubevote)
-add_executable(tvRenderTest tvRenderTest.cxx ${_app}/tvRender.cxx ${_app}/tvHeadless.cxx)
+add_executable(tvRenderTest tvRenderTest.cxx ${_app}/tvRender.cxx ${_app}/tvRenderOptions.cxx ${_app}/tvHeadless.cxx)
 target_include_directories(tvRenderTest PRIVATE ${_app})
 target_link_libraries(tvRenderTest PRIVATE TubeVoteIO TubeVoteTesting TubeVoteGraph
   ${VTK_LIBRARIES} ${ITK_LIBRARIES} X11::X11 GTest::gtest GTest::gtest_main)
