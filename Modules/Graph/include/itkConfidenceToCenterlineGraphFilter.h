@@ -23,8 +23,10 @@ namespace itk
  *    ball even for anisotropic spacing, painted around each centerline
  *    voxel; the default 2h gives the 3 x 3 x 3 cube) so that
  *    neighbouring centerline voxels connect. From here on the work follows
- *    the list of dilated voxels; only the ITK filters below see the crop.
- * 3. Connected components (face connectivity) of the dilated set; each with
+ *    the list of dilated voxels; only the fast marching sees the crop.
+ * 3. Connected components (face connectivity; SparseFaceComponents, over
+ *    the list, which says why not ConnectedComponentImageFilter) of the
+ *    dilated set; each with
  *    at least MinimumComponentSize centerline voxels is kept, up to
  *    MaximumNumberOfComponents (largest first; 0 = no limit). The number
  *    dropped for either reason is reported.
@@ -33,9 +35,9 @@ namespace itk
  *    voxel of largest accumulation, or of largest radius (StartRule); or the
  *    set voxel nearest to StartPoint for the component that holds it.
  * 5. The geodesic distance is cut into intervals of GeodesicInterval (mm);
- *    the voxels of each interval are split into connected components (ITK's
- *    ConnectedComponentImageFilter on the even intervals and on the odd
- *    ones: face neighbours are at most one interval apart, as the interval
+ *    the voxels of each interval are split into connected components (of
+ *    the even intervals and of the odd ones: face neighbours are at most
+ *    one interval apart, as the interval
  *    is at least the grid step), each making one vertex at the
  *    barycentre of its centerline voxels (of all its voxels if it has none).
  *    Vertices of adjacent regions in consecutive intervals are joined: a

@@ -7,13 +7,13 @@
 
 #include "itkBinaryDilateImageFilter.h"
 #include "itkFlatStructuringElement.h"
-#include "itkConnectedComponentImageFilter.h"
 #include "itkFastMarchingImageFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
 #include "itkLazyZeroImageContainer.h"
 #include "itkMultiThreaderBase.h"
+#include "itkSparseFaceComponents.h"
 
 #include <algorithm>
 #include <array>
@@ -144,7 +144,6 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
 {
   using MaskImageType = Image<uint8_t, ImageDimension>;
   using FloatImageType = Image<float, ImageDimension>;
-  using LabelImageType = Image<uint32_t, ImageDimension>;
 
   const ConfidenceImageType *   confidence = this->GetConfidenceImage();
   const AccumulationImageType * accumulation = this->GetAccumulationImage();
@@ -305,6 +304,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   const auto          cropSize = crop.GetSize();
   const SizeValueType voxels = crop.GetNumberOfPixels();
   const SizeValueType strides[3] = { 1, cropSize[0], cropSize[0] * cropSize[1] };
+  const SizeValueType cropDims[3] = { cropSize[0], cropSize[1], cropSize[2] };
   auto                cropIndexOf = [&cropSize](SizeValueType v) {
     typename MaskImageType::IndexType idx;
     idx[0] = static_cast<IndexValueType>(v % cropSize[0]);
@@ -384,30 +384,25 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   }
   this->UpdateProgress(0.25f);
 
-  // 4. Components of the dilated set, ranked by their centerline voxels.
-  typename LabelImageType::Pointer components;
-  {
-    using ComponentsType = ConnectedComponentImageFilter<MaskImageType, LabelImageType>;
-    auto cc = ComponentsType::New();
-    cc->SetInput(dilated);
-    cc->SetFullyConnected(false); // fast marching propagates through faces
-    cc->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    cc->Update();
-    components = cc->GetOutput();
-    components->DisconnectPipeline();
-  }
+  // 4. Components of the dilated set (face-connected: fast marching
+  // propagates through faces), ranked by their centerline voxels.
+  // domainComponent[i]: the component of domain[i]; centerComponent[j]: of
+  // centerVoxels[j] (the centre of a ball is in it, so it is in the domain).
   dilated = nullptr;
-  const uint32_t * componentBuffer = components->GetBufferPointer();
-  const uint8_t *  maskBuffer = mask->GetBufferPointer();
-  uint32_t         numberOfComponents = 0;
-  for (const SizeValueType v : domain)
+  std::vector<uint32_t> domainComponent;
+  const uint32_t        numberOfComponents =
+    TubeVoteDetail::SparseFaceComponents(domain, cropDims, [](std::size_t) { return true; }, domainComponent);
+  const uint8_t *       maskBuffer = mask->GetBufferPointer();
+  std::vector<uint32_t> centerComponent(centerVoxels.size(), 0);
+  for (std::size_t j = 0; j < centerVoxels.size(); ++j)
   {
-    numberOfComponents = std::max(numberOfComponents, componentBuffer[v]);
+    const auto it = std::lower_bound(domain.begin(), domain.end(), centerVoxels[j]);
+    centerComponent[j] = domainComponent[static_cast<std::size_t>(it - domain.begin())];
   }
   std::vector<SizeValueType> centerCount(numberOfComponents + 1, 0);
-  for (const SizeValueType v : centerVoxels)
+  for (const uint32_t c : centerComponent)
   {
-    ++centerCount[componentBuffer[v]];
+    ++centerCount[c];
   }
   std::vector<uint32_t> ranked;
   for (uint32_t c = 1; c <= numberOfComponents; ++c)
@@ -437,10 +432,22 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   {
     kept[ranked[i]] = static_cast<uint32_t>(i + 1);
   }
-  // Only the kept components matter from here on.
-  domain.erase(std::remove_if(domain.begin(), domain.end(),
-                              [&](SizeValueType v) { return kept[componentBuffer[v]] == 0; }),
-               domain.end());
+  // Only the kept components matter from here on (domain and
+  // domainComponent stay aligned).
+  {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < domain.size(); ++i)
+    {
+      if (kept[domainComponent[i]] != 0)
+      {
+        domain[out] = domain[i];
+        domainComponent[out] = domainComponent[i];
+        ++out;
+      }
+    }
+    domain.resize(out);
+    domainComponent.resize(out);
+  }
 
   // Offsets of the crop voxels in the full input buffers.
   const auto *    confBuffer = confidence->GetBufferPointer();
@@ -459,13 +466,14 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   // Start voxels: one per kept component.
   std::vector<SizeValueType> seed(ranked.size() + 1, std::numeric_limits<SizeValueType>::max());
   std::vector<double>        seedScore(ranked.size() + 1, -1.0);
-  for (const SizeValueType v : centerVoxels)
+  for (std::size_t j = 0; j < centerVoxels.size(); ++j)
   {
-    const uint32_t k = kept[componentBuffer[v]];
+    const uint32_t k = kept[centerComponent[j]];
     if (k == 0)
     {
       continue;
     }
+    const SizeValueType v = centerVoxels[j];
     const SizeValueType f = fullOffsetOf(v);
     const double score = m_StartRule == StartRuleEnum::MaximumRadius ? static_cast<double>(radBuffer[f])
                                                                      : static_cast<double>(accBuffer[f]);
@@ -477,20 +485,20 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   }
   if (m_HasStartPoint)
   {
-    double        best = std::numeric_limits<double>::infinity();
-    SizeValueType bestVoxel = domain.front();
-    for (const SizeValueType v : domain)
+    double      best = std::numeric_limits<double>::infinity();
+    std::size_t bestIndex = 0;
+    for (std::size_t i = 0; i < domain.size(); ++i)
     {
       typename MaskImageType::PointType p;
-      mask->TransformIndexToPhysicalPoint(cropIndexOf(v), p);
+      mask->TransformIndexToPhysicalPoint(cropIndexOf(domain[i]), p);
       const double d = p.EuclideanDistanceTo(m_StartPoint);
       if (d < best)
       {
         best = d;
-        bestVoxel = v;
+        bestIndex = i;
       }
     }
-    seed[kept[componentBuffer[bestVoxel]]] = bestVoxel;
+    seed[kept[domainComponent[bestIndex]]] = domain[bestIndex];
   }
 
   // 5. Geodesic distance from the start voxels, inside the kept set (speed
@@ -532,8 +540,8 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   // interval is at least the largest spacing (VerifyPreconditions), so two
   // face-adjacent voxels lie in the same or in consecutive intervals. The
   // regions of even intervals therefore never touch each other, nor do those
-  // of odd ones: ConnectedComponentImageFilter on the even and on the odd
-  // intervals gives the regions of equal interval.
+  // of odd ones: the face-connected components of the even and of the odd
+  // intervals (SparseFaceComponents) are the regions of equal interval.
   std::vector<uint32_t> levelOf(domain.size(), 0); // interval + 1, 0: unreached
   {
     const float * t = arrival->GetBufferPointer();
@@ -544,38 +552,22 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     }
   }
   arrival = nullptr;
-  typename LabelImageType::Pointer parityRegions[2];
-  uint32_t                         parityCount[2] = { 0, 0 };
+  // Labels of the even intervals first, then of the odd ones.
+  std::vector<uint32_t> regionOf(domain.size(), 0);
+  uint32_t              parityCount[2] = { 0, 0 };
   for (unsigned int parity = 0; parity < 2; ++parity)
   {
-    auto      band = makeImage(MaskImageType::New());
-    uint8_t * bandBuffer = band->GetBufferPointer();
+    std::vector<uint32_t> labels;
+    parityCount[parity] = TubeVoteDetail::SparseFaceComponents(
+      domain, cropDims, [&](std::size_t i) { return levelOf[i] > 0 && levelOf[i] % 2 == parity; }, labels);
     for (std::size_t i = 0; i < domain.size(); ++i)
     {
-      bandBuffer[domain[i]] = levelOf[i] > 0 && levelOf[i] % 2 == parity;
-    }
-    using ComponentsType = ConnectedComponentImageFilter<MaskImageType, LabelImageType>;
-    auto cc = ComponentsType::New();
-    cc->SetInput(band);
-    cc->SetFullyConnected(false);
-    cc->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-    cc->Update();
-    parityRegions[parity] = cc->GetOutput();
-    parityRegions[parity]->DisconnectPipeline();
-    parityCount[parity] = static_cast<uint32_t>(cc->GetObjectCount());
-  }
-  // Region label of each domain voxel: even-interval labels first.
-  std::vector<uint32_t> regionOf(domain.size(), 0);
-  for (std::size_t i = 0; i < domain.size(); ++i)
-  {
-    if (levelOf[i] > 0)
-    {
-      const unsigned int parity = levelOf[i] % 2;
-      regionOf[i] = parityRegions[parity]->GetBufferPointer()[domain[i]] + (parity == 1 ? parityCount[0] : 0);
+      if (labels[i] > 0)
+      {
+        regionOf[i] = labels[i] + (parity == 1 ? parityCount[0] : 0);
+      }
     }
   }
-  parityRegions[0] = nullptr;
-  parityRegions[1] = nullptr;
   const uint32_t numberOfRegions = parityCount[0] + parityCount[1];
   this->UpdateProgress(0.75f);
 
@@ -605,8 +597,8 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     }
     const SizeValueType v = domain[i];
     RegionStats &       s = stats[r];
-    typename LabelImageType::PointType p;
-    components->TransformIndexToPhysicalPoint(cropIndexOf(v), p);
+    typename MaskImageType::PointType p;
+    mask->TransformIndexToPhysicalPoint(cropIndexOf(v), p);
     const SizeValueType f = fullOffsetOf(v);
     const double        a = accBuffer[f];
     if (s.allCount == 0)
@@ -614,7 +606,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
       s.first = v;
     }
     s.level = levelOf[i];
-    s.component = kept[componentBuffer[v]];
+    s.component = kept[domainComponent[i]];
     for (unsigned int k = 0; k < 3; ++k)
     {
       s.all[k] += p[k];
