@@ -12,8 +12,8 @@ namespace tubevote
  * module of their own, libtubevote-render.so, which the executable loads on
  * first use (tvRenderLoader.cxx). VTK's OpenGL, X11, FreeType and MPI
  * libraries are linked by the module only, so the runs that draw nothing
- * do not load them: 30 ms of start-up and 13 MB of resident memory for
- * every run (Documentation/Performance.md, sixth round).
+ * do not load them: about 30 ms of start-up and 14 MB of resident memory
+ * for every run (Documentation/Performance.md, sixth round).
  *
  * The module lies in <executable's folder>/../lib/tubevote/, in the build
  * tree as in an install; TUBEVOTE_RENDER_MODULE names another file. Its

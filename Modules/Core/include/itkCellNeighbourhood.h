@@ -32,8 +32,8 @@ namespace TubeVoteDetail
  * all the points themselves, at one radius of about two point spacings, on
  * a surface of even density. Walked in rank order, the neighbour cells are
  * looked up once per cell, and the scans hit the cache; on the 100k-face
- * benchmark the normal smoothing took a third of the k-d tree's time
- * (Documentation/Performance.md, sixth round).
+ * benchmark the normal smoothing step took about half the time it took with
+ * the k-d tree (Documentation/Performance.md, sixth round).
  *
  * Used by NormalOrientationVoteFilter (the consensus) and
  * OrientedPointSetNormalSmoothingFilter / MeshToOrientedPointsFilter (the
