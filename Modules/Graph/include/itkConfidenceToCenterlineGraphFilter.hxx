@@ -397,6 +397,10 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   for (std::size_t j = 0; j < centerVoxels.size(); ++j)
   {
     const auto it = std::lower_bound(domain.begin(), domain.end(), centerVoxels[j]);
+    if (it == domain.end() || *it != centerVoxels[j])
+    {
+      itkExceptionMacro("Internal error: a centerline voxel is missing from its dilation");
+    }
     centerComponent[j] = domainComponent[static_cast<std::size_t>(it - domain.begin())];
   }
   std::vector<SizeValueType> centerCount(numberOfComponents + 1, 0);
