@@ -50,10 +50,13 @@ WritePolyData(vtkPolyData * polyData, const std::string & path)
   capture.Watch(writer);
   writer->SetFileName(path.c_str());
   writer->SetInputData(polyData);
-  // Raw appended data, zlib level 1: no base64 pass, and a quarter of the
-  // time of the default level for about the same size (a 100k-face mesh).
+  // Raw appended data, LZ4 at its fastest: no base64 pass, and the
+  // compression no longer sets the pace of the run's last step (zlib level 1
+  // did on the 100k-face benchmark: Performance.md, sixth round). VTK reads
+  // LZ4 since 8.1 (ParaView 5.5, Slicer 4.10).
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
+  writer->SetCompressorTypeToLZ4();
   writer->SetCompressionLevel(1);
   if (writer->Write() == 0 || capture.HasError())
   {
@@ -76,6 +79,7 @@ WriteThicknessVTP(const TriangleMeshType & mesh, const std::vector<float> & perF
   auto points = ToVTKPoints(mesh.GetPoints());
   polyData->SetPoints(points);
   auto polys = vtkSmartPointer<vtkCellArray>::New();
+  polys->AllocateExact(static_cast<vtkIdType>(numberOfCells), static_cast<vtkIdType>(3 * numberOfCells));
   auto thickness = vtkSmartPointer<vtkFloatArray>::New();
   thickness->SetName("Thickness");
   thickness->SetNumberOfComponents(1);
