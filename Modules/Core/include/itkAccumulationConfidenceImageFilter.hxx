@@ -169,10 +169,12 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
   allocate(radius);
   // All three start at zero and are written only where a ray has its
   // maximum (at most one voxel per point): lazily mapped zero pages, so only
-  // the pages that receive a vote are ever faulted.
-  AllocateLazyZero(confidence);
-  AllocateLazyZero(votes);
-  AllocateLazyZero(radius);
+  // the pages that receive a vote are ever faulted; small pages, as the
+  // maxima gather near the axes and most 4 KiB pages get none (huge pages
+  // made the whole of each image resident: Performance.md, sixth round).
+  AllocateLazyZero(confidence, false);
+  AllocateLazyZero(votes, false);
+  AllocateLazyZero(radius, false);
 
   const auto *        accBuffer = accumulation->GetBufferPointer();
   auto *              voteBuffer = votes->GetBufferPointer();

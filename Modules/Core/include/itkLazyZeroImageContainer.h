@@ -164,20 +164,28 @@ private:
   std::size_t                                  m_MinimumBytes{ std::size_t{ 256 } << 20 };
 };
 
-/** Maps `bytes` (rounded up to 2 MiB) of zero pages, 2 MiB aligned and
- * advised MADV_HUGEPAGE; nullptr on failure or where unsupported. A mapping
- * of the same size released earlier is reused (LazyZeroCache) and its first
- * `bytes` cleared. */
+/** Maps `bytes` (rounded up to 2 MiB) of zero pages, 2 MiB aligned;
+ * nullptr on failure or where unsupported. With `hugePages` the mapping is
+ * advised MADV_HUGEPAGE, and a mapping of the same size released earlier is
+ * reused (LazyZeroCache) with its first `bytes` cleared. Without, it is
+ * advised MADV_NOHUGEPAGE and always fresh, so that only the 4 KiB pages
+ * written are ever resident (a reused one would be cleared whole). */
 inline void *
-MapLazyZero(std::size_t bytes, std::size_t & mappedBytes)
+MapLazyZero(std::size_t bytes, std::size_t & mappedBytes, bool hugePages = true)
 {
 #if ITK_TUBEVOTE_LAZY_ZERO
   constexpr std::size_t huge = std::size_t{ 2 } << 20;
   mappedBytes = (bytes + huge - 1) / huge * huge;
-  if (void * cached = LazyZeroCache::Instance().Take(mappedBytes))
+  if (hugePages)
   {
-    std::memset(cached, 0, bytes);
-    return cached;
+    if (void * cached = LazyZeroCache::Instance().Take(mappedBytes))
+    {
+#  ifdef MADV_HUGEPAGE
+      madvise(cached, mappedBytes, MADV_HUGEPAGE); // it may have been a small-page one
+#  endif
+      std::memset(cached, 0, bytes);
+      return cached;
+    }
   }
   void * raw = mmap(nullptr, mappedBytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED)
@@ -196,12 +204,13 @@ MapLazyZero(std::size_t bytes, std::size_t & mappedBytes)
     munmap(reinterpret_cast<void *>(aligned + mappedBytes), huge - head);
   }
   void * p = reinterpret_cast<void *>(aligned);
-#  ifdef MADV_HUGEPAGE
-  madvise(p, mappedBytes, MADV_HUGEPAGE);
+#  if defined(MADV_HUGEPAGE) && defined(MADV_NOHUGEPAGE)
+  madvise(p, mappedBytes, hugePages ? MADV_HUGEPAGE : MADV_NOHUGEPAGE);
 #  endif
   return p;
 #else
   (void)bytes;
+  (void)hugePages;
   mappedBytes = 0;
   return nullptr;
 #endif
@@ -238,7 +247,12 @@ UnmapLazyZero(void * p, std::size_t mappedBytes)
  *   pages that are never touched are never resident (sparse maps, such as the
  *   votes and the radius, cost only the pages that hold a value);
  * - the mapping is 2 MiB aligned and advised MADV_HUGEPAGE, so that with
- *   transparent huge pages in "madvise" mode one fault maps 2 MiB.
+ *   transparent huge pages in "madvise" mode one fault maps 2 MiB;
+ * - unless SetHugePages(false): for images written at scattered voxels only
+ *   (the votes, radius and confidence of AccumulationConfidenceImageFilter),
+ *   where a huge page would make every 2 MiB that holds one value resident
+ *   and cleared. With 4 KiB pages the 100k-face benchmark peaked 100 MB
+ *   lower and ran no slower (Documentation/Performance.md, sixth round).
  *
  * Buffers below LazyZeroThreshold bytes, non-trivial pixel types and
  * non-Linux systems use ImportImageContainer's own allocation. The contents
@@ -268,6 +282,19 @@ public:
   /** Buffers of at least this many bytes are mapped (4 MiB). */
   static constexpr std::size_t LazyZeroThreshold = std::size_t{ 4 } << 20;
 
+  /** Whether the next allocation is advised huge pages (default true; see
+   * the class comment). */
+  void
+  SetHugePages(bool hugePages)
+  {
+    m_HugePages = hugePages;
+  }
+  bool
+  GetHugePages() const
+  {
+    return m_HugePages;
+  }
+
 protected:
   LazyZeroImageContainer() = default;
   ~LazyZeroImageContainer() override
@@ -285,7 +312,7 @@ protected:
         static_cast<std::size_t>(size) >= LazyZeroThreshold / sizeof(TElement))
     {
       std::size_t bytes = 0;
-      if (void * p = TubeVoteDetail::MapLazyZero(static_cast<std::size_t>(size) * sizeof(TElement), bytes))
+      if (void * p = TubeVoteDetail::MapLazyZero(static_cast<std::size_t>(size) * sizeof(TElement), bytes, m_HugePages))
       {
         // Two slots: Reserve() allocates the new buffer before it releases
         // the old one.
@@ -328,6 +355,7 @@ private:
   // Set by the (logically const) allocation, which ITK declares const.
   mutable void *      m_Mapped[2]{ nullptr, nullptr };
   mutable std::size_t m_MappedBytes[2]{ 0, 0 };
+  bool                m_HugePages{ true };
 };
 
 
@@ -510,14 +538,16 @@ private:
 };
 
 /** Allocates `image` over its buffered region with all pixels zero, through a
- * LazyZeroImageContainer (see there: no serial zero-fill, lazy huge pages). */
+ * LazyZeroImageContainer (see there: no serial zero-fill, lazy pages; huge
+ * ones unless `hugePages` is false, for images written at scattered voxels). */
 template <typename TImage>
 void
-AllocateLazyZero(TImage * image)
+AllocateLazyZero(TImage * image, bool hugePages = true)
 {
   using ContainerType =
     LazyZeroImageContainer<typename TImage::PixelContainer::ElementIdentifier, typename TImage::PixelContainer::Element>;
   auto container = ContainerType::New();
+  container->SetHugePages(hugePages);
   image->SetPixelContainer(container);
   image->Allocate(true);
 }

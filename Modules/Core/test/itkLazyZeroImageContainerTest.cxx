@@ -12,6 +12,11 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__linux__)
+#  include <sys/mman.h>
+#  include <unistd.h>
+#endif
+
 namespace
 {
 using ImageType = itk::Image<float, 3>;
@@ -157,3 +162,39 @@ TEST(LazyZeroImageContainer, ImagesAreZeroWithAndWithoutTheScope)
   auto image = MakeImage(100);
   EXPECT_TRUE(AllZero(image));
 }
+
+#if ITK_TUBEVOTE_LAZY_ZERO
+TEST(LazyZeroImageContainer, SmallPagesKeepScatteredWritesSparse)
+{
+  // 10 values scattered through a 15.6 MiB image: with small pages only
+  // their 10 pages become resident (huge pages would hold 2 MiB each).
+  auto image = ImageType::New();
+  image->SetRegions(ImageType::SizeType{ { 160, 160, 160 } });
+  itk::AllocateLazyZero(image.GetPointer(), false);
+  float *           p = image->GetBufferPointer();
+  const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+  for (std::size_t k = 0; k < 10; ++k)
+  {
+    p[k * (n / 10)] = 1.0f;
+  }
+  const auto        page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto        begin = reinterpret_cast<std::uintptr_t>(p) & ~(page - 1);
+  const auto        end = reinterpret_cast<std::uintptr_t>(p + n);
+  const std::size_t length = (end - begin + page - 1) / page * page;
+  std::vector<unsigned char> resident(length / page);
+  ASSERT_EQ(mincore(reinterpret_cast<void *>(begin), length, resident.data()), 0);
+  std::size_t count = 0;
+  for (const unsigned char r : resident)
+  {
+    count += r & 1u;
+  }
+  EXPECT_GE(count, 10u);
+  EXPECT_LE(count, 12u) << "scattered writes made " << count << " of " << resident.size() << " pages resident";
+  for (std::size_t k = 0; k < 10; ++k)
+  {
+    EXPECT_EQ(p[k * (n / 10)], 1.0f);
+    p[k * (n / 10)] = 0.0f;
+  }
+  EXPECT_TRUE(AllZero(image));
+}
+#endif
