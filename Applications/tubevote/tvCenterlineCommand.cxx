@@ -517,10 +517,14 @@ ResidentBytes(double & current, double & peak)
 /** Peak-memory estimate of the rest of the run, checked against the budget
  * before the vote (issue 6). What is still to come:
  * - the four maps of the full grid (accumulation, votes, confidence, radius:
- *   4 B each), 16 B per grid voxel, alive until the end;
+ *   4 B each), 16 B per grid voxel, alive until the end. The last three are
+ *   resident only where rays have their maxima (small lazy pages), mostly a
+ *   small part, but all of it for a dense input: counted in full, so that
+ *   the estimate stays an upper bound;
  * - the graph's working images on its crop (the centerline box plus the
- *   dilation): mask, dilated mask, components, speed, arrival, fast-marching
- *   labels, levels, regions: ~20 B per crop voxel;
+ *   dilation): mask and dilated mask (1 B each), speed, arrival (4 B each)
+ *   and fast-marching labels (1 B): 11 B per crop voxel (the components and
+ *   regions are lists, SparseFaceComponents);
  * - per point: two copies of its ray maximum (16 B each), its thickness and
  *   the thickness model: ~96 B;
  * - extraBytes (volumes: one map pasted into the full input grid at a time,
@@ -532,7 +536,7 @@ CheckMemoryBudget(const double grid[3], const double crop[3], std::size_t number
                   double budget, double step)
 {
   constexpr double MapBytesPerVoxel = 16.0;
-  constexpr double GraphBytesPerVoxel = 20.0;
+  constexpr double GraphBytesPerVoxel = 11.0;
   constexpr double BytesPerPoint = 96.0;
   const double     voxels = grid[0] * grid[1] * grid[2];
   const double     cropVoxels = std::min(voxels, crop[0] * crop[1] * crop[2]);
