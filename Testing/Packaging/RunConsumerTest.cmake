@@ -51,7 +51,10 @@ message(STATUS "${last_output}")
 # is accepted; a module that cannot be loaded is not.
 set(phantom_mesh ${WORK_DIR}/ybranch.off)
 run("phantom" ${BUILD_DIR}/bin/tvMakePhantom ybranch ${phantom_mesh})
-execute_process(COMMAND ${prefix}/bin/tubevote centerline ${phantom_mesh} --rmax 3 -o ${WORK_DIR}/ybranch
+# Leak detection off for this run only, as for the rendering tests: Mesa's
+# software OpenGL leaks a few blocks at exit under the sanitizers.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
+  ${prefix}/bin/tubevote centerline ${phantom_mesh} --rmax 3 -o ${WORK_DIR}/ybranch
   --png ${WORK_DIR}/ybranch.png --png-size 320x240 --quiet
   RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc EQUAL 0)
