@@ -1020,23 +1020,24 @@ RunCenterline(const CenterlineOptions & o)
     const auto * accumulationMap = vote->GetAccumulationFilter()->GetOutput();
     const auto * confidenceMap = vote->GetConfidenceFilter()->GetConfidenceOutput();
     const auto * radiusMap = vote->GetConfidenceFilter()->GetRadiusOutput();
-    struct MapPaths
-    {
-      std::string inFolder, explicitPath; // explicitPath: --output-<map>, or empty
+    // Each map in the output folder, and again where --output-<map> asks.
+    auto pathsOf = [&](const char * name, const std::string & explicitPath) {
+      std::vector<std::string> paths{ out.Path(name) };
+      if (!explicitPath.empty())
+        paths.push_back(out.Path("", explicitPath));
+      return paths;
     };
-    const MapPaths paths[3] = { { out.Path("accumulation.nrrd"), o.outputAccumulation.empty() ? "" : out.Path("", o.outputAccumulation) },
-                                { out.Path("confidence.nrrd"), o.outputConfidence.empty() ? "" : out.Path("", o.outputConfidence) },
-                                { out.Path("radius.nrrd"), o.outputRadius.empty() ? "" : out.Path("", o.outputRadius) } };
+    const auto accumulationPaths = pathsOf("accumulation.nrrd", o.outputAccumulation);
+    const auto confidencePaths = pathsOf("confidence.nrrd", o.outputConfidence);
+    const auto radiusPaths = pathsOf("radius.nrrd", o.outputRadius);
     mapsTask = std::async(std::launch::async, [=, &writeMap]() {
-      writeMap(accumulationMap, paths[0].inFolder);
-      if (!paths[0].explicitPath.empty())
-        writeMap(accumulationMap, paths[0].explicitPath);
-      writeMap(confidenceMap, paths[1].inFolder);
-      if (!paths[1].explicitPath.empty())
-        writeMap(confidenceMap, paths[1].explicitPath);
-      writeMap(radiusMap, paths[2].inFolder);
-      if (!paths[2].explicitPath.empty())
-        writeMap(radiusMap, paths[2].explicitPath);
+      auto writeAll = [&writeMap](auto * image, const std::vector<std::string> & paths) {
+        for (const auto & path : paths)
+          writeMap(image, path);
+      };
+      writeAll(accumulationMap, accumulationPaths);
+      writeAll(confidenceMap, confidencePaths);
+      writeAll(radiusMap, radiusPaths);
     });
   });
   vote->Update();
