@@ -14,6 +14,7 @@
 #include "itkLazyZeroImageContainer.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
+#include "itkMath.h"
 #include "itkMeshToOrientedPointsFilter.h"
 #include "itkMultiThreaderBase.h"
 #include "itkNanoflannPointAdaptor.h"
@@ -514,6 +515,32 @@ ResidentBytes(double & current, double & peak)
   current = std::max(0.0, current - static_cast<double>(itk::TubeVoteDetail::LazyZeroCache::Instance().GetCachedBytes()));
 }
 
+/** Voxels of the graph's dilation ball: the offsets o with |spacing * o|
+ * strictly under the distance, as ConfidenceToCenterlineGraphFilter paints
+ * them. */
+double
+BallVoxels(const double spacing[3], double distance)
+{
+  int radius[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const double r = std::floor(distance / spacing[k]);
+    if (!(r <= 64.0)) // a huge ball: its volume, rather than a count over 129^3 offsets or more
+      return 4.0 / 3.0 * itk::Math::pi * distance * distance * distance / (spacing[0] * spacing[1] * spacing[2]);
+    radius[k] = static_cast<int>(r);
+  }
+  double count = 0.0;
+  for (int z = -radius[2]; z <= radius[2]; ++z)
+    for (int y = -radius[1]; y <= radius[1]; ++y)
+      for (int x = -radius[0]; x <= radius[0]; ++x)
+      {
+        const double d2 = (x * spacing[0]) * (x * spacing[0]) + (y * spacing[1]) * (y * spacing[1]) +
+                          (z * spacing[2]) * (z * spacing[2]);
+        count += d2 < distance * distance * (1.0 - 1e-9) ? 1.0 : 0.0;
+      }
+  return std::max(1.0, count);
+}
+
 /** Peak-memory estimate of the rest of the run, checked against the budget
  * before the vote (issue 6). What is still to come:
  * - the four maps of the full grid (accumulation, votes, confidence, radius:
@@ -521,10 +548,16 @@ ResidentBytes(double & current, double & peak)
  *   resident only where rays have their maxima (small lazy pages), mostly a
  *   small part, but all of it for a dense input: counted in full, so that
  *   the estimate stays an upper bound;
- * - the graph's working images on its crop (the centerline box plus the
- *   dilation): mask and dilated mask (1 B each), speed, arrival (4 B each)
- *   and fast-marching labels (1 B): 11 B per crop voxel (the components and
- *   regions are lists, SparseFaceComponents);
+ * - the graph's lists over its dilated set (offsets, components, centre
+ *   flags, the fast marching's neighbours, times, labels and heap, levels and
+ *   regions): about 64 B per voxel of the set. No image of the crop is
+ *   allocated (SparseFaceComponents, SparseFastMarching). The set is the
+ *   balls of the dilation around the centerline voxels, which line the
+ *   axes: a tube of radius r has about 2 pi r / h surface points per grid
+ *   step of its axis, so with r = r_max / 2 and an axis 4 voxels thick
+ *   there are about 4 h points / (pi r_max) centerline voxels; at most one
+ *   per point (each ray has one maximum), and the set at most the crop (the
+ *   centerline box plus the dilation);
  * - per point: two copies of its ray maximum (16 B each), its thickness and
  *   the thickness model: ~96 B;
  * - extraBytes (volumes: one map pasted into the full input grid at a time,
@@ -532,17 +565,20 @@ ResidentBytes(double & current, double & peak)
  * Added to the resident size now; the peak so far is a lower bound. Throws
  * UsageError naming the bytes needed and the budget. Returns the estimate. */
 double
-CheckMemoryBudget(const double grid[3], const double crop[3], std::size_t numberOfPoints, double extraBytes,
-                  double budget, double step)
+CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels, double rmax,
+                  std::size_t numberOfPoints, double extraBytes, double budget, double step)
 {
   constexpr double MapBytesPerVoxel = 16.0;
-  constexpr double GraphBytesPerVoxel = 11.0;
+  constexpr double GraphBytesPerSetVoxel = 64.0;
   constexpr double BytesPerPoint = 96.0;
   const double     voxels = grid[0] * grid[1] * grid[2];
   const double     cropVoxels = std::min(voxels, crop[0] * crop[1] * crop[2]);
+  const double     points = static_cast<double>(numberOfPoints);
+  const double     centreVoxels = std::min(points, 4.0 * points * step / (itk::Math::pi * rmax));
+  const double     setVoxels = std::min(cropVoxels, ballVoxels * centreVoxels);
   double           current = 0.0, peakSoFar = 0.0;
   ResidentBytes(current, peakSoFar);
-  const double needed = std::max(peakSoFar, current + MapBytesPerVoxel * voxels + GraphBytesPerVoxel * cropVoxels +
+  const double needed = std::max(peakSoFar, current + MapBytesPerVoxel * voxels + GraphBytesPerSetVoxel * setVoxels +
                                               BytesPerPoint * static_cast<double>(numberOfPoints) + extraBytes);
   if (!(needed <= budget))
   {
@@ -847,7 +883,9 @@ RunCenterline(const CenterlineOptions & o)
       grid[k] = std::ceil((hi[k] - lo[k] + 2.0 * (1.2 * rmax + h)) / h) + 1.0;
       crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilationDistance + h)) / h) + 1.0;
     }
-    estimatedPeak = CheckMemoryBudget(grid, crop, in.points->GetNumberOfPoints(), 0.0, budget, h);
+    const double spacing[3] = { h, h, h };
+    estimatedPeak = CheckMemoryBudget(grid, crop, BallVoxels(spacing, dilationDistance), rmax,
+                                      in.points->GetNumberOfPoints(), 0.0, budget, h);
   }
 
   // Automatic orientation: bidirectional accumulation, then the vote.
@@ -949,7 +987,9 @@ RunCenterline(const CenterlineOptions & o)
     {
       pasted = pasted || (!path->empty() && !tubevote::IsNrrdPath(*path));
     }
-    estimatedPeak = CheckMemoryBudget(grid, graphCrop, points->GetNumberOfPoints(),
+    const double spacing[3] = { in.grid->GetSpacing()[0], in.grid->GetSpacing()[1], in.grid->GetSpacing()[2] };
+    estimatedPeak = CheckMemoryBudget(grid, graphCrop, BallVoxels(spacing, dilationDistance), rmax,
+                                      points->GetNumberOfPoints(),
                       pasted ? 4.0 * static_cast<double>(region.GetNumberOfPixels()) : 0.0, budget, h);
   }
   else

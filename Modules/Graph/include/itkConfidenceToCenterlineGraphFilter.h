@@ -23,15 +23,18 @@ namespace itk
  *    ball even for anisotropic spacing, painted around each centerline
  *    voxel; the default 2h gives the 3 x 3 x 3 cube) so that
  *    neighbouring centerline voxels connect. From here on the work follows
- *    the list of dilated voxels; only the fast marching sees the crop.
+ *    the sorted list of dilated voxels: no image of the crop is allocated,
+ *    so the memory scales with the set, not with its bounding box.
  * 3. Connected components (face connectivity; SparseFaceComponents, over
  *    the list, which says why not ConnectedComponentImageFilter) of the
  *    dilated set; each with
  *    at least MinimumComponentSize centerline voxels is kept, up to
  *    MaximumNumberOfComponents (largest first; 0 = no limit). The number
  *    dropped for either reason is reported.
- * 4. One fast marching (ITK's FastMarchingImageFilter, unit speed inside the
- *    set, zero outside) from one start voxel per component: the centerline
+ * 4. One fast marching (unit speed inside the set, zero outside:
+ *    SparseFastMarching, which gives FastMarchingImageFilter's times over
+ *    the list and says why it is not that filter) from one start voxel per
+ *    component: the centerline
  *    voxel of largest accumulation, or of largest radius (StartRule); or the
  *    set voxel nearest to StartPoint for the component that holds it.
  * 5. The geodesic distance is cut into intervals of GeodesicInterval (mm);

@@ -5,19 +5,19 @@
 #ifndef itkConfidenceToCenterlineGraphFilter_hxx
 #define itkConfidenceToCenterlineGraphFilter_hxx
 
-#include "itkBinaryDilateImageFilter.h"
 #include "itkFlatStructuringElement.h"
-#include "itkFastMarchingImageFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
 #include "itkLazyZeroImageContainer.h"
 #include "itkMultiThreaderBase.h"
 #include "itkSparseFaceComponents.h"
+#include "itkSparseFastMarching.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <unordered_set>
@@ -268,28 +268,15 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   }
   typename ConfidenceImageType::PointType cropOrigin;
   confidence->TransformIndexToPhysicalPoint(crop.GetIndex(), cropOrigin);
-  auto makeImage = [&](auto image) {
-    typename RegionType::SizeType size = crop.GetSize();
-    image->SetRegions(size);
-    image->SetSpacing(spacing);
-    image->SetOrigin(cropOrigin);
-    image->SetDirection(confidence->GetDirection());
-    image->Allocate(true);
-    return image;
-  };
-  auto mask = makeImage(MaskImageType::New()); // zero
+  // The crop's geometry (index to physical point); no buffer: every set
+  // below is a sorted list of crop offsets, not an image of the crop.
+  auto geometry = MaskImageType::New();
   {
-    // Only the centerline voxels are set (the rest is the zero fill).
-    uint8_t *  maskData = mask->GetBufferPointer();
-    const auto cs = crop.GetSize();
-    const auto fs = region.GetSize();
-    for (const SizeValueType f : centerOffsets)
-    {
-      const SizeValueType x = f % fs[0] + region.GetIndex()[0] - crop.GetIndex()[0];
-      const SizeValueType y = (f / fs[0]) % fs[1] + region.GetIndex()[1] - crop.GetIndex()[1];
-      const SizeValueType z = f / (fs[0] * fs[1]) + region.GetIndex()[2] - crop.GetIndex()[2];
-      maskData[x + cs[0] * (y + cs[1] * z)] = 1;
-    }
+    typename RegionType::SizeType size = crop.GetSize();
+    geometry->SetRegions(size);
+    geometry->SetSpacing(spacing);
+    geometry->SetOrigin(cropOrigin);
+    geometry->SetDirection(confidence->GetDirection());
   }
 
   // 3. Dilation by a ball of the dilation distance in physical space: the
@@ -300,9 +287,9 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   // centerline voxel. Hand-painted rather than BinaryDilateImageFilter: that
   // filter scans the whole crop with neighbourhood iterators (80 ms for the
   // 474 centerline voxels of the 1M-point tree in a 5.6M-voxel crop, more
-  // than the accumulation), where painting costs centerline voxels x kernel.
+  // than the accumulation), where painting costs centerline voxels x kernel,
+  // into a sorted list rather than a mask of the crop.
   const auto          cropSize = crop.GetSize();
-  const SizeValueType voxels = crop.GetNumberOfPixels();
   const SizeValueType strides[3] = { 1, cropSize[0], cropSize[0] * cropSize[1] };
   const SizeValueType cropDims[3] = { cropSize[0], cropSize[1], cropSize[2] };
   auto                cropIndexOf = [&cropSize](SizeValueType v) {
@@ -325,7 +312,6 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     }
   }
   std::vector<SizeValueType> domain; // crop offsets of the dilated set, raster order
-  auto                       dilated = makeImage(MaskImageType::New());
   {
     using KernelType = FlatStructuringElement<ImageDimension>;
     typename KernelType::RadiusType kernelRadius;
@@ -350,8 +336,22 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
         active.push_back(offset);
       }
     }
-    uint8_t *    dilatedData = dilated->GetBufferPointer();
-    SizeValueType painted = 0;
+    // The balls' voxels are listed in batches; each batch is sorted, made
+    // unique and merged into the domain, so the memory is the domain plus
+    // one batch whatever the overlap of the balls.
+    constexpr std::size_t      batchSize = std::size_t{ 1 } << 22;
+    std::vector<SizeValueType> batch;
+    std::vector<SizeValueType> merged;
+    auto                       flush = [&]() {
+      std::sort(batch.begin(), batch.end());
+      batch.erase(std::unique(batch.begin(), batch.end()), batch.end());
+      merged.clear();
+      merged.reserve(domain.size() + batch.size());
+      std::set_union(domain.begin(), domain.end(), batch.begin(), batch.end(), std::back_inserter(merged));
+      domain.swap(merged);
+      batch.clear();
+    };
+    batch.reserve(std::min(batchSize + active.size(), centerVoxels.size() * active.size()));
     for (const SizeValueType v : centerVoxels)
     {
       const auto idx = cropIndexOf(v);
@@ -365,22 +365,16 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
         }
         if (inside)
         {
-          uint8_t & d = dilatedData[v + o[0] + static_cast<OffsetValueType>(strides[1]) * o[1] +
-                                    static_cast<OffsetValueType>(strides[2]) * o[2]];
-          painted += d == 0;
-          d = 1;
+          batch.push_back(v + o[0] + static_cast<OffsetValueType>(strides[1]) * o[1] +
+                          static_cast<OffsetValueType>(strides[2]) * o[2]);
         }
       }
-    }
-    // The dilated set in raster order, from one plain pass.
-    domain.reserve(painted);
-    for (SizeValueType v = 0; v < voxels; ++v)
-    {
-      if (dilatedData[v])
+      if (batch.size() >= batchSize)
       {
-        domain.push_back(v);
+        flush();
       }
     }
+    flush();
   }
   this->UpdateProgress(0.25f);
 
@@ -388,12 +382,11 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   // propagates through faces), ranked by their centerline voxels.
   // domainComponent[i]: the component of domain[i]; centerComponent[j]: of
   // centerVoxels[j] (the centre of a ball is in it, so it is in the domain).
-  dilated = nullptr;
   std::vector<uint32_t> domainComponent;
   const uint32_t        numberOfComponents =
     TubeVoteDetail::SparseFaceComponents(domain, cropDims, [](std::size_t) { return true; }, domainComponent);
-  const uint8_t *       maskBuffer = mask->GetBufferPointer();
   std::vector<uint32_t> centerComponent(centerVoxels.size(), 0);
+  std::vector<uint8_t>  centerFlag(domain.size(), 0); // per domain entry: a centerline voxel
   for (std::size_t j = 0; j < centerVoxels.size(); ++j)
   {
     const auto it = std::lower_bound(domain.begin(), domain.end(), centerVoxels[j]);
@@ -402,6 +395,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
       itkExceptionMacro("Internal error: a centerline voxel is missing from its dilation");
     }
     centerComponent[j] = domainComponent[static_cast<std::size_t>(it - domain.begin())];
+    centerFlag[static_cast<std::size_t>(it - domain.begin())] = 1;
   }
   std::vector<SizeValueType> centerCount(numberOfComponents + 1, 0);
   for (const uint32_t c : centerComponent)
@@ -446,11 +440,13 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
       {
         domain[out] = domain[i];
         domainComponent[out] = domainComponent[i];
+        centerFlag[out] = centerFlag[i];
         ++out;
       }
     }
     domain.resize(out);
     domainComponent.resize(out);
+    centerFlag.resize(out);
   }
 
   // Offsets of the crop voxels in the full input buffers.
@@ -494,7 +490,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     for (std::size_t i = 0; i < domain.size(); ++i)
     {
       typename MaskImageType::PointType p;
-      mask->TransformIndexToPhysicalPoint(cropIndexOf(domain[i]), p);
+      geometry->TransformIndexToPhysicalPoint(cropIndexOf(domain[i]), p);
       const double d = p.EuclideanDistanceTo(m_StartPoint);
       if (d < best)
       {
@@ -505,36 +501,21 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     seed[kept[domainComponent[bestIndex]]] = domain[bestIndex];
   }
 
-  // 5. Geodesic distance from the start voxels, inside the kept set (speed
-  // 1 there, 0 elsewhere: the front never leaves the set).
-  typename FloatImageType::Pointer arrival;
-  float                            unreached = 0.0f;
+  // 5. Geodesic distance from the start voxels, inside the kept set: fast
+  // marching at speed 1 on the set, as FastMarchingImageFilter with a speed
+  // of 1 there and 0 elsewhere, but over the set's list rather than dense
+  // images of the crop (itkSparseFastMarching.h says why).
+  std::vector<float> arrival;
+  const float        unreached = TubeVoteDetail::SparseFastMarchingUnreached();
   {
-    auto    speed = makeImage(FloatImageType::New());
-    float * speedBuffer = speed->GetBufferPointer();
-    for (const SizeValueType v : domain)
-    {
-      speedBuffer[v] = 1.0f;
-    }
-    using MarchingType = FastMarchingImageFilter<FloatImageType, FloatImageType>;
-    auto marching = MarchingType::New();
-    auto trial = MarchingType::NodeContainer::New();
+    std::vector<std::size_t> seedPositions;
     for (std::size_t k = 1; k < seed.size(); ++k)
     {
-      typename MarchingType::NodeType node;
-      node.SetValue(0.0f);
-      node.SetIndex(cropIndexOf(seed[k]));
-      trial->InsertElement(static_cast<unsigned int>(k - 1), node);
+      seedPositions.push_back(static_cast<std::size_t>(std::lower_bound(domain.begin(), domain.end(), seed[k]) -
+                                                       domain.begin()));
     }
-    marching->SetInput(speed);
-    marching->SetTrialPoints(trial);
-    marching->SetNormalizationFactor(1.0);
-    marching->Update();
-    arrival = marching->GetOutput();
-    arrival->DisconnectPipeline();
-    // FastMarchingImageFilter marks unreached voxels with max() / 2 (its
-    // protected LargeValue).
-    unreached = static_cast<float>(NumericTraits<float>::max() / 2.0);
+    const double spacingArray[3] = { spacing[0], spacing[1], spacing[2] };
+    TubeVoteDetail::SparseFastMarching(domain, cropDims, spacingArray, seedPositions, arrival);
   }
   this->UpdateProgress(0.55f);
 
@@ -548,14 +529,13 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   // intervals (SparseFaceComponents) are the regions of equal interval.
   std::vector<uint32_t> levelOf(domain.size(), 0); // interval + 1, 0: unreached
   {
-    const float * t = arrival->GetBufferPointer();
     for (std::size_t i = 0; i < domain.size(); ++i)
     {
-      const float ti = t[domain[i]];
+      const float ti = arrival[i];
       levelOf[i] = ti < unreached ? static_cast<uint32_t>(std::floor(ti / interval)) + 1 : 0;
     }
   }
-  arrival = nullptr;
+  arrival = std::vector<float>();
   // Labels of the even intervals first, then of the odd ones.
   std::vector<uint32_t> regionOf(domain.size(), 0);
   uint32_t              parityCount[2] = { 0, 0 };
@@ -602,7 +582,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     const SizeValueType v = domain[i];
     RegionStats &       s = stats[r];
     typename MaskImageType::PointType p;
-    mask->TransformIndexToPhysicalPoint(cropIndexOf(v), p);
+    geometry->TransformIndexToPhysicalPoint(cropIndexOf(v), p);
     const SizeValueType f = fullOffsetOf(v);
     const double        a = accBuffer[f];
     if (s.allCount == 0)
@@ -617,7 +597,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
     }
     s.allCount += 1.0;
     s.maxAccumulation = std::max(s.maxAccumulation, a);
-    if (maskBuffer[v])
+    if (centerFlag[i])
     {
       const double c = confBuffer[f];
       const double rr = radBuffer[f];
