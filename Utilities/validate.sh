@@ -59,6 +59,8 @@ run section-0.4    cdcvam-samples/sectionS0.1.off "--rmax 8 --grid-step 0.4" - "
 run knot           cgal-debian-data/knot1.off "--rmax 0.12" - "" "topology only"
 run neuron         navis-hemibrain/754534424.ply "--rmax 60" \
   navis-hemibrain/754534424.swc "--tolerance 1 --precision-tolerance 1" "tolerance 1 r"
+run neuron-10      navis-hemibrain/754534424.ply "--rmax 60 --grid-step 10 --orientation winding --max-memory 200G --no-maps" \
+  navis-hemibrain/754534424.swc "--tolerance 1 --precision-tolerance 1" "tolerance 1 r, 10-unit grid"
 run airways        chaste-lung-airways/airway_mask_0.5mm.nrrd "--rmax 10 --min-length 20" \
   chaste-lung-airways/TestSubject002MajorAirways.swc "--tolerance 1 --precision-tolerance 1 --min-radius 1" \
   "tolerance 1 r, r_ref >= 1 mm"

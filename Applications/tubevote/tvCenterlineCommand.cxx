@@ -706,6 +706,8 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--threads", o.threads, "Number of threads (default: all cores)");
   c.add_option("--max-memory", o.maxMemory, "Memory budget, e.g. 8G or 512M (default 3/4 of physical memory)");
   c.add_flag("--quiet,-q", o.quiet, "No progress and no summary");
+  c.add_flag("--no-maps", o.noMaps, "Skip accumulation/confidence/radius.nrrd in the output folder (--output-<map> still "
+                                    "writes them): on a fine grid over a large object they are most of the run");
   c.add_option("--output-curve,--outputCurve", o.outputCurve, "Also write the branches as Slicer markups to this .mrk.json");
   c.add_option("--output-model,--outputModel", o.outputModel, "Also write the centerline polylines to this .vtp");
   c.add_option("--output-accumulation,--outputAccumulation", o.outputAccumulation, "Also write the accumulation map to this image file");
@@ -1060,9 +1062,12 @@ RunCenterline(const CenterlineOptions & o)
     const auto * accumulationMap = vote->GetAccumulationFilter()->GetOutput();
     const auto * confidenceMap = vote->GetConfidenceFilter()->GetConfidenceOutput();
     const auto * radiusMap = vote->GetConfidenceFilter()->GetRadiusOutput();
-    // Each map in the output folder, and again where --output-<map> asks.
+    // Each map in the output folder (unless --no-maps), and again where
+    // --output-<map> asks.
     auto pathsOf = [&](const char * name, const std::string & explicitPath) {
-      std::vector<std::string> paths{ out.Path(name) };
+      std::vector<std::string> paths;
+      if (!o.noMaps)
+        paths.push_back(out.Path(name));
       if (!explicitPath.empty())
         paths.push_back(out.Path("", explicitPath));
       return paths;

@@ -38,6 +38,7 @@ struct CenterlineOptions
   std::string startRule{ "accumulation" };
   bool        noCleanup{ false };
   bool        noRefine{ false };
+  bool        noMaps{ false };
   double      spurFactor{ 2.0 };
   double      gapFactor{ 4.0 };
   double      gapAngle{ 45.0 };

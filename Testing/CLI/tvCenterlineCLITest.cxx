@@ -717,6 +717,35 @@ TEST(GoodRun, TorusMeshAndThickness)
     << close << " of " << mesh->GetNumberOfCells() << " faces have a thickness within 0.5 mm of 2 mm";
 }
 
+// --no-maps: the same graph, without the three maps in the output folder;
+// an explicit --output-<map> is still written.
+TEST(GoodRun, NoMapsSkipsTheFolderMapsOnly)
+{
+  const fs::path  withMaps = FreshDir("with_maps");
+  const fs::path  without = FreshDir("without_maps");
+  const fs::path  extra = FreshDir("extra") / "radius.nrrd";
+  const RunResult a = RunTubeVote({ "centerline", TorusMesh(), "--rmax", "3", "-q", "-o", withMaps.string() });
+  const RunResult b = RunTubeVote({ "centerline", TorusMesh(), "--rmax", "3", "-q", "--no-maps", "--output-radius",
+                                    extra.string(), "-o", without.string() });
+  ASSERT_EQ(a.exitCode, 0) << a;
+  ASSERT_EQ(b.exitCode, 0) << b;
+  for (const char * map : { "accumulation.nrrd", "confidence.nrrd", "radius.nrrd" })
+  {
+    EXPECT_TRUE(fs::is_regular_file(withMaps / map)) << map;
+    EXPECT_FALSE(fs::exists(without / map)) << map;
+  }
+  EXPECT_TRUE(fs::is_regular_file(extra));
+  EXPECT_TRUE(Temporaries(without).empty());
+  const auto ga = tubevote::ReadCenterlineGraphJSON((withMaps / "centerline.json").string());
+  const auto gb = tubevote::ReadCenterlineGraphJSON((without / "centerline.json").string());
+  ASSERT_EQ(ga->GetNumberOfVertices(), gb->GetNumberOfVertices());
+  for (itk::CenterlineGraph::VertexIdType i = 0; i < ga->GetNumberOfVertices(); ++i)
+  {
+    EXPECT_EQ(ga->GetVertex(i).Position, gb->GetVertex(i).Position);
+  }
+  EXPECT_EQ(gb->GetNumberOfCycles(), 1u);
+}
+
 TEST(GoodRun, PointCloudWithNormals)
 {
   const std::string cloud = Phantom("ybranch.xyz", { "ybranch" });
@@ -786,7 +815,7 @@ TEST(GoodRun, HelpNamesEveryOptionWithItsUnit)
     { "--bridge-gap", "radii" },   { "--bridge-angle", "degrees" }, { "--min-length", "mm" },
     { "--label", "label" },        { "--threshold", "value" },      { "--inside", "below" },
     { "--sigma", "mm" },           { "--threads", "threads" },      { "--max-memory", "512M" },
-    { "--quiet", "" },             { "--output-curve", ".mrk.json" }, { "--output-model", ".vtp" },
+    { "--quiet", "" },             { "--no-maps", "" },             { "--output-curve", ".mrk.json" }, { "--output-model", ".vtp" },
     { "--output-accumulation", "image" }, { "--output-confidence", "image" }, { "--output-radius", "image" },
   };
   const auto lines = Lines(r.out);

@@ -167,17 +167,20 @@ TEST(RealData, KnotIsOneClosedLoop)
 }
 
 // 5. Hemibrain neuron: holed mesh vs SWC skeleton (both in 8-nm voxel units,
-// identity transform). DISABLED: below the issue floor (recall 0.27 at the
-// default grid step, the mean edge length of 71 units, which is 4x the median
-// neurite radius of 18; a grid fine enough, ~10 units, is 5e9 voxels over the
-// neuron's bounding box). See Documentation/Validation.md. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(RealData, DISABLED_NeuronMeshMatchesSkeleton)
+// identity transform). The mesh is coarser than the neurites (median edge 66
+// units, median radius 18), so the paper's mean-edge grid (71 units) cannot
+// reach the floor (recall 0.28); a 10-unit grid does. Its box is 8e9 voxels,
+// of which the rays and the graph touch a small part (2.4 GB peak): the run
+// estimate, which counts the lazy maps in full, needs --max-memory, and the
+// maps (100 GB of zeros to compress) are skipped. About 25 s in Release. See
+// Documentation/Validation.md, case 5.
+TEST(RealData, NeuronMeshMatchesSkeleton)
 {
   REQUIRE_DATA(mesh, "navis-hemibrain", "754534424.ply");
   REQUIRE_DATA(reference, "navis-hemibrain", "754534424.swc");
   double     seconds = 0.0;
-  const auto graph = RunTubeVote("neuron", mesh, "--rmax 60", &seconds);
+  const auto graph = RunTubeVote(
+    "neuron", mesh, "--rmax 60 --grid-step 10 --orientation winding --max-memory 200G --no-maps", &seconds);
   ASSERT_TRUE(graph);
   CompareOptions o;
   o.Tolerance = 1.0;
@@ -185,6 +188,7 @@ TEST(RealData, DISABLED_NeuronMeshMatchesSkeleton)
   const Comparison c = CompareWith(*graph, reference, o);
   std::cout << "neuron (" << seconds << " s): " << c << std::endl;
   EXPECT_GE(c.Recall, 0.80);
+  EXPECT_GE(c.Precision, 0.80);
 }
 
 // 6. Chaste airway tree: synthetic mask (volume path) vs the SWC tree.

@@ -187,7 +187,13 @@ MapLazyZero(std::size_t bytes, std::size_t & mappedBytes, bool hugePages = true)
       return cached;
     }
   }
-  void * raw = mmap(nullptr, mappedBytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  // No swap reservation (MAP_NORESERVE): the kernel's heuristic overcommit
+  // refuses a single mapping larger than RAM + swap, though only the pages
+  // the rays touch are ever resident (a fine grid over a sparse object maps
+  // tens of GB to use a few). What is used is bounded by the run's own
+  // memory budget (tubevote --max-memory), not by this reservation.
+  void * raw =
+    mmap(nullptr, mappedBytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
   if (raw == MAP_FAILED)
   {
     return nullptr;

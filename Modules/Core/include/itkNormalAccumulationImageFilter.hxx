@@ -190,7 +190,20 @@ NormalAccumulationImageFilter<TInputPointSet, TOutputImage>::GenerateData()
 
   OutputImageType * output = this->GetOutput();
   output->SetBufferedRegion(output->GetLargestPossibleRegion());
-  AllocateLazyZero(output); // zero pages, faulted lazily by the ray walkers
+  // Zero pages, faulted lazily by the ray walkers. Huge pages (2 MB, fewer
+  // faults) when the rays can cross a good part of the grid; small ones
+  // (4 KB) when they cross under 1/8 of it, as on a fine grid over a large
+  // sparse object (the hemibrain neuron at 10 units: 8e9 voxels, of which
+  // the rays cross about 1e8), where every huge page the shell touches
+  // would be resident in full.
+  double minimumSpacing = NumericTraits<double>::max();
+  for (unsigned int k = 0; k < ImageDimension; ++k)
+  {
+    minimumSpacing = std::min(minimumSpacing, static_cast<double>(output->GetSpacing()[k]));
+  }
+  const double rayVoxels = static_cast<double>(input->GetNumberOfPoints()) * (m_Bidirectional ? 2.0 : 1.0) *
+                           (this->GetEffectiveAccumulationDistance() / minimumSpacing + 1.0);
+  AllocateLazyZero(output, 8.0 * rayVoxels >= static_cast<double>(output->GetLargestPossibleRegion().GetNumberOfPixels()));
   OutputPixelType * buffer = output->GetBufferPointer();
 
   const NormalRayGeometry<ImageDimension> geometry(output, this->GetEffectiveAccumulationDistance());
