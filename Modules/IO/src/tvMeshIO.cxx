@@ -90,12 +90,15 @@ TokenViews(const std::string & line, std::vector<std::string_view> & tokens)
   tokens.clear();
   const char * p = line.data();
   const char * end = p + line.size();
+  // std::isspace in the "C" locale, inline (the library call per byte was
+  // a tenth of reading the 100k-face benchmark mesh).
+  auto space = [](char c) { return c == ' ' || (c >= '\t' && c <= '\r'); };
   while (p < end)
   {
-    while (p < end && std::isspace(static_cast<unsigned char>(*p)))
+    while (p < end && space(*p))
       ++p;
     const char * start = p;
-    while (p < end && !std::isspace(static_cast<unsigned char>(*p)))
+    while (p < end && !space(*p))
       ++p;
     if (p > start)
       tokens.emplace_back(start, static_cast<std::size_t>(p - start));
@@ -237,6 +240,7 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
                          std::to_string(size) + " vertices but lists " + std::to_string(tokens.size() - 1));
     }
     faces.emplace_back();
+    faces.back().reserve(static_cast<std::size_t>(size));
     for (long long k = 1; k <= size; ++k)
     {
       long long id = -1;
@@ -1277,7 +1281,7 @@ BuildTriangleMeshImpl(const std::vector<double> & points, const FaceList & faces
                                  FormatCoordinate(points[3 * i + d]) + ")");
       }
     }
-    pointContainer->SetElement(i, p);
+    pointContainer->CastToSTLContainer()[i] = p; // SetElement would call Modified() per point
   }
   mesh->SetPoints(pointContainer);
 
@@ -1286,6 +1290,12 @@ BuildTriangleMeshImpl(const std::vector<double> & points, const FaceList & faces
   MeshReadReport counts;
   counts.numberOfPoints = numberOfPoints;
   counts.numberOfInputFaces = faces.size();
+  // The cells are appended to the container directly (SetCell calls
+  // Modified() per cell); the mesh owns them as it owns SetCell's, one by
+  // one (its default CellsAllocatedDynamicallyCellByCell).
+  auto cells = TriangleMeshType::CellsContainer::New();
+  cells->CastToSTLContainer().reserve(faces.size());
+  mesh->SetCells(cells);
   TriangleMeshType::CellIdentifier cellId = 0;
   for (const auto & face : faces)
   {
@@ -1302,13 +1312,13 @@ BuildTriangleMeshImpl(const std::vector<double> & points, const FaceList & faces
       {
         continue;
       }
-      TriangleMeshType::CellAutoPointer cell;
-      cell.TakeOwnership(new TriangleType);
+      auto * cell = new TriangleType;
       for (unsigned int c = 0; c < 3; ++c)
       {
         cell->SetPointId(c, static_cast<TriangleMeshType::PointIdentifier>(ids[c]));
       }
-      mesh->SetCell(cellId++, cell);
+      cells->CastToSTLContainer().push_back(cell);
+      ++cellId;
       anyTriangle = true;
     }
     if (!anyTriangle)

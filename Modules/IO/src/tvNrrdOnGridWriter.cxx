@@ -34,7 +34,11 @@ struct Segment
 };
 
 /** Level 1: the maps are mostly zero, and level 1 compresses them nearly
- * as well as the default level, several times faster. */
+ * as well as the default level, several times faster. Strategy Z_RLE
+ * (matches at distance 1 only, no hash chains): on the maps of the 100k-face
+ * benchmark it is as fast as the default strategy and the files are 25 %
+ * (accumulation) to 60 % (confidence, radius) smaller: their runs are of
+ * one value, and the default strategy's level-1 hash misses many of them. */
 constexpr int compressionLevel = 1;
 
 /** Index of the first (last, if \a last) nonzero byte of [data, data +
@@ -46,6 +50,16 @@ NonzeroByte(const unsigned char * data, std::size_t size, bool last)
   if (!last)
   {
     std::size_t i = 0;
+    // 64 bytes at a time (the compiler vectorises the OR), then words.
+    for (; i + 8 * word <= size; i += 8 * word)
+    {
+      std::uint64_t w[8];
+      std::memcpy(w, data + i, sizeof(w));
+      if ((w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7]) != 0)
+      {
+        break;
+      }
+    }
     for (; i + word <= size; i += word)
     {
       std::uint64_t w;
@@ -132,7 +146,7 @@ public:
   Compress(const unsigned char * data, std::size_t size, Segment & out, const std::string & path)
   {
     const int started = m_Ready ? deflateReset(&m_Stream)
-                                : deflateInit2(&m_Stream, compressionLevel, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+                                : deflateInit2(&m_Stream, compressionLevel, Z_DEFLATED, -MAX_WBITS, 8, Z_RLE);
     if (started != Z_OK)
     {
       throw InputError(path, "cannot write image: zlib could not start");
@@ -157,6 +171,96 @@ private:
   z_stream m_Stream{};
   bool     m_Ready{ false };
 };
+
+/** Compressed zero runs of 1 KiB x 2^k bytes, k = 0..8, each an
+ * independent segment: a run of whole zero chunks inside a span is written
+ * as copies of these rather than compressed again. */
+class ZeroPieces
+{
+public:
+  static constexpr std::size_t Chunk = 1024;
+  static constexpr unsigned    Count = 9;
+
+  ZeroPieces(Deflater & deflater, const std::string & path)
+  {
+    const std::vector<unsigned char> zeros(Chunk << (Count - 1), 0);
+    for (unsigned k = 0; k < Count; ++k)
+    {
+      deflater.Compress(zeros.data(), Chunk << k, m_Pieces[k], path);
+    }
+  }
+
+  /** Appends `bytes` zeros (a multiple of Chunk) to `out`, largest pieces
+   * first. */
+  void
+  Append(std::size_t bytes, Segment & out) const
+  {
+    for (unsigned k = Count; k-- > 0;)
+    {
+      const std::size_t size = Chunk << k;
+      for (; bytes >= size; bytes -= size)
+      {
+        out.Bytes.insert(out.Bytes.end(), m_Pieces[k].Bytes.begin(), m_Pieces[k].Bytes.end());
+        out.Crc = crc32_combine(out.Crc, m_Pieces[k].Crc, static_cast<z_off_t>(size));
+      }
+    }
+  }
+
+private:
+  std::array<Segment, Count> m_Pieces;
+};
+
+/** Compresses [data, data + size) into `out` as one segment made of
+ * several: the stretches that hold nonzero bytes are deflated, and the runs
+ * of at least 4 whole zero chunks (4 KiB) between them are copied from
+ * `zeros`. A map's span is mostly zero between the few rows the rays
+ * reached; deflating those zeros was most of the map writing. `piece` is
+ * scratch. The bytes decompress to the input whatever the split. */
+void
+CompressSkippingZeros(Deflater &            deflater,
+                      const ZeroPieces &    zeros,
+                      const unsigned char * data,
+                      std::size_t           size,
+                      Segment &             out,
+                      Segment &             piece,
+                      const std::string &   path)
+{
+  constexpr std::size_t chunk = ZeroPieces::Chunk;
+  constexpr std::size_t minimumRun = 4 * chunk;
+  out.Bytes.clear();
+  out.Crc = crc32(0L, Z_NULL, 0);
+  auto deflateStretch = [&](std::size_t begin, std::size_t end) {
+    if (end > begin)
+    {
+      deflater.Compress(data + begin, end - begin, piece, path);
+      out.Bytes.insert(out.Bytes.end(), piece.Bytes.begin(), piece.Bytes.end());
+      out.Crc = crc32_combine(out.Crc, piece.Crc, static_cast<z_off_t>(end - begin));
+    }
+  };
+  std::size_t start = 0; // of the stretch not yet written
+  std::size_t i = 0;
+  while (i + chunk <= size)
+  {
+    if (NonzeroByte(data + i, chunk, false) != chunk)
+    {
+      i += chunk;
+      continue;
+    }
+    std::size_t j = i + chunk;
+    while (j + chunk <= size && NonzeroByte(data + j, chunk, false) == chunk)
+    {
+      j += chunk;
+    }
+    if (j - i >= minimumRun)
+    {
+      deflateStretch(start, i);
+      zeros.Append(j - i, out);
+      start = j;
+    }
+    i = j;
+  }
+  deflateStretch(start, size);
+}
 
 /** A double as NrrdImageIO writes it: 17 significant digits, which read
  * back as the same double. */
@@ -391,6 +495,8 @@ WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
   std::vector<Segment>                    spans(batch);
   std::vector<std::vector<unsigned char>> buffers(units);
   std::vector<Deflater>                   deflaters(units);
+  std::vector<Segment>                    pieces(units);
+  const ZeroPieces                        zeroPieces(deflater, path);
 
   writeZeros(nrrd.BoxStart[2] * sliceBytes + before);
   for (std::size_t z = nrrd.BoxStart[2]; z < boxEnd; z += batch)
@@ -411,7 +517,7 @@ WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
             if (boxRowPitch == rowBytes && boxRowBytes == rowBytes)
             {
               // Whole grid rows, contiguous: the span is in the box already.
-              deflaters[unit].Compress(src, spanBytes, spans[k], path);
+              CompressSkippingZeros(deflaters[unit], zeroPieces, src, spanBytes, spans[k], pieces[unit], path);
               continue;
             }
             buffer.assign(spanBytes, 0);
@@ -419,7 +525,7 @@ WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
             {
               std::memcpy(buffer.data() + y * rowBytes, src + y * boxRowPitch, boxRowBytes);
             }
-            deflaters[unit].Compress(buffer.data(), spanBytes, spans[k], path);
+            CompressSkippingZeros(deflaters[unit], zeroPieces, buffer.data(), spanBytes, spans[k], pieces[unit], path);
           }
         }
         catch (...)
