@@ -5,9 +5,11 @@
 #ifndef itkConfidenceToCenterlineGraphFilter_h
 #define itkConfidenceToCenterlineGraphFilter_h
 
+#include "itkAccumulationConfidenceImageFilter.h"
 #include "itkCenterlineGraph.h"
 #include "itkImage.h"
 #include "itkProcessObject.h"
+#include "itkSimpleDataObjectDecorator.h"
 
 namespace itk
 {
@@ -53,6 +55,14 @@ namespace itk
  * region holds no voted voxel takes the radius of its nearest neighbour in
  * the graph. Vertex accumulation: the largest in the region; confidence: the
  * mean over its centerline voxels.
+ *
+ * Optional input: the rays' maxima (SetRayMaxima, output 3 of
+ * AccumulationConfidenceImageFilter). The votes, hence the confidence, are
+ * nonzero only at the rays' maxima, so with them step 1 examines those
+ * voxels instead of scanning the whole confidence image: the same graph, in
+ * time proportional to the rays rather than to the grid (a 10-unit grid over
+ * the hemibrain neuron is 8e9 voxels for 1e6 rays). Without them (the
+ * default) the whole image is scanned, and any confidence image will do.
  *
  * Defaults follow the reference code in voxels times the grid step h (the
  * largest spacing): DilationDistance 2h, GeodesicInterval 3h (0 = these
@@ -125,6 +135,21 @@ public:
   GetRadiusImage() const
   {
     return static_cast<const RadiusImageType *>(this->ProcessObject::GetInput(2));
+  }
+
+  using RayMaximumContainer = std::vector<RayMaximum, LazyZeroAllocator<RayMaximum>>;
+  using RayMaximumObjectType = SimpleDataObjectDecorator<RayMaximumContainer>;
+  /** The rays' maxima that voted for the confidence image (optional; see
+   * the class comment). Their offsets index the confidence buffer. */
+  void
+  SetRayMaxima(const RayMaximumObjectType * maxima)
+  {
+    this->SetNthInput(3, const_cast<RayMaximumObjectType *>(maxima));
+  }
+  const RayMaximumObjectType *
+  GetRayMaxima() const
+  {
+    return static_cast<const RayMaximumObjectType *>(this->ProcessObject::GetInput(3));
   }
 
   GraphType *

@@ -181,6 +181,58 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   // confidence and the in-slab offsets (x fastest) of its centerline voxels.
   // Merged in slab order: the list is in raster order, as a serial scan.
   std::vector<SizeValueType> centerOffsets; // full-image offsets, raster order
+  const auto *               maximaInput = this->GetRayMaxima();
+  if (maximaInput != nullptr)
+  {
+    // Only the rays' maxima can hold a vote: their voxels, sorted and made
+    // unique, are the raster-order scan restricted to where the confidence
+    // can be nonzero (serial: about one voxel per ray).
+    const auto &               maxima = maximaInput->Get();
+    const SizeValueType        pixels = region.GetNumberOfPixels();
+    std::vector<SizeValueType> voted;
+    voted.reserve(maxima.size());
+    for (const RayMaximum & m : maxima)
+    {
+      if (m.Offset >= 0)
+      {
+        if (static_cast<SizeValueType>(m.Offset) >= pixels)
+        {
+          itkExceptionMacro("A ray maximum lies at offset " << m.Offset << ", outside the confidence image of "
+                                                            << pixels << " voxels: give the maxima of the rays "
+                                                            << "that voted for this confidence image");
+        }
+        voted.push_back(static_cast<SizeValueType>(m.Offset));
+      }
+    }
+    std::sort(voted.begin(), voted.end());
+    voted.erase(std::unique(voted.begin(), voted.end()), voted.end());
+    const auto * cbuf = confidence->GetBufferPointer();
+    const auto * abuf = accumulation->GetBufferPointer();
+    const auto   fullSize = region.GetSize();
+    for (const SizeValueType v : voted)
+    {
+      const double c = cbuf[v];
+      if (!(c > 0.0))
+      {
+        continue;
+      }
+      largestConfidence = std::max(largestConfidence, c);
+      if (isCenter(c, abuf[v]))
+      {
+        centerOffsets.push_back(v);
+        const IndexValueType idx[3] = { static_cast<IndexValueType>(v % fullSize[0]),
+                                        static_cast<IndexValueType>((v / fullSize[0]) % fullSize[1]),
+                                        static_cast<IndexValueType>(v / (fullSize[0] * fullSize[1])) };
+        for (unsigned int k = 0; k < ImageDimension; ++k)
+        {
+          lo[k] = std::min(lo[k], idx[k] + region.GetIndex()[k]);
+          hi[k] = std::max(hi[k], idx[k] + region.GetIndex()[k]);
+        }
+      }
+    }
+    m_NumberOfCenterlineVoxels = centerOffsets.size();
+  }
+  else
   {
     const auto          fullSize = region.GetSize();
     const SizeValueType slice = fullSize[0] * fullSize[1];
@@ -749,6 +801,10 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
      << this->GetEffectiveDilationDistance() << " mm)" << std::endl;
   os << indent << "GeodesicInterval: " << m_GeodesicInterval << " mm (effective "
      << this->GetEffectiveGeodesicInterval() << " mm)" << std::endl;
+  os << indent << "RayMaxima: "
+     << (this->GetRayMaxima() != nullptr ? std::to_string(this->GetRayMaxima()->Get().size()) + " rays"
+                                         : std::string("(none: the whole confidence image is scanned)"))
+     << std::endl;
   os << indent << "StartRule: " << static_cast<int>(m_StartRule) << std::endl;
   os << indent << "MaximumNumberOfComponents: " << m_MaximumNumberOfComponents << std::endl;
   os << indent << "MinimumComponentSize: " << m_MinimumComponentSize << std::endl;

@@ -114,6 +114,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   m_GraphFilter->SetConfidenceImage(m_ConfidenceFilter->GetConfidenceOutput());
   m_GraphFilter->SetAccumulationImage(m_AccumulationFilter->GetOutput());
   m_GraphFilter->SetRadiusImage(m_ConfidenceFilter->GetRadiusOutput());
+  m_GraphFilter->SetRayMaxima(m_ConfidenceFilter->GetRayMaximaOutput());
   m_GraphFilter->Update();
 
   const GraphType * extracted = m_GraphFilter->GetOutput();

@@ -242,6 +242,48 @@ TEST(ConfidenceToCenterlineGraphFilter, ThreadCountDoesNotChangeTheGraph)
   }
 }
 
+// With the rays' maxima, step 1 looks only at their voxels: the same graph
+// as the scan of the whole confidence image, vertex for vertex.
+TEST(ConfidenceToCenterlineGraphFilter, RayMaximaGiveTheSameGraphAsTheFullScan)
+{
+  const TubeTree tree = TubeTree::MakeBinaryTree();
+  auto           run = Extract(tree, Sampling(Damage::NoisyOneSided), 0.4);
+  const auto     scanned = Cleaned(run.graph->GetOutput());
+  const auto     scannedVoxels = run.graph->GetNumberOfCenterlineVoxels();
+  run.graph->SetRayMaxima(run.confidence->GetRayMaximaOutput());
+  run.graph->Update();
+  const auto listed = Cleaned(run.graph->GetOutput());
+  EXPECT_EQ(run.graph->GetNumberOfCenterlineVoxels(), scannedVoxels);
+  ASSERT_EQ(listed->GetNumberOfVertices(), scanned->GetNumberOfVertices());
+  EXPECT_EQ(listed->GetEdges(), scanned->GetEdges());
+  for (std::size_t v = 0; v < scanned->GetNumberOfVertices(); ++v)
+  {
+    EXPECT_EQ(listed->GetVertex(v).Position, scanned->GetVertex(v).Position);
+    EXPECT_EQ(listed->GetVertex(v).Radius, scanned->GetVertex(v).Radius);
+  }
+  // The graph is the tree's: 3 junctions and 4 + 1 endpoints.
+  EXPECT_EQ(listed->GetJunctions().size(), tree.GetExpectedNumberOfJunctions());
+  EXPECT_EQ(listed->GetEndpoints().size(), tree.GetExpectedNumberOfEndpoints());
+
+  // Maxima that are not this image's: a clear error, not a read out of bounds.
+  auto bad = GraphFilter::RayMaximumObjectType::New();
+  GraphFilter::RayMaximumContainer maxima(1);
+  maxima[0].Offset = static_cast<itk::OffsetValueType>(
+    run.confidence->GetConfidenceOutput()->GetLargestPossibleRegion().GetNumberOfPixels());
+  bad->Set(maxima);
+  run.graph->SetRayMaxima(bad);
+  try
+  {
+    run.graph->Update();
+    ADD_FAILURE() << "no exception for a maximum outside the image";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("outside the confidence image"), std::string::npos)
+      << e.GetDescription();
+  }
+}
+
 TEST(ConfidenceToCenterlineGraphFilter, EmptyConfidenceMapThrowsAClearError)
 {
   using Image = itk::Image<float, 3>;
