@@ -172,7 +172,7 @@ TEST(RealData, KnotIsOneClosedLoop)
 // reach the floor (recall 0.28); a 10-unit grid does. Its box is 8e9 voxels,
 // of which the rays and the graph touch a small part (2.4 GB peak): the run
 // estimate, which counts the lazy maps in full, needs --max-memory, and the
-// maps (100 GB of zeros to compress) are skipped. About 25 s in Release. See
+// maps (100 GB of zeros to compress) are skipped. About 6 s in Release. See
 // Documentation/Validation.md, case 5.
 TEST(RealData, NeuronMeshMatchesSkeleton)
 {

@@ -225,25 +225,28 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
     }
   }
 
-  // Serial, in point order: the output and the counts.
+  // Serial, in point order: the output and the counts. Written through the
+  // containers' vectors: SetElement calls Modified() for every point.
   auto outPoints = PointSetType::PointsContainer::New();
   auto outNormals = PointSetType::PointDataContainer::New();
   outPoints->Reserve(n);
   outNormals->Reserve(n);
+  auto & outPointVector = outPoints->CastToSTLContainer();
+  auto & outNormalVector = outNormals->CastToSTLContainer();
   m_NumberOfFlippedNormals = 0;
   m_NumberOfTies = 0;
   for (SizeValueType i = 0; i < n; ++i)
   {
-    outPoints->SetElement(i, coords->ElementAt(i));
+    outPointVector[i] = coords->ElementAt(i);
     const NormalType & v = normals->ElementAt(i);
     if (m_Margins[i] < 0.0)
     {
-      outNormals->SetElement(i, -v);
+      outNormalVector[i] = -v;
       ++m_NumberOfFlippedNormals;
     }
     else
     {
-      outNormals->SetElement(i, v);
+      outNormalVector[i] = v;
       m_NumberOfTies += m_Margins[i] == 0.0 ? 1 : 0;
     }
   }

@@ -327,8 +327,8 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
       p[d] = static_cast<typename OutputPointType::ValueType>(centroids[3 * i + d]);
       n[d] = static_cast<typename OutputNormalType::ValueType>(normals[3 * i + d]);
     }
-    outPoints->SetElement(i, p);
-    outNormals->SetElement(i, n);
+    outPoints->CastToSTLContainer()[i] = p; // not SetElement: a Modified() per point
+    outNormals->CastToSTLContainer()[i] = n;
   }
   output->SetPoints(outPoints);
   output->SetPointData(outNormals);

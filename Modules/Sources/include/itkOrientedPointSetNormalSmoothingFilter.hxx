@@ -155,12 +155,14 @@ OrientedPointSetNormalSmoothingFilter<TPointSet>::GenerateData()
 
   auto outPoints = PointSetType::PointsContainer::New();
   auto outNormals = PointSetType::PointDataContainer::New();
+  // Written through the containers' vectors (SetElement calls Modified()
+  // for every point).
   outPoints->Reserve(n);
   outNormals->Reserve(n);
   for (SizeValueType i = 0; i < n; ++i)
   {
-    outPoints->SetElement(i, coords->ElementAt(i));
-    outNormals->SetElement(i, normals->ElementAt(i));
+    outPoints->CastToSTLContainer()[i] = coords->ElementAt(i);
+    outNormals->CastToSTLContainer()[i] = normals->ElementAt(i);
   }
 
   if (m_NormalSmoothingRadius > 0.0)
@@ -202,7 +204,7 @@ OrientedPointSetNormalSmoothingFilter<TPointSet>::GenerateData()
       {
         v[d] = static_cast<typename NormalType::ValueType>(smoothed[3 * i + d]);
       }
-      outNormals->SetElement(i, v);
+      outNormals->CastToSTLContainer()[i] = v;
     }
   }
 
