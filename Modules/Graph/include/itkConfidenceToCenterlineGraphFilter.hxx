@@ -6,10 +6,6 @@
 #define itkConfidenceToCenterlineGraphFilter_hxx
 
 #include "itkFlatStructuringElement.h"
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionConstIteratorWithIndex.h"
-#include "itkImageRegionIterator.h"
-#include "itkLazyZeroImageContainer.h"
 #include "itkMultiThreaderBase.h"
 #include "itkSparseFaceComponents.h"
 #include "itkSparseFastMarching.h"
@@ -142,19 +138,13 @@ template <typename TConfidenceImage, typename TAccumulationImage, typename TRadi
 void
 ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GenerateData()
 {
-  using MaskImageType = Image<uint8_t, ImageDimension>;
-  using FloatImageType = Image<float, ImageDimension>;
+  using MaskImageType = Image<uint8_t, ImageDimension>; // the crop's geometry only
 
   const ConfidenceImageType *   confidence = this->GetConfidenceImage();
   const AccumulationImageType * accumulation = this->GetAccumulationImage();
   const RadiusImageType *       radius = this->GetRadiusImage();
   GraphType *                   graph = this->GetOutput();
   graph->Initialize();
-  // Every image made below, here or inside the ITK filters, gets a lazily
-  // mapped zero buffer with huge pages: the working images span the
-  // centerline's bounding box, most of the grid for a 3D tree, and faulting
-  // them 4 KiB at a time cost more than the work itself.
-  const ScopedLazyZeroImageContainers lazyZeroImages;
 
   const RegionType region = confidence->GetLargestPossibleRegion();
   if (accumulation->GetLargestPossibleRegion() != region || radius->GetLargestPossibleRegion() != region)
