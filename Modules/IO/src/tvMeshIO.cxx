@@ -27,6 +27,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string_view>
@@ -172,6 +174,16 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
   if (numberOfFaces == 0)
   {
     throw InputError(path, "the mesh has no faces");
+  }
+  // Room for the announced records, but no more than the file can hold (a
+  // record takes at least 2 bytes), so that a lying header cannot make the
+  // reader allocate more than a few times the file's size.
+  {
+    std::error_code       error;
+    const auto            size = std::filesystem::file_size(path, error);
+    const auto            bound = static_cast<long long>(error ? 0 : size / 2);
+    points.reserve(3 * static_cast<std::size_t>(std::min(numberOfVertices, bound)));
+    faces.reserve(static_cast<std::size_t>(std::min(numberOfFaces, bound)));
   }
   // Blank lines between records are allowed (CGAL's knot1.off has one
   // after the counts).
