@@ -1127,23 +1127,18 @@ RunCenterline(const CenterlineOptions & o)
     { "gapsBridged", o.noCleanup ? 0.0 : static_cast<double>(cleanup->GetNumberOfBridges()) },
     { "outputComponents", static_cast<double>(result->GetNumberOfComponents()) }
   };
-  WriteCenterlineGraphJSON(*result, out.Path("centerline.json"), meta);
-  WriteCenterlineGraphVTP(*result, out.Path("centerline.vtp"));
-  WriteCenterlineGraphMarkups(*result, out.Path("centerline.mrk.json"), "LPS");
-  WriteCenterlineGraphSWC(*result, out.Path("centerline.swc"));
-  WriteBranchTableCSV(itk::MeasureBranches(result, referenceAxis), out.Path("branches.csv"));
-  WriteComponentTableCSV(itk::SummarizeComponents(result), out.Path("components.csv"));
-  if (!o.outputCurve.empty())
-    WriteCenterlineGraphMarkups(*result, out.Path("", o.outputCurve), "LPS");
-  if (!o.outputModel.empty())
-    WriteCenterlineGraphVTP(*result, out.Path("", o.outputModel));
-
-  // thickness.vtp is written on its own thread (VTK's zlib is serial) while
-  // the maps are compressed on ITK's pool: the step takes the longer of the
-  // two, not their sum. The task only reads the run's results.
+  // The VTK files (thickness.vtp, then the graph's VTP) are written on
+  // their own thread (VTK's compressors are serial, and all VTK calls stay
+  // on that one thread) while the maps are compressed on ITK's pool and the
+  // text files are written here: the step takes the longest of the three,
+  // not their sum. The task only reads the run's results; the paths are
+  // taken here, on the main thread.
   const auto &      maxima = vote->GetRayMaxima();
   const std::string thicknessPath = out.Path("thickness.vtp");
-  auto              thicknessTask = std::async(std::launch::async, [&]() {
+  std::vector<std::string> graphVTPPaths{ out.Path("centerline.vtp") };
+  if (!o.outputModel.empty())
+    graphVTPPaths.push_back(out.Path("", o.outputModel));
+  auto              vtkTask = std::async(std::launch::async, [&]() {
       if (kind == InputKind::Mesh)
       {
         // A face's thickness: the area-weighted mean over its rays that found a
@@ -1176,7 +1171,16 @@ RunCenterline(const CenterlineOptions & o)
         }
         WriteThicknessVTP(*points, thickness, thicknessPath);
       }
+      for (const auto & path : graphVTPPaths)
+        WriteCenterlineGraphVTP(*result, path);
   });
+  WriteCenterlineGraphJSON(*result, out.Path("centerline.json"), meta);
+  WriteCenterlineGraphMarkups(*result, out.Path("centerline.mrk.json"), "LPS");
+  WriteCenterlineGraphSWC(*result, out.Path("centerline.swc"));
+  WriteBranchTableCSV(itk::MeasureBranches(result, referenceAxis), out.Path("branches.csv"));
+  WriteComponentTableCSV(itk::SummarizeComponents(result), out.Path("components.csv"));
+  if (!o.outputCurve.empty())
+    WriteCenterlineGraphMarkups(*result, out.Path("", o.outputCurve), "LPS");
 
   if (!o.labelmapOut.empty()) // volumes only (checked with the options)
   {
@@ -1184,7 +1188,7 @@ RunCenterline(const CenterlineOptions & o)
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
     writeMap(labels.GetPointer(), out.Path("", o.labelmapOut));
   }
-  thicknessTask.get(); // rethrow the tasks' errors, if any
+  vtkTask.get(); // rethrow the tasks' errors, if any
   if (!mapsTask.valid())
     throw std::logic_error("the maps were not written: the confidence filter did not run");
   mapsTask.get();

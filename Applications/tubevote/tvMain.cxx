@@ -22,6 +22,10 @@
 
 #include <iostream>
 
+#if defined(__GLIBC__)
+#  include <malloc.h>
+#endif
+
 namespace
 {
 std::string
@@ -73,6 +77,18 @@ main(int argc, char ** argv)
   // array-range pass: 40-60 ms of a 0.8 s run on a 100k-face mesh
   // (Performance.md), for ranges of a few thousand values.
   vtkSMPTools::SetBackend("Sequential");
+#if defined(__GLIBC__)
+  // glibc gives blocks of 128 KiB and more their own mapping by default
+  // (the threshold then grows with the blocks freed), and returns them to
+  // the kernel on free: each step's arrays of a few MB are faulted in again,
+  // page by page. Reusing the freed heap instead removed 4,000 of the
+  // 38,000 page faults of the 100k-face benchmark and about 6 % of its CPU
+  // time (Performance.md, eighth round). Blocks of 32 MiB and more (images,
+  // large inputs) still get their own mapping, and free heap above 128 MiB
+  // is still returned.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
+#endif
   CLI::App app{ "TubeVote " TUBEVOTE_VERSION ": centerline, radius and branching graph of tubular shapes from "
                 "meshes, point clouds and segmented volumes, by confidence vote in a normal-accumulation map "
                 "(Kerautret et al., ICPR 2016).",

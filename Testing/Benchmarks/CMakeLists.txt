@@ -8,7 +8,7 @@ if(NOT benchmark_FOUND)
 endif()
 
 add_executable(tvPipelineBenchmark tvPipelineBenchmark.cxx)
-target_link_libraries(tvPipelineBenchmark PRIVATE TubeVoteTesting TubeVoteGraph TubeVoteCore benchmark::benchmark)
+target_link_libraries(tvPipelineBenchmark PRIVATE TubeVoteTesting TubeVoteGraph TubeVoteSources TubeVoteCore benchmark::benchmark)
 
 # Writing crop-sized maps onto a large grid (tvNrrdOnGridWriter.h). Needs
 # TubeVoteIO (VTK), which is added after Testing/: guard on the option, as

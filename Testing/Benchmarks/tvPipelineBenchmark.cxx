@@ -35,6 +35,8 @@
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkDigitalRayTraversal.h"
 #include "itkNormalAccumulationImageFilter.h"
+#include "itkNormalOrientationVoteFilter.h"
+#include "itkOrientedPointSetNormalSmoothingFilter.h"
 #include "itkNormalRayGeometry.h"
 #include "itkOrientedPointSet.h"
 #include "tvSurfaceSampler.h"
@@ -503,6 +505,106 @@ BM_RayTraversal(benchmark::State & state)
   SetCommonCounters(state, phantom, voxels, visits, startRss, StageMemory{ 2, 0 }, 1, ProcessCpuSeconds() - cpu0);
 }
 
+/** The phantom's points with every third normal reversed (deterministic):
+ * the input of the orientation vote. */
+PointSetType::Pointer
+MixedOrientation(const Phantom & phantom)
+{
+  auto mixed = PointSetType::New();
+  auto points = PointSetType::PointsContainer::New();
+  auto normals = PointSetType::PointDataContainer::New();
+  points->CastToSTLContainer() = phantom.Points->GetPoints()->CastToSTLContainer();
+  normals->CastToSTLContainer() = phantom.Points->GetPointData()->CastToSTLContainer();
+  auto & n = normals->CastToSTLContainer();
+  for (std::size_t i = 0; i < n.size(); i += 3)
+  {
+    n[i] = -n[i];
+  }
+  mixed->SetPoints(points);
+  mixed->SetPointData(normals);
+  return mixed;
+}
+
+/** Neighbours within the normal smoothing and consensus radius, as on a mesh
+ * at its default grid (radius 2 mean edges, about 29 face centroids): 3
+ * sampling spacings here. */
+double
+NeighbourRadius(const Phantom & phantom)
+{
+  return 3.0 * phantom.SamplingSpacing;
+}
+
+/** Normal smoothing (OrientedPointSetNormalSmoothingFilter): one
+ * fixed-radius neighbour sum per point. */
+void
+BM_NormalSmoothing(benchmark::State & state)
+{
+  const auto      target = static_cast<std::size_t>(state.range(0));
+  const int       workUnits = static_cast<int>(state.range(1));
+  const Phantom & phantom = GetPhantom(target);
+  ReleaseMaps();
+  ResetPeakRss();
+  const double      startRss = ReadStatusMB("VmRSS");
+  itk::ThreadIdType units = 0;
+  const double      cpu0 = ProcessCpuSeconds();
+  for (auto _ : state)
+  {
+    auto filter = itk::OrientedPointSetNormalSmoothingFilter<PointSetType>::New();
+    filter->SetInput(phantom.Points);
+    filter->SetNormalSmoothingRadius(NeighbourRadius(phantom));
+    if (workUnits > 0)
+    {
+      filter->SetNumberOfWorkUnits(workUnits);
+    }
+    filter->Update();
+    benchmark::DoNotOptimize(filter->GetOutput()->GetPointData()->CastToSTLContainer().data());
+    units = filter->GetNumberOfWorkUnits();
+  }
+  SetCommonCounters(state, phantom, 0, 0, startRss, StageMemory{ 0, 48 }, units, ProcessCpuSeconds() - cpu0);
+}
+
+/** Orientation vote (NormalOrientationVoteFilter) from a cached
+ * bidirectional accumulation: two ray walks per point, then the consensus,
+ * a fixed-radius neighbour sum per point. */
+void
+BM_OrientationVote(benchmark::State & state)
+{
+  const auto      target = static_cast<std::size_t>(state.range(0));
+  const int       workUnits = static_cast<int>(state.range(1));
+  const Phantom & phantom = GetPhantom(target);
+  ReleaseMaps();
+  const auto mixed = MixedOrientation(phantom);
+  auto       both = MakeAccumulationFilter(phantom, 0);
+  both->SetInput(mixed);
+  both->BidirectionalOn();
+  both->Update();
+  const auto * accumulation = both->GetOutput();
+  ResetPeakRss();
+  const double      startRss = ReadStatusMB("VmRSS");
+  itk::ThreadIdType units = 0;
+  itk::SizeValueType flipped = 0;
+  const double      cpu0 = ProcessCpuSeconds();
+  for (auto _ : state)
+  {
+    auto filter = itk::NormalOrientationVoteFilter<PointSetType, AccumulationImageType>::New();
+    filter->SetInput(mixed);
+    filter->SetAccumulationImage(accumulation);
+    filter->SetMaximumRadius(phantom.MaximumRadius);
+    filter->SetConsensusRadius(NeighbourRadius(phantom));
+    if (workUnits > 0)
+    {
+      filter->SetNumberOfWorkUnits(workUnits);
+    }
+    filter->Update();
+    benchmark::DoNotOptimize(filter->GetOutput()->GetPointData()->CastToSTLContainer().data());
+    units = filter->GetNumberOfWorkUnits();
+    flipped = filter->GetNumberOfFlippedNormals();
+  }
+  const double voxels = static_cast<double>(accumulation->GetLargestPossibleRegion().GetNumberOfPixels());
+  SetCommonCounters(state, phantom, voxels, 0, startRss, StageMemory{ 1, 48 }, units, ProcessCpuSeconds() - cpu0);
+  state.counters["flipped"] = static_cast<double>(flipped);
+}
+
 void
 PipelineArguments(benchmark::internal::Benchmark * b)
 {
@@ -522,6 +624,8 @@ BENCHMARK(BM_Accumulation)->Apply(PipelineArguments);
 BENCHMARK(BM_Confidence)->Apply(PipelineArguments);
 BENCHMARK(BM_AccumulationConfidence)->Apply(PipelineArguments);
 BENCHMARK(BM_GraphExtraction)->Apply(PipelineArguments);
+BENCHMARK(BM_NormalSmoothing)->Apply(PipelineArguments);
+BENCHMARK(BM_OrientationVote)->Apply(PipelineArguments);
 BENCHMARK(BM_RayTraversal)
   ->ArgNames({ "points", "visitor" })
   ->ArgsProduct({ { 1000000 }, { 0, 1, 2, 3 } })

@@ -33,7 +33,10 @@ namespace TubeVoteDetail
  * a surface of even density. Walked in rank order, the neighbour cells are
  * looked up once per cell, and the scans hit the cache; on the 100k-face
  * benchmark the normal smoothing step took about half the time it took with
- * the k-d tree (Documentation/Performance.md, sixth round).
+ * the k-d tree (Documentation/Performance.md, sixth round). The neighbour
+ * cells are searched among the occupied cells only (a few thousand, which
+ * stay in cache), and SumNeighbours adds without a branch per candidate:
+ * together they halved it again (eighth round).
  *
  * Used by NormalOrientationVoteFilter (the consensus) and
  * OrientedPointSetNormalSmoothingFilter / MeshToOrientedPointsFilter (the
@@ -102,15 +105,23 @@ public:
     m_Order.resize(n);
     m_SortedKeys.resize(n);
     m_SortedCoordinates.resize(n * VDimension);
+    m_CellKeys.clear();
+    m_CellStarts.clear();
     for (SizeValueType r = 0; r < n; ++r)
     {
       m_SortedKeys[r] = keyed[r].first;
       m_Order[r] = keyed[r].second;
+      if (r == 0 || keyed[r].first != keyed[r - 1].first)
+      {
+        m_CellKeys.push_back(keyed[r].first);
+        m_CellStarts.push_back(r);
+      }
       for (unsigned int k = 0; k < VDimension; ++k)
       {
         m_SortedCoordinates[r * VDimension + k] = static_cast<double>(coordinate(m_Order[r], k));
       }
     }
+    m_CellStarts.push_back(n);
   }
 
   SizeValueType
@@ -142,6 +153,10 @@ public:
   {
     const std::uint64_t key = m_SortedKeys[rank];
     constexpr std::uint64_t xOne = 1;
+    // Searched among the occupied cells (a few per cent of the points on a
+    // surface, so the searches stay in cache), each run from where the
+    // previous one started: the runs come in increasing key order.
+    auto from = m_CellKeys.begin();
     for (unsigned int c = 0; c < NumberOfRanges; ++c)
     {
       // The other axes' offsets of this run: each of y and z in -1, 0, 1.
@@ -152,10 +167,15 @@ public:
         const std::uint64_t unit = std::uint64_t{ 1 } << (BitsPerAxis * k);
         shifted = code % 3 == 0 ? shifted - unit : (code % 3 == 2 ? shifted + unit : shifted);
       }
-      const auto first = std::lower_bound(m_SortedKeys.begin(), m_SortedKeys.end(), shifted - xOne);
-      const auto last = std::upper_bound(first, m_SortedKeys.end(), shifted + xOne);
-      ranges[c] = RangeType(static_cast<SizeValueType>(first - m_SortedKeys.begin()),
-                            static_cast<SizeValueType>(last - m_SortedKeys.begin()));
+      const auto first = std::lower_bound(from, m_CellKeys.end(), shifted - xOne);
+      auto       last = first;
+      while (last != m_CellKeys.end() && *last <= shifted + xOne)
+      {
+        ++last;
+      }
+      from = first;
+      ranges[c] = RangeType(m_CellStarts[static_cast<std::size_t>(first - m_CellKeys.begin())],
+                            m_CellStarts[static_cast<std::size_t>(last - m_CellKeys.begin())]);
     }
   }
 
@@ -186,13 +206,62 @@ public:
     }
   }
 
+  /** Adds to sum[c], for every point within the radius (itself included)
+   * of the point at `rank`, among `ranges` (its NeighbourCells),
+   * payload[C s + c] for its rank s: the payload is per rank, C finite
+   * values each. The same sums as ForEachNeighbour with an adding visitor,
+   * in the same order, but without a branch per candidate: about a third of
+   * the candidates are inside (37 of 110 on the 100k-face benchmark), so a
+   * branch would often be mispredicted; an outside candidate adds 0. */
+  template <unsigned int C>
+  void
+  SumNeighbours(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C]) const
+  {
+    if (m_Closed)
+    {
+      this->SumNeighboursWithin<C, true>(rank, ranges, payload, sum);
+    }
+    else
+    {
+      this->SumNeighboursWithin<C, false>(rank, ranges, payload, sum);
+    }
+  }
+
 private:
+  template <unsigned int C, bool VClosed>
+  void
+  SumNeighboursWithin(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C]) const
+  {
+    const double * p = &m_SortedCoordinates[rank * VDimension];
+    const double   r2 = m_SquaredRadius;
+    for (const RangeType & range : ranges)
+    {
+      for (SizeValueType s = range.first; s < range.second; ++s)
+      {
+        const double * q = &m_SortedCoordinates[s * VDimension];
+        double         d2 = 0.0;
+        for (unsigned int k = 0; k < VDimension; ++k)
+        {
+          const double d = q[k] - p[k];
+          d2 += d * d;
+        }
+        const double inside = (VClosed ? d2 <= r2 : d2 < r2) ? 1.0 : 0.0;
+        for (unsigned int c = 0; c < C; ++c)
+        {
+          sum[c] += inside * payload[C * s + c];
+        }
+      }
+    }
+  }
+
   static constexpr unsigned int BitsPerAxis = 21;
   double                        m_SquaredRadius;
   bool                          m_Closed;
   std::vector<SizeValueType>    m_Order;             // rank -> point id
   std::vector<std::uint64_t>    m_SortedKeys;        // per rank: the packed cell
   std::vector<double>           m_SortedCoordinates; // per rank, VDimension each
+  std::vector<std::uint64_t>    m_CellKeys;          // the occupied cells' keys, increasing
+  std::vector<SizeValueType>    m_CellStarts;        // per occupied cell: its first rank; then n
 };
 } // namespace TubeVoteDetail
 } // namespace itk

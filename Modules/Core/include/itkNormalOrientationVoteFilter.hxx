@@ -146,7 +146,8 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
 
   // Consensus: the orientation of a surface varies slowly, so each point
   // sums the margins of its neighbours, each with the sign that aligns the
-  // neighbour's normal with its own. The sums are of integers (exact).
+  // neighbour's normal with its own: sum_j (n_i . n_j) m_j, computed as
+  // n_i . (sum_j m_j n_j), one vector sum per point.
   double maxSpacing = 0.0;
   for (unsigned int k = 0; k < ImageDimension; ++k)
   {
@@ -156,27 +157,23 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
   m_EffectiveConsensusRadius = radius;
   if (radius > 0.0)
   {
-    std::vector<double> own;
-    own.swap(m_Margins);
-    m_Margins.assign(n, 0.0);
     const TubeVoteDetail::CellNeighbourhood<ImageDimension> neighbourhood(
       n, radius, [coords](SizeValueType i, unsigned int k) { return coords->ElementAt(i)[k]; });
-    // The normals and margins in the cell order, so that the scans of the
-    // neighbour cells read contiguous memory.
-    std::vector<double> sortedNormals(n * ImageDimension);
-    std::vector<double> sortedMargins(n);
+    // The margin-weighted normals in the cell order, so that the scans of
+    // the neighbour cells read contiguous memory.
+    std::vector<double> weightedNormals(n * ImageDimension);
     for (SizeValueType rank = 0; rank < n; ++rank)
     {
       const SizeValueType i = neighbourhood.GetPointAtRank(rank);
       for (unsigned int k = 0; k < ImageDimension; ++k)
       {
-        sortedNormals[rank * ImageDimension + k] = static_cast<double>(normals->ElementAt(i)[k]);
+        weightedNormals[rank * ImageDimension + k] = m_Margins[i] * static_cast<double>(normals->ElementAt(i)[k]);
       }
-      sortedMargins[rank] = own[i];
     }
     // Walked in cell order, so that the points of a cell share one lookup
     // of their neighbour cells; each point's sum runs over the same cells in
     // the same order whatever the chunk, so it does not depend on threads.
+    std::vector<double> consensus(n, 0.0);
     threader->ParallelizeArray(
       0,
       chunks,
@@ -189,21 +186,20 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
           {
             neighbourhood.NeighbourCells(rank, ranges);
           }
-          const double * ni = &sortedNormals[rank * ImageDimension];
-          double         sum = 0.0;
-          neighbourhood.ForEachNeighbour(rank, ranges, [&](SizeValueType s) {
-            const double * nj = &sortedNormals[s * ImageDimension];
-            double         dot = 0.0;
-            for (unsigned int k = 0; k < ImageDimension; ++k)
-            {
-              dot += ni[k] * nj[k];
-            }
-            sum += dot * sortedMargins[s];
-          });
-          m_Margins[neighbourhood.GetPointAtRank(rank)] = sum;
+          double sum[ImageDimension] = {};
+          neighbourhood.SumNeighbours(rank, ranges, weightedNormals.data(), sum);
+          const SizeValueType i = neighbourhood.GetPointAtRank(rank);
+          const auto &        ni = normals->ElementAt(i);
+          double              dot = 0.0;
+          for (unsigned int k = 0; k < ImageDimension; ++k)
+          {
+            dot += static_cast<double>(ni[k]) * sum[k];
+          }
+          consensus[i] = dot;
         }
       },
       nullptr);
+    m_Margins.swap(consensus);
   }
 
   // Patches decide together on the sum of their margins (serial, in point

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <random>
 #include <set>
 #include <vector>
@@ -33,6 +34,14 @@ ExpectSameAsBruteForce(const Points<D> & points, double radius, bool closed = tr
   }
   ASSERT_EQ(ids.size(), points.size()) << "the ranks are a permutation of the ids";
 
+  // Two values per rank, of both signs, for SumNeighbours.
+  std::vector<double> payload(2 * points.size());
+  for (itk::SizeValueType r = 0; r < points.size(); ++r)
+  {
+    const auto id = static_cast<double>(cells.GetPointAtRank(r));
+    payload[2 * r] = 1.0 + id;
+    payload[2 * r + 1] = std::sin(id);
+  }
   typename itk::TubeVoteDetail::CellNeighbourhood<D>::RangesType ranges;
   std::size_t                                                   pairs = 0;
   for (itk::SizeValueType rank = 0; rank < points.size(); ++rank)
@@ -57,6 +66,17 @@ ExpectSameAsBruteForce(const Points<D> & points, double radius, bool closed = tr
       }
     }
     ASSERT_EQ(foundSet, truth) << "point " << i;
+    // The branch-free sum over the neighbours equals the visitor's sum in
+    // the same order, bit for bit.
+    double visited[2] = { 0.0, 0.0 };
+    cells.ForEachNeighbour(rank, ranges, [&](itk::SizeValueType s) {
+      visited[0] += payload[2 * s];
+      visited[1] += payload[2 * s + 1];
+    });
+    double summed[2] = { 0.0, 0.0 };
+    cells.SumNeighbours(rank, ranges, payload.data(), summed);
+    EXPECT_EQ(summed[0], visited[0]) << "point " << i;
+    EXPECT_EQ(summed[1], visited[1]) << "point " << i;
     pairs += truth.size();
     if (rank > 0 && cells.SameCell(rank, rank - 1))
     {

@@ -61,12 +61,7 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
         neighbourhood.NeighbourCells(rank, ranges);
       }
       double sum[3] = { 0.0, 0.0, 0.0 };
-      neighbourhood.ForEachNeighbour(rank, ranges, [&](SizeValueType s) {
-        const double * wn = &sortedWeighted[3 * s];
-        sum[0] += wn[0];
-        sum[1] += wn[1];
-        sum[2] += wn[2];
-      });
+      neighbourhood.SumNeighbours(rank, ranges, sortedWeighted.data(), sum);
       const std::size_t i = neighbourhood.GetPointAtRank(rank);
       const double      norm = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
       const double      own = unitWeights ? 1.0 : weights[i];
