@@ -515,30 +515,21 @@ ResidentBytes(double & current, double & peak)
   current = std::max(0.0, current - static_cast<double>(itk::TubeVoteDetail::LazyZeroCache::Instance().GetCachedBytes()));
 }
 
-/** Voxels of the graph's dilation ball: the offsets o with |spacing * o|
- * strictly under the distance, as ConfidenceToCenterlineGraphFilter paints
- * them. */
+/** Voxels of the graph's dilation ball, as ConfidenceToCenterlineGraphFilter
+ * paints them (GetDilationOffsets); for a ball over 64 voxels in radius
+ * along an axis, its volume in voxels instead of a count over 129^3
+ * offsets or more. */
 double
 BallVoxels(const double spacing[3], double distance)
 {
-  int radius[3];
+  VoteFilter::GraphFilterType::SpacingType s;
   for (int k = 0; k < 3; ++k)
   {
-    const double r = std::floor(distance / spacing[k]);
-    if (!(r <= 64.0)) // a huge ball: its volume, rather than a count over 129^3 offsets or more
+    if (!(std::floor(distance / spacing[k]) <= 64.0))
       return 4.0 / 3.0 * itk::Math::pi * distance * distance * distance / (spacing[0] * spacing[1] * spacing[2]);
-    radius[k] = static_cast<int>(r);
+    s[k] = spacing[k];
   }
-  double count = 0.0;
-  for (int z = -radius[2]; z <= radius[2]; ++z)
-    for (int y = -radius[1]; y <= radius[1]; ++y)
-      for (int x = -radius[0]; x <= radius[0]; ++x)
-      {
-        const double d2 = (x * spacing[0]) * (x * spacing[0]) + (y * spacing[1]) * (y * spacing[1]) +
-                          (z * spacing[2]) * (z * spacing[2]);
-        count += d2 < distance * distance * (1.0 - 1e-9) ? 1.0 : 0.0;
-      }
-  return std::max(1.0, count);
+  return std::max(1.0, static_cast<double>(VoteFilter::GraphFilterType::GetDilationOffsets(s, distance).size()));
 }
 
 /** Peak-memory estimate of the rest of the run, checked against the budget

@@ -11,6 +11,8 @@
 #include "itkProcessObject.h"
 #include "itkSimpleDataObjectDecorator.h"
 
+#include <vector>
+
 namespace itk
 {
 /** \class ConfidenceToCenterlineGraphFilter
@@ -186,6 +188,17 @@ public:
   SetStartPoint(const PointType & point);
   void
   ClearStartPoint();
+
+  using SpacingType = typename ConfidenceImageType::SpacingType;
+  using OffsetType = Offset<ImageDimension>;
+
+  /** The dilation's structuring element (step 2): the voxel offsets o with
+   * |spacing * o| strictly below `distance` (mm, with a relative margin of
+   * 1e-9 against rounding), x fastest. The filter paints these around each
+   * centerline voxel; a memory estimate can count them. The offsets are
+   * built, so a `distance` of many grid steps costs its volume in voxels. */
+  static std::vector<OffsetType>
+  GetDilationOffsets(const SpacingType & spacing, double distance);
 
   /** The distances in use (mm), after defaults are resolved. */
   double

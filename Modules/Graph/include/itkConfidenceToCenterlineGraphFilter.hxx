@@ -76,6 +76,37 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
 }
 
 template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
+auto
+ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GetDilationOffsets(
+  const SpacingType & spacing,
+  double              distance) -> std::vector<OffsetType>
+{
+  using KernelType = FlatStructuringElement<ImageDimension>;
+  typename KernelType::RadiusType radius;
+  for (unsigned int k = 0; k < ImageDimension; ++k)
+  {
+    radius[k] = static_cast<SizeValueType>(std::floor(distance / spacing[k]));
+  }
+  KernelType kernel;
+  kernel.SetRadius(radius);
+  std::vector<OffsetType> active;
+  for (unsigned int i = 0; i < kernel.Size(); ++i)
+  {
+    const auto offset = kernel.GetOffset(i);
+    double     squared = 0.0;
+    for (unsigned int k = 0; k < ImageDimension; ++k)
+    {
+      squared += (offset[k] * spacing[k]) * (offset[k] * spacing[k]);
+    }
+    if (squared < distance * distance * (1.0 - 1e-9))
+    {
+      active.push_back(offset);
+    }
+  }
+  return active;
+}
+
+template <typename TConfidenceImage, typename TAccumulationImage, typename TRadiusImage>
 double
 ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusImage>::GetEffectiveDilationDistance()
   const
@@ -355,29 +386,7 @@ ConfidenceToCenterlineGraphFilter<TConfidenceImage, TAccumulationImage, TRadiusI
   }
   std::vector<SizeValueType> domain; // crop offsets of the dilated set, raster order
   {
-    using KernelType = FlatStructuringElement<ImageDimension>;
-    typename KernelType::RadiusType kernelRadius;
-    for (unsigned int k = 0; k < ImageDimension; ++k)
-    {
-      kernelRadius[k] = static_cast<SizeValueType>(std::floor(dilation / spacing[k]));
-    }
-    KernelType kernel;
-    kernel.SetRadius(kernelRadius);
-    std::vector<typename KernelType::OffsetType> active;
-    for (unsigned int i = 0; i < kernel.Size(); ++i)
-    {
-      const auto offset = kernel.GetOffset(i);
-      double     squared = 0.0;
-      for (unsigned int k = 0; k < ImageDimension; ++k)
-      {
-        squared += (offset[k] * spacing[k]) * (offset[k] * spacing[k]);
-      }
-      kernel[i] = squared < dilation * dilation * (1.0 - 1e-9);
-      if (kernel[i])
-      {
-        active.push_back(offset);
-      }
-    }
+    const std::vector<OffsetType> active = Self::GetDilationOffsets(spacing, dilation);
     // The balls' voxels are listed in batches; each batch is sorted, made
     // unique and merged into the domain, so the memory is the domain plus
     // one batch whatever the overlap of the balls.

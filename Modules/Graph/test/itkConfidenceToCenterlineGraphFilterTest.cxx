@@ -370,6 +370,35 @@ TEST(ConfidenceToCenterlineGraphFilter, DilationJoinsVoxelsCloserThanTheDistance
   }
 }
 
+TEST(ConfidenceToCenterlineGraphFilter, DilationOffsetsAreTheVoxelsStrictlyInsideThePhysicalBall)
+{
+  // Isotropic, distance 2 steps: |o|^2 in {0, 1, 2, 3} (1 + 6 + 12 + 8);
+  // the 6 offsets at exactly 2 steps are left out.
+  GraphFilter::SpacingType iso;
+  iso.Fill(1.0);
+  const auto ball = GraphFilter::GetDilationOffsets(iso, 2.0);
+  EXPECT_EQ(ball.size(), 27u);
+  for (const auto & o : ball)
+  {
+    EXPECT_LT(o[0] * o[0] + o[1] * o[1] + o[2] * o[2], 4) << o;
+  }
+  // Slices 2 mm apart: z = +-1 lies at exactly the distance, so only the
+  // disc of the middle slice (1 + 4 + 4) is left.
+  GraphFilter::SpacingType thick;
+  thick[0] = 1.0;
+  thick[1] = 1.0;
+  thick[2] = 2.0;
+  const auto disc = GraphFilter::GetDilationOffsets(thick, 2.0);
+  EXPECT_EQ(disc.size(), 9u);
+  for (const auto & o : disc)
+  {
+    EXPECT_EQ(o[2], 0) << o;
+  }
+  // Just over the distance: the 4 in-slice offsets at 2 mm and the voxel
+  // right above and right below come in (13 + 2).
+  EXPECT_EQ(GraphFilter::GetDilationOffsets(thick, 2.001).size(), 15u);
+}
+
 TEST(ConfidenceToCenterlineGraphFilter, StartPointOutsideTheSetSnapsToTheNearestVoxel)
 {
   const TubeTree tree = TubeTree::MakeCylinder(30.0, 2.0);
