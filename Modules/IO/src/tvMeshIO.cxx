@@ -10,6 +10,7 @@
 #include "tvVTKErrorCapture.h"
 
 #include "itkMeshFileReader.h"
+#include "itkMultiThreaderBase.h"
 #include "itkOFFMeshIO.h"
 #include "itkTriangleCell.h"
 
@@ -38,6 +39,63 @@ namespace tubevote
 namespace
 {
 using FaceList = std::vector<std::vector<long long>>;
+
+/** Faces as one array of vertex ids and the offset of each face in it
+ * (CSR), for the OFF reader: no allocation per face. Read like a FaceList
+ * (size(), faces[f] with size(), [] and iteration). */
+struct FaceArrays
+{
+  struct Face
+  {
+    const long long * first;
+    std::size_t       count;
+    std::size_t
+    size() const
+    {
+      return count;
+    }
+    long long
+    operator[](std::size_t k) const
+    {
+      return first[k];
+    }
+    const long long *
+    begin() const
+    {
+      return first;
+    }
+    const long long *
+    end() const
+    {
+      return first + count;
+    }
+  };
+  std::vector<long long>   ids;
+  std::vector<std::size_t> offsets{ 0 };
+
+  std::size_t
+  size() const
+  {
+    return offsets.size() - 1;
+  }
+  bool
+  empty() const
+  {
+    return size() == 0;
+  }
+  Face
+  operator[](std::size_t f) const
+  {
+    return Face{ ids.data() + offsets[f], offsets[f + 1] - offsets[f] };
+  }
+};
+
+/** Checks the ids and coordinates, triangulates (fan) and builds the mesh
+ * (defined below). */
+template <typename TFaces>
+TriangleMeshType::Pointer
+BuildTriangleMeshImpl(const std::vector<double> & points, const TFaces & faces, const std::string & path,
+                      MeshReadReport * report, long long displayedIndexBase);
 
 std::string
 FormatCoordinate(double v)
@@ -87,7 +145,7 @@ ParseInteger(const std::string & token, long long & value)
  * reused: the OFF reader splits one line per vertex and face, and a string
  * stream and a string per token cost more than the parsing). */
 void
-TokenViews(const std::string & line, std::vector<std::string_view> & tokens)
+TokenViews(std::string_view line, std::vector<std::string_view> & tokens)
 {
   tokens.clear();
   const char * p = line.data();
@@ -131,12 +189,64 @@ ParseInteger(std::string_view token, long long & value)
   return ParseInteger(std::string(token), value);
 }
 
-void
-CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceList & faces)
+/** Lines of a text held in memory, as std::getline reads them from a file:
+ * split at '\n' (a '\r' stays in the line), the last one possibly without
+ * an end; false at the end of the text. */
+bool
+NextLine(std::string_view text, std::size_t & position, std::string_view & line)
 {
-  std::ifstream in(path, std::ios::binary);
-  std::string   line;
-  std::getline(in, line);
+  if (position >= text.size())
+  {
+    return false;
+  }
+  const std::size_t end = std::min(text.find('\n', position), text.size());
+  line = text.substr(position, end - position);
+  position = end + 1;
+  return true;
+}
+
+/** 1-based number of the line starting at byte \a offset (error messages
+ * only: it counts the line ends before it). */
+std::size_t
+LineNumberAt(std::string_view text, std::size_t offset)
+{
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
+}
+
+/** Records per chunk of the parallel OFF parse. */
+constexpr std::size_t ParseChunkSize = 8192;
+
+/** The first error of a chunk of OFF records (none when `message` is empty). */
+struct RecordError
+{
+  std::string message;
+};
+
+void
+CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceArrays & faces)
+{
+  // The whole file is read at once, its records located in one serial scan
+  // of the line ends, and parsed in parallel chunks. Each chunk stops at its
+  // first bad record, and the first chunk with one decides: the same record
+  // and message as a serial reading, whatever the threads.
+  std::string text;
+  {
+    std::ifstream   in(path, std::ios::binary);
+    std::error_code error;
+    const auto      size = std::filesystem::file_size(path, error);
+    if (!in || error)
+    {
+      throw InputError(path, "cannot open file for reading");
+    }
+    text.resize(static_cast<std::size_t>(size));
+    in.read(&text[0], static_cast<std::streamsize>(size));
+    text.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  }
+  const std::string_view view(text);
+  std::size_t            position = 0;
+  std::string_view       lineView;
+  NextLine(view, position, lineView);
+  std::string line(lineView);
   if (line.find("OFF") == std::string::npos)
   {
     throw InputError(path, "not an OFF file (the first line does not contain 'OFF')");
@@ -155,10 +265,11 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
   std::size_t lineNumber = 1;
   do
   {
-    if (!std::getline(in, line))
+    if (!NextLine(view, position, lineView))
     {
       throw InputError(path, "truncated OFF file: missing the 'numVertices numFaces numEdges' line");
     }
+    line.assign(lineView);
     ++lineNumber;
   } while (line.find('#') != std::string::npos);
   const auto counts = Tokens(line);
@@ -175,101 +286,156 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceLi
   {
     throw InputError(path, "the mesh has no faces");
   }
-  // Room for the announced records, but no more than the file can hold (a
-  // record takes at least 2 bytes), so that a lying header cannot make the
-  // reader allocate more than a few times the file's size.
+
+  // The records: non-blank lines (blank lines between records are allowed:
+  // CGAL's knot1.off has one after the counts), as many as announced, or as
+  // the file holds. Their number is bounded by the file's size (a record
+  // takes at least 2 bytes), whatever a lying header announces.
+  const auto wanted =
+    static_cast<std::size_t>(std::min<long long>(numberOfVertices + numberOfFaces,
+                                                 static_cast<long long>(text.size() / 2 + 1)));
+  std::vector<std::pair<std::size_t, std::size_t>> records; // [begin, end) in the text
+  records.reserve(wanted);
+  while (records.size() < wanted && NextLine(view, position, lineView))
   {
-    std::error_code       error;
-    const auto            size = std::filesystem::file_size(path, error);
-    const auto            bound = static_cast<long long>(error ? 0 : size / 2);
-    points.reserve(3 * static_cast<std::size_t>(std::min(numberOfVertices, bound)));
-    faces.reserve(static_cast<std::size_t>(std::min(numberOfFaces, bound)));
+    if (lineView.find_first_not_of(" \t\r") != std::string_view::npos)
+    {
+      const auto begin = static_cast<std::size_t>(lineView.data() - text.data());
+      records.emplace_back(begin, begin + lineView.size());
+    }
   }
-  // Blank lines between records are allowed (CGAL's knot1.off has one
-  // after the counts).
-  auto nextRecord = [&](std::string & record) {
-    while (std::getline(in, record))
-    {
-      ++lineNumber;
-      if (record.find_first_not_of(" \t\r") != std::string::npos)
-        return true;
-    }
-    return false;
+  auto recordText = [&](std::size_t r) {
+    return view.substr(records[r].first, records[r].second - records[r].first);
   };
-  std::vector<std::string_view> tokens;
-  for (long long v = 0; v < numberOfVertices; ++v)
-  {
-    if (!nextRecord(line))
+  auto recordLine = [&](std::size_t r) { return std::to_string(LineNumberAt(view, records[r].first)); };
+
+  // Parses records [first, last) with parse(r, tokens) -> error message
+  // ("" if fine), in chunks on ITK's threads; throws the first error.
+  auto parseRecords = [&](std::size_t first, std::size_t last, auto && parse) {
+    constexpr std::size_t    chunkSize = ParseChunkSize;
+    const std::size_t        chunks = (last - first + chunkSize - 1) / chunkSize;
+    if (chunks == 0)
     {
-      throw InputError(path,
-                       "truncated OFF file: the header announces " + std::to_string(numberOfVertices) +
-                         " vertices but the file ends after " + std::to_string(v));
+      return;
     }
-    TokenViews(line, tokens);
+    std::vector<RecordError> errors(chunks);
+    auto                     threader = itk::MultiThreaderBase::New();
+    threader->ParallelizeArray(
+      0,
+      chunks,
+      [&](itk::SizeValueType c) {
+        std::vector<std::string_view> tokens;
+        const std::size_t             end = std::min(last, first + (c + 1) * chunkSize);
+        for (std::size_t r = first + c * chunkSize; r < end; ++r)
+        {
+          TokenViews(recordText(r), tokens);
+          errors[c].message = parse(r, tokens);
+          if (!errors[c].message.empty())
+          {
+            return;
+          }
+        }
+      },
+      nullptr);
+    for (const auto & e : errors)
+    {
+      if (!e.message.empty())
+      {
+        throw InputError(path, e.message);
+      }
+    }
+  };
+
+  const auto vertices = static_cast<std::size_t>(std::min<long long>(numberOfVertices, records.size()));
+  points.assign(3 * vertices, 0.0);
+  parseRecords(0, vertices, [&](std::size_t v, const std::vector<std::string_view> & tokens) -> std::string {
     if (tokens.size() != 3)
     {
-      throw InputError(path,
-                       "line " + std::to_string(lineNumber) + ": vertex " + std::to_string(v) + " has " +
-                         std::to_string(tokens.size()) + " values, expected 'x y z' (one vertex per line)");
+      return "line " + recordLine(v) + ": vertex " + std::to_string(v) + " has " + std::to_string(tokens.size()) +
+             " values, expected 'x y z' (one vertex per line)";
     }
-    for (const auto & t : tokens)
+    for (std::size_t k = 0; k < 3; ++k)
     {
       double value = 0.0;
-      if (!ParseDouble(t, value))
+      if (!ParseDouble(tokens[k], value))
       {
-        throw InputError(path,
-                         "line " + std::to_string(lineNumber) + ": vertex " + std::to_string(v) +
-                           " has an unparsable coordinate '" + std::string(t) + "'");
+        return "line " + recordLine(v) + ": vertex " + std::to_string(v) + " has an unparsable coordinate '" +
+               std::string(tokens[k]) + "'";
       }
       if (!std::isfinite(value))
       {
-        throw InputError(path,
-                         "vertex " + std::to_string(v) + " has a non-finite coordinate (" + std::string(t) + ")");
+        return "vertex " + std::to_string(v) + " has a non-finite coordinate (" + std::string(tokens[k]) + ")";
       }
-      points.push_back(value);
+      points[3 * v + k] = value;
     }
-  }
-  for (long long f = 0; f < numberOfFaces; ++f)
+    return std::string();
+  });
+  if (static_cast<long long>(vertices) < numberOfVertices)
   {
-    if (!nextRecord(line))
-    {
-      throw InputError(path,
-                       "truncated OFF file: the header announces " + std::to_string(numberOfFaces) +
-                         " faces but the file ends after " + std::to_string(f));
-    }
-    TokenViews(line, tokens);
-    long long size = -1;
+    throw InputError(path,
+                     "truncated OFF file: the header announces " + std::to_string(numberOfVertices) +
+                       " vertices but the file ends after " + std::to_string(vertices));
+  }
+
+  const std::size_t faceCount = std::min<std::size_t>(static_cast<std::size_t>(numberOfFaces), records.size() - vertices);
+  // Each chunk's faces in its own CSR arrays (few, growing allocations on
+  // the worker threads rather than one per face), joined in order after.
+  std::vector<FaceArrays> chunkFaces((faceCount + ParseChunkSize - 1) / ParseChunkSize);
+  parseRecords(vertices, vertices + faceCount, [&](std::size_t r, const std::vector<std::string_view> & tokens) -> std::string {
+    const std::size_t f = r - vertices;
+    long long         size = -1;
     if (tokens.empty() || !ParseInteger(tokens[0], size) || size < 0)
     {
-      throw InputError(path,
-                       "line " + std::to_string(lineNumber) + ": face " + std::to_string(f) +
-                         " does not start with its vertex count");
+      return "line " + recordLine(r) + ": face " + std::to_string(f) + " does not start with its vertex count";
     }
     if (static_cast<long long>(tokens.size()) < size + 1)
     {
-      throw InputError(path,
-                       "line " + std::to_string(lineNumber) + ": face " + std::to_string(f) + " announces " +
-                         std::to_string(size) + " vertices but lists " + std::to_string(tokens.size() - 1));
+      return "line " + recordLine(r) + ": face " + std::to_string(f) + " announces " + std::to_string(size) +
+             " vertices but lists " + std::to_string(tokens.size() - 1);
     }
-    faces.emplace_back();
-    faces.back().reserve(static_cast<std::size_t>(size));
+    FaceArrays & chunk = chunkFaces[f / ParseChunkSize];
     for (long long k = 1; k <= size; ++k)
     {
       long long id = -1;
-      if (!ParseInteger(tokens[k], id))
+      if (!ParseInteger(tokens[static_cast<std::size_t>(k)], id))
       {
-        throw InputError(path,
-                         "line " + std::to_string(lineNumber) + ": face " + std::to_string(f) +
-                           " has an unparsable vertex id '" + std::string(tokens[k]) + "'");
+        return "line " + recordLine(r) + ": face " + std::to_string(f) + " has an unparsable vertex id '" +
+               std::string(tokens[static_cast<std::size_t>(k)]) + "'";
       }
       if (id < 0 || id >= numberOfVertices)
       {
-        throw InputError(path,
-                         "face " + std::to_string(f) + " references vertex " + std::to_string(id) +
-                           " but the mesh has " + std::to_string(numberOfVertices) + " vertices");
+        return "face " + std::to_string(f) + " references vertex " + std::to_string(id) + " but the mesh has " +
+               std::to_string(numberOfVertices) + " vertices";
       }
-      faces.back().push_back(id);
+      chunk.ids.push_back(id);
     }
+    chunk.offsets.push_back(chunk.ids.size());
+    return std::string();
+  });
+  {
+    std::size_t ids = 0;
+    for (const auto & chunk : chunkFaces)
+    {
+      ids += chunk.ids.size();
+    }
+    faces.ids.reserve(ids);
+    faces.offsets.reserve(faceCount + 1);
+    for (auto & chunk : chunkFaces)
+    {
+      const std::size_t base = faces.ids.size();
+      faces.ids.insert(faces.ids.end(), chunk.ids.begin(), chunk.ids.end());
+      for (std::size_t k = 1; k < chunk.offsets.size(); ++k)
+      {
+        faces.offsets.push_back(base + chunk.offsets[k]);
+      }
+      chunk = FaceArrays();
+    }
+  }
+  if (static_cast<long long>(faceCount) < numberOfFaces)
+  {
+    throw InputError(path,
+                     "truncated OFF file: the header announces " + std::to_string(numberOfFaces) +
+                       " faces but the file ends after " + std::to_string(faceCount));
   }
 }
 
@@ -281,13 +447,13 @@ ReadOFF(const std::string & path, MeshReadReport * report)
   // per vertex, which goes wrong on a blank line between records (CGAL's
   // knot1.off has one after the counts).
   std::vector<double> points;
-  FaceList            faces;
+  FaceArrays          faces;
   CheckOFFStructure(path, points, faces);
   if (report != nullptr)
   {
     report->format = "OFF";
   }
-  return BuildTriangleMesh(points, faces, path, report);
+  return BuildTriangleMeshImpl(points, faces, path, report, 0);
 }
 
 // ---------------------------------------------------------------------------
@@ -342,9 +508,6 @@ PolyDataToArrays(vtkPolyData * polyData, std::vector<double> & points, FaceList 
   }
 }
 
-TriangleMeshType::Pointer
-BuildTriangleMeshImpl(const std::vector<double> & points, const FaceList & faces, const std::string & path,
-                      MeshReadReport * report, long long displayedIndexBase);
 
 /** \a displayedIndexBase: added to vertex ids in messages (1 for OBJ, whose
  * files count vertices from 1). */
@@ -1242,8 +1405,9 @@ IsDegenerate(const double * a, const double * b, const double * c)
   // cross product of a few float epsilons, not exactly zero.
   return longest2 == 0.0 || crossNorm <= 1e-10 * longest2;
 }
+template <typename TFaces>
 TriangleMeshType::Pointer
-BuildTriangleMeshImpl(const std::vector<double> & points, const FaceList & faces, const std::string & path,
+BuildTriangleMeshImpl(const std::vector<double> & points, const TFaces & faces, const std::string & path,
                       MeshReadReport * report, long long displayedIndexBase)
 {
   if (points.size() % 3 != 0)
@@ -1309,8 +1473,9 @@ BuildTriangleMeshImpl(const std::vector<double> & points, const FaceList & faces
   cells->CastToSTLContainer().reserve(faces.size());
   mesh->SetCells(cells);
   TriangleMeshType::CellIdentifier cellId = 0;
-  for (const auto & face : faces)
+  for (std::size_t f = 0; f < faces.size(); ++f)
   {
+    const auto & face = faces[f];
     if (face.size() > 3)
     {
       ++counts.numberOfNonTriangleFacesTriangulated;

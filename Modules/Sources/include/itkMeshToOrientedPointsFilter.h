@@ -219,7 +219,7 @@ private:
   void
   SampleFaces(const std::vector<SizeValueType> & keptFaces,
               const std::vector<SizeValueType> & offsets,
-              const std::vector<double> &        vertexCoordinates,
+              const double *                     vertexCoordinates, // 3 per CSR vertex
               std::vector<double> &              centroids,
               std::vector<double> &              normals);
   /** Fills m_WindingPatchIds; keptFaces[i] is the CSR face of face i. */

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 
 namespace itk
 {
@@ -127,46 +128,84 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
   m_WindingPatchIds.clear();
   m_NumberOfWindingPatches = 0;
 
-  // 1. Serial pass: flatten the polygonal cells (CSR of vertex ids and
-  //    coordinates), in the container's order.
-  std::vector<IdentifierType> cellIds;
-  std::vector<SizeValueType>  offsets{ 0 };
-  std::vector<IdentifierType> vertexIds;
-  std::vector<double>         vertexCoordinates;
+  // 1. Flatten the polygonal cells (CSR of vertex ids and coordinates), in
+  //    the container's order: the cells and their sizes in a serial walk of
+  //    the container, then their vertices in parallel. The first bad vertex
+  //    id in cell order is reported, whatever the threads.
+  std::vector<IdentifierType>     cellIds;
+  using CellType = typename InputMeshType::CellType;
+  std::vector<const CellType *>   polygons;
+  std::vector<SizeValueType>      offsets{ 0 };
   cellIds.reserve(cells->Size());
+  polygons.reserve(cells->Size());
   offsets.reserve(cells->Size() + 1);
-  vertexIds.reserve(3 * cells->Size());
-  vertexCoordinates.reserve(9 * cells->Size());
   for (auto it = cells->Begin(); it != cells->End(); ++it)
   {
-    const auto * cell = it.Value();
-    const auto   type = cell->GetType();
+    const CellType * cell = it.Value();
+    const auto       type = cell->GetType();
     if (type != CellGeometryEnum::TRIANGLE_CELL && type != CellGeometryEnum::QUADRILATERAL_CELL &&
         type != CellGeometryEnum::POLYGON_CELL)
     {
       ++m_NumberOfSkippedCells;
       continue;
     }
-    for (auto pid = cell->PointIdsBegin(); pid != cell->PointIdsEnd(); ++pid)
-    {
-      if (!points->IndexExists(*pid))
-      {
-        itkExceptionMacro("Cell " << it.Index() << " refers to point " << *pid << ", which the mesh does not have.");
-      }
-      const auto & p = points->ElementAt(*pid);
-      vertexIds.push_back(*pid);
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        vertexCoordinates.push_back(static_cast<double>(p[d]));
-      }
-    }
+    polygons.push_back(cell);
     cellIds.push_back(it.Index());
-    offsets.push_back(vertexIds.size());
+    offsets.push_back(offsets.back() + cell->GetNumberOfPoints());
   }
   const SizeValueType numberOfFaces = cellIds.size();
   if (numberOfFaces == 0)
   {
     itkExceptionMacro("The input mesh has no triangle or polygon cells among its " << cells->Size() << " cells.");
+  }
+  std::vector<IdentifierType> vertexIds(offsets.back());
+  // Not value-initialised: the workers below write every element, and so
+  // also fault its pages in, in parallel.
+  const std::unique_ptr<double[]> vertexCoordinates(new double[3 * offsets.back()]);
+  {
+    constexpr SizeValueType chunkSize = 4096;
+    const SizeValueType     chunks = (numberOfFaces + chunkSize - 1) / chunkSize;
+    // Per chunk: its first face with a vertex id the mesh lacks (or none).
+    std::vector<SizeValueType> badFace(chunks, NumericTraits<SizeValueType>::max());
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      chunks,
+      [&](SizeValueType chunk) {
+        const SizeValueType end = std::min(numberOfFaces, (chunk + 1) * chunkSize);
+        for (SizeValueType f = chunk * chunkSize; f < end; ++f)
+        {
+          SizeValueType v = offsets[f];
+          for (auto pid = polygons[f]->PointIdsBegin(); pid != polygons[f]->PointIdsEnd(); ++pid, ++v)
+          {
+            if (!points->IndexExists(*pid))
+            {
+              badFace[chunk] = f;
+              return;
+            }
+            const auto & p = points->ElementAt(*pid);
+            vertexIds[v] = *pid;
+            for (unsigned int d = 0; d < 3; ++d)
+            {
+              vertexCoordinates[3 * v + d] = static_cast<double>(p[d]);
+            }
+          }
+        }
+      },
+      nullptr);
+    for (const SizeValueType f : badFace)
+    {
+      if (f != NumericTraits<SizeValueType>::max())
+      {
+        for (auto pid = polygons[f]->PointIdsBegin(); pid != polygons[f]->PointIdsEnd(); ++pid)
+        {
+          if (!points->IndexExists(*pid))
+          {
+            itkExceptionMacro("Cell " << cellIds[f] << " refers to point " << *pid
+                                      << ", which the mesh does not have.");
+          }
+        }
+      }
+    }
   }
 
   // 2. Parallel pass: centroid, oriented unit normal, area, edge lengths.
@@ -296,7 +335,7 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
   m_EffectiveSampleSpacing = m_MaximumSampleSpacing < 0.0 ? 2.0 * m_MeanEdgeLength : m_MaximumSampleSpacing;
   if (m_EffectiveSampleSpacing > 0.0)
   {
-    this->SampleFaces(keptFaces, offsets, vertexCoordinates, centroids, normals);
+    this->SampleFaces(keptFaces, offsets, vertexCoordinates.get(), centroids, normals);
   }
   const SizeValueType numberOfSamples = m_FaceIds.size();
   this->UpdateProgress(0.4f);
@@ -402,7 +441,7 @@ template <typename TInputMesh, typename TOutputPointSet>
 void
 MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::SampleFaces(const std::vector<SizeValueType> & keptFaces,
                                                                     const std::vector<SizeValueType> & offsets,
-                                                                    const std::vector<double> & vertexCoordinates,
+                                                                    const double *              vertexCoordinates,
                                                                     std::vector<double> &       centroids,
                                                                     std::vector<double> &       normals)
 {
