@@ -1019,13 +1019,14 @@ RunCenterline(const CenterlineOptions & o)
   // straight from the box (WriteNrrdOnGrid, which also gzips the slices in
   // parallel); other formats go through a zero image of the whole grid and
   // ITK's writer. Meshes: the map's own grid.
-  auto writeMap = [&](auto * image, const std::string & path) {
+  // `nonzero`: where the map can be nonzero, if known (the voted region).
+  auto writeMap = [&](auto * image, const std::string & path, const itk::ImageRegion<3> * nonzero = nullptr) {
     using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
     const itk::ImageBase<3> * grid = kind == InputKind::Volume ? static_cast<const itk::ImageBase<3> *>(in.grid.GetPointer())
                                                                : static_cast<const itk::ImageBase<3> *>(image);
     if (tubevote::IsNrrdPath(path))
     {
-      tubevote::WriteNrrdOnGrid(image, grid, path);
+      tubevote::WriteNrrdOnGrid(image, grid, path, nonzero);
       return;
     }
     typename ImageType::Pointer full;
@@ -1066,14 +1067,18 @@ RunCenterline(const CenterlineOptions & o)
     const auto accumulationPaths = pathsOf("accumulation.nrrd", o.outputAccumulation);
     const auto confidencePaths = pathsOf("confidence.nrrd", o.outputConfidence);
     const auto radiusPaths = pathsOf("radius.nrrd", o.outputRadius);
+    // The confidence and radius are zero outside the voted region: only it
+    // is read (their other lazily mapped pages are never faulted in).
+    const itk::ImageRegion<3> voted = vote->GetConfidenceFilter()->GetVotedRegion();
     mapsTask = std::async(std::launch::async, [=, &writeMap]() {
-      auto writeAll = [&writeMap](auto * image, const std::vector<std::string> & paths) {
+      auto writeAll = [&writeMap](auto * image, const std::vector<std::string> & paths,
+                                  const itk::ImageRegion<3> * nonzero) {
         for (const auto & path : paths)
-          writeMap(image, path);
+          writeMap(image, path, nonzero);
       };
-      writeAll(accumulationMap, accumulationPaths);
-      writeAll(confidenceMap, confidencePaths);
-      writeAll(radiusMap, radiusPaths);
+      writeAll(accumulationMap, accumulationPaths, nullptr);
+      writeAll(confidenceMap, confidencePaths, &voted);
+      writeAll(radiusMap, radiusPaths, &voted);
     });
   });
   vote->Update();

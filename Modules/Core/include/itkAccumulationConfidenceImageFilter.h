@@ -160,6 +160,12 @@ public:
   const RayMaximumContainer &
   GetRayMaxima() const;
 
+  using RegionType = typename AccumulationImageType::RegionType;
+  /** After Update(): the bounding region of the voxels that received a
+   * vote (empty if none). Outside it the votes, the confidence and the
+   * radius are all zero, so a writer or a later pass need not read there. */
+  itkGetConstReferenceMacro(VotedRegion, RegionType);
+
   using Superclass::MakeOutput;
   DataObject::Pointer
   MakeOutput(DataObjectPointerArraySizeType idx) override;
@@ -184,6 +190,7 @@ private:
   double              m_AccumulationDistance{ 0.0 };
   uint32_t            m_MinimumAccumulation{ 3 };
   RadiusEstimatorEnum m_RadiusEstimator{ RadiusEstimatorEnum::Mean };
+  RegionType          m_VotedRegion;
 };
 } // namespace itk
 

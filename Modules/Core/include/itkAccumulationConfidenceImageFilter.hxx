@@ -242,6 +242,41 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
     nullptr);
   this->UpdateProgress(0.7f);
 
+  // The voted region: the bounding box of the maxima (serial, one index
+  // per point).
+  {
+    using IndexType = typename AccumulationImageType::IndexType;
+    IndexType lo;
+    IndexType hi;
+    lo.Fill(NumericTraits<IndexValueType>::max());
+    hi.Fill(NumericTraits<IndexValueType>::NonpositiveMin());
+    bool any = false;
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      if (maxima[i].Offset >= 0)
+      {
+        const IndexType index = accumulation->ComputeIndex(maxima[i].Offset);
+        for (unsigned int k = 0; k < ImageDimension; ++k)
+        {
+          lo[k] = std::min(lo[k], index[k]);
+          hi[k] = std::max(hi[k], index[k]);
+        }
+        any = true;
+      }
+    }
+    m_VotedRegion = RegionType();
+    if (any)
+    {
+      typename RegionType::SizeType size;
+      for (unsigned int k = 0; k < ImageDimension; ++k)
+      {
+        size[k] = static_cast<SizeValueType>(hi[k] - lo[k] + 1);
+      }
+      m_VotedRegion.SetIndex(lo);
+      m_VotedRegion.SetSize(size);
+    }
+  }
+
   // Pass 2, sequential in point order: votes and radii (deterministic sums).
   const RadiusEstimatorEnum estimator = m_RadiusEstimator;
   // owner[i]: point i is the first (in point order) to vote for its voxel,
@@ -350,6 +385,7 @@ AccumulationConfidenceImageFilter<TInputPointSet, TAccumulationImage, TOutputIma
      << this->GetEffectiveAccumulationDistance() << " mm)" << std::endl;
   os << indent << "MinimumAccumulation: " << m_MinimumAccumulation << std::endl;
   os << indent << "RadiusEstimator: " << static_cast<int>(m_RadiusEstimator) << std::endl;
+  os << indent << "VotedRegion: " << m_VotedRegion << std::endl;
 }
 } // namespace itk
 

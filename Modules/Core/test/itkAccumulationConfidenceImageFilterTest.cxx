@@ -322,6 +322,58 @@ TEST(AccumulationConfidenceImageFilter, ConfidenceIsARatioAndThicknessIsTheRadiu
   EXPECT_LT(errorSum / counted, 0.5);
 }
 
+TEST(AccumulationConfidenceImageFilter, VotedRegionIsTheTightBoxOfTheVotes)
+{
+  // A tube along z: its votes lie near the axis, a small part of the grid.
+  const double r = 6.0;
+  Vec          c0, axis;
+  c0.Fill(0.0);
+  axis[0] = 0;
+  axis[1] = 0;
+  axis[2] = 1;
+  auto                   ps = tvtest::Frustum(c0, axis, 30.0, r, r, 0.5);
+  itk::Vector<double, 3> spacing;
+  spacing.Fill(1.0);
+  FloatImage::DirectionType identity;
+  identity.SetIdentity();
+  auto v = RunVote(ps, 8.0, spacing, identity);
+
+  const auto * votes = v.confidence->GetVotesOutput();
+  const auto * conf = v.confidence->GetConfidenceOutput();
+  const auto * radius = v.confidence->GetRadiusOutput();
+  const auto   voted = v.confidence->GetVotedRegion();
+  const auto   whole = votes->GetLargestPossibleRegion();
+  ASSERT_GT(voted.GetNumberOfPixels(), 0u);
+  EXPECT_TRUE(whole.IsInside(voted));
+  EXPECT_LT(voted.GetNumberOfPixels(), whole.GetNumberOfPixels() / 4) << "the votes gather near the axis";
+  // Every nonzero voxel of the three maps lies inside; each face of the
+  // region holds a vote (tight).
+  std::size_t outside = 0;
+  itk::Index<3> lo = whole.GetUpperIndex(), hi = whole.GetIndex();
+  for (itk::ImageRegionConstIteratorWithIndex<std::remove_pointer_t<decltype(votes)>> it(votes, whole); !it.IsAtEnd();
+       ++it)
+  {
+    const auto index = it.GetIndex();
+    const bool nonzero = it.Get() != 0 || conf->GetPixel(index) != 0.0f || radius->GetPixel(index) != 0.0f;
+    if (!nonzero)
+    {
+      continue;
+    }
+    outside += voted.IsInside(index) ? 0 : 1;
+    if (it.Get() != 0)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], index[k]);
+        hi[k] = std::max(hi[k], index[k]);
+      }
+    }
+  }
+  EXPECT_EQ(outside, 0u);
+  EXPECT_EQ(voted.GetIndex(), lo);
+  EXPECT_EQ(voted.GetUpperIndex(), hi);
+}
+
 TEST(AccumulationConfidenceImageFilter, RadiusEstimatorsAreOrdered)
 {
   Vec c0, axis;

@@ -89,16 +89,34 @@ NrrdTypeName()
 
 /** Writes \a box, a 3D scalar image lying on \a grid (same spacing and
  * direction, origin on a grid voxel: a crop of it, or the grid itself), as
- * a gzip NRRD of the whole grid, zero outside the box. */
+ * a gzip NRRD of the whole grid, zero outside the box.
+ *
+ * \a nonzero, when given and not empty: a region of \a box (its index
+ * space) outside which every pixel is zero, e.g. the voted region of
+ * itk::AccumulationConfidenceImageFilter. Only that part of the buffer is
+ * read, which for a sparse map of lazily mapped pages saves faulting in the
+ * zero pages elsewhere; the file is the same. */
 template <typename TPixel>
 void
-WriteNrrdOnGrid(const itk::Image<TPixel, 3> * box, const itk::ImageBase<3> * grid, const std::string & path)
+WriteNrrdOnGrid(const itk::Image<TPixel, 3> * box,
+                const itk::ImageBase<3> *     grid,
+                const std::string &           path,
+                const itk::ImageRegion<3> *   nonzero = nullptr)
 {
   NrrdOnGrid nrrd;
   itk::Index<3> start;
   grid->TransformPhysicalPointToIndex(box->GetOrigin(), start);
-  const auto & gridRegion = grid->GetLargestPossibleRegion();
-  const auto & boxRegion = box->GetBufferedRegion();
+  const auto &        gridRegion = grid->GetLargestPossibleRegion();
+  const auto &        buffered = box->GetBufferedRegion();
+  itk::ImageRegion<3> boxRegion = buffered;
+  if (nonzero != nullptr && nonzero->GetNumberOfPixels() > 0)
+  {
+    boxRegion = *nonzero;
+    if (!boxRegion.Crop(buffered))
+    {
+      boxRegion = buffered; // outside the buffer: no hint
+    }
+  }
   for (unsigned int i = 0; i < 3; ++i)
   {
     nrrd.GridSize[i] = gridRegion.GetSize(i);
@@ -115,7 +133,13 @@ WriteNrrdOnGrid(const itk::Image<TPixel, 3> * box, const itk::ImageBase<3> * gri
     nrrd.BoxSpacing[i] = box->GetSpacing()[i];
     nrrd.BoxSize[i] = boxRegion.GetSize(i);
   }
-  nrrd.BoxPixels = box->GetBufferPointer();
+  const std::size_t rowPitch = buffered.GetSize(0) * sizeof(TPixel);
+  const std::size_t slicePitch = rowPitch * buffered.GetSize(1);
+  nrrd.BoxPixels = reinterpret_cast<const unsigned char *>(box->GetBufferPointer()) +
+                   static_cast<std::size_t>(boxRegion.GetIndex(2) - buffered.GetIndex(2)) * slicePitch +
+                   static_cast<std::size_t>(boxRegion.GetIndex(1) - buffered.GetIndex(1)) * rowPitch +
+                   static_cast<std::size_t>(boxRegion.GetIndex(0) - buffered.GetIndex(0)) * sizeof(TPixel);
+  nrrd.BoxPitch = { { rowPitch, slicePitch } };
   nrrd.BytesPerPixel = sizeof(TPixel);
   nrrd.TypeName = NrrdTypeName<TPixel>();
   WriteNrrdOnGrid(nrrd, path);

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -152,24 +153,35 @@ public:
       throw InputError(path, "cannot write image: zlib could not start");
     }
     m_Ready = true;
-    out.Bytes.resize(deflateBound(&m_Stream, size) + 16);
+    // Deflated into this deflater's own buffer, kept from segment to
+    // segment and not cleared, then copied out at its compressed size: a
+    // segment's vector sized to the bound would be zero-filled, about the
+    // input's size, for output often a hundredth of it.
+    const std::size_t bound = deflateBound(&m_Stream, size) + 16;
+    if (m_Capacity < bound)
+    {
+      m_Buffer.reset(new unsigned char[bound]);
+      m_Capacity = bound;
+    }
     m_Stream.next_in = const_cast<Bytef *>(data);
     m_Stream.avail_in = static_cast<uInt>(size); // at most a slice: under 2 GB (Check)
-    m_Stream.next_out = out.Bytes.data();
-    m_Stream.avail_out = static_cast<uInt>(out.Bytes.size());
+    m_Stream.next_out = m_Buffer.get();
+    m_Stream.avail_out = static_cast<uInt>(bound);
     const int  status = deflate(&m_Stream, Z_SYNC_FLUSH);
     const bool complete = status == Z_OK && m_Stream.avail_in == 0 && m_Stream.avail_out > 0;
-    out.Bytes.resize(out.Bytes.size() - m_Stream.avail_out);
     if (!complete)
     {
       throw InputError(path, "cannot write image: zlib failed on a slice");
     }
+    out.Bytes.assign(m_Buffer.get(), m_Buffer.get() + (bound - m_Stream.avail_out));
     out.Crc = Crc32SkippingZeros(data, size);
   }
 
 private:
-  z_stream m_Stream{};
-  bool     m_Ready{ false };
+  z_stream                         m_Stream{};
+  bool                             m_Ready{ false };
+  std::unique_ptr<unsigned char[]> m_Buffer;
+  std::size_t                      m_Capacity{ 0 };
 };
 
 /** Compressed zero runs of 1 KiB x 2^k bytes, k = 0..8, each an

@@ -296,6 +296,24 @@ TEST(ImageIO, NrrdOnGridZeroMarginsInsideTheBox)
     wrong += std::memcmp(&a.Value(), &b.Value(), sizeof(float)) != 0;
   }
   EXPECT_EQ(wrong, 0u);
+  // The same map with the region that holds its nonzero pixels given: the
+  // same pixels back; a region outside the map is ignored.
+  const ImageType::RegionType holds({ { 7, 11, 5 } }, { { 33, 19, 15 } });
+  tubevote::WriteNrrdOnGrid(map.GetPointer(), grid.GetPointer(), dir / "hinted.nrrd", &holds);
+  const ImageType::RegionType away({ { 100, 0, 0 } }, { { 3, 3, 3 } });
+  tubevote::WriteNrrdOnGrid(map.GetPointer(), grid.GetPointer(), dir / "away.nrrd", &away);
+  for (const char * name : { "hinted.nrrd", "away.nrrd" })
+  {
+    const auto again = read(dir / name);
+    std::size_t differ = 0;
+    for (itk::ImageRegionConstIterator<ImageType> a(map, map->GetLargestPossibleRegion()),
+         b(again, again->GetLargestPossibleRegion());
+         !a.IsAtEnd(); ++a, ++b)
+    {
+      differ += std::memcmp(&a.Value(), &b.Value(), sizeof(float)) != 0;
+    }
+    EXPECT_EQ(differ, 0u) << name;
+  }
 
   map->FillBuffer(0.0f);
   tubevote::WriteNrrdOnGrid(map.GetPointer(), grid.GetPointer(), dir / "zero.nrrd");
