@@ -291,9 +291,9 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceAr
   // CGAL's knot1.off has one after the counts), as many as announced, or as
   // the file holds. Their number is bounded by the file's size (a record
   // takes at least 2 bytes), whatever a lying header announces.
-  const auto wanted =
-    static_cast<std::size_t>(std::min<long long>(numberOfVertices + numberOfFaces,
-                                                 static_cast<long long>(text.size() / 2 + 1)));
+  const auto bound = static_cast<long long>(text.size() / 2 + 1);
+  const auto wanted = static_cast<std::size_t>(
+    std::min(bound, std::min(numberOfVertices, bound) + std::min(numberOfFaces, bound))); // no overflow
   std::vector<std::pair<std::size_t, std::size_t>> records; // [begin, end) in the text
   records.reserve(wanted);
   while (records.size() < wanted && NextLine(view, position, lineView))
@@ -388,7 +388,7 @@ CheckOFFStructure(const std::string & path, std::vector<double> & points, FaceAr
     {
       return "line " + recordLine(r) + ": face " + std::to_string(f) + " does not start with its vertex count";
     }
-    if (static_cast<long long>(tokens.size()) < size + 1)
+    if (size > static_cast<long long>(tokens.size()) - 1) // not size + 1: size may be huge
     {
       return "line " + recordLine(r) + ": face " + std::to_string(f) + " announces " + std::to_string(size) +
              " vertices but lists " + std::to_string(tokens.size() - 1);

@@ -364,6 +364,27 @@ TEST(MeshIO, OFFTruncated)
   ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "short.off"); }, { "short.off", "truncated", "2 faces" });
   WriteFile(dir / "short2.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n");
   ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "short2.off"); }, { "short2.off", "truncated", "4 vertices" });
+  // Counts and a face size near the largest integer: a clear error, no
+  // overflow (the sanitizer build checks) and no huge allocation.
+  WriteFile(dir / "huge.off", "OFF\n9223372036854775807 9223372036854775807 0\n0 0 0\n1 0 0\n0 1 0\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "huge.off"); },
+                   { "huge.off", "truncated", "9223372036854775807 vertices" });
+  WriteFile(dir / "bigface.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n9223372036854775807 0 1 2\n");
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "bigface.off"); },
+                   { "bigface.off", "line 6", "face 0 announces 9223372036854775807 vertices but lists 3" });
+  // Several parse chunks: the error reported is the first bad record, as a
+  // serial reading would find it, whatever the threads.
+  std::ostringstream many;
+  const int          n = 30000;
+  many << "OFF\n" << n << " 1 0\n";
+  for (int i = 0; i < n; ++i)
+  {
+    many << (i == 12345 || i == 25000 ? "1 x 0" : "1 2 3") << "\n";
+  }
+  many << "3 0 1 2\n";
+  WriteFile(dir / "many.off", many.str());
+  ExpectInputError([&] { tubevote::ReadTriangleMesh(dir / "many.off"); },
+                   { "many.off", "line 12348", "vertex 12345", "unparsable coordinate 'x'" });
 }
 
 // Number forms strtod takes and std::from_chars does not (a leading '+',
