@@ -525,13 +525,41 @@ MixedOrientation(const Phantom & phantom)
   return mixed;
 }
 
-/** Neighbours within the normal smoothing and consensus radius, as on a mesh
- * at its default grid (radius 2 mean edges, about 29 face centroids): 3
- * sampling spacings here. */
+/** Neighbours within the normal smoothing and consensus radius, about as
+ * many as on a mesh at its default grid (radius 2 mean edges: 37 face
+ * centroids on the 100k-face benchmark mesh): 3 sampling spacings here. */
 double
 NeighbourRadius(const Phantom & phantom)
 {
   return 3.0 * phantom.SamplingSpacing;
+}
+
+/** Times a point-set filter: each iteration makes it with make(), gives it
+ * the benchmark's work units and updates it. Returns the last filter (for
+ * its counters); sets the common counters. */
+template <typename TMakeFilter>
+auto
+TimePointSetFilter(benchmark::State & state, const Phantom & phantom, double voxels, const StageMemory & memory,
+                   TMakeFilter && make)
+{
+  const int workUnits = static_cast<int>(state.range(1));
+  ResetPeakRss();
+  const double startRss = ReadStatusMB("VmRSS");
+  const double cpu0 = ProcessCpuSeconds();
+  decltype(make()) filter;
+  for (auto _ : state)
+  {
+    filter = make();
+    if (workUnits > 0)
+    {
+      filter->SetNumberOfWorkUnits(workUnits);
+    }
+    filter->Update();
+    benchmark::DoNotOptimize(filter->GetOutput()->GetPointData()->CastToSTLContainer().data());
+  }
+  SetCommonCounters(state, phantom, voxels, 0, startRss, memory, filter->GetNumberOfWorkUnits(),
+                    ProcessCpuSeconds() - cpu0);
+  return filter;
 }
 
 /** Normal smoothing (OrientedPointSetNormalSmoothingFilter): one
@@ -539,28 +567,14 @@ NeighbourRadius(const Phantom & phantom)
 void
 BM_NormalSmoothing(benchmark::State & state)
 {
-  const auto      target = static_cast<std::size_t>(state.range(0));
-  const int       workUnits = static_cast<int>(state.range(1));
-  const Phantom & phantom = GetPhantom(target);
+  const Phantom & phantom = GetPhantom(static_cast<std::size_t>(state.range(0)));
   ReleaseMaps();
-  ResetPeakRss();
-  const double      startRss = ReadStatusMB("VmRSS");
-  itk::ThreadIdType units = 0;
-  const double      cpu0 = ProcessCpuSeconds();
-  for (auto _ : state)
-  {
+  TimePointSetFilter(state, phantom, 0, StageMemory{ 0, 48 }, [&phantom]() {
     auto filter = itk::OrientedPointSetNormalSmoothingFilter<PointSetType>::New();
     filter->SetInput(phantom.Points);
     filter->SetNormalSmoothingRadius(NeighbourRadius(phantom));
-    if (workUnits > 0)
-    {
-      filter->SetNumberOfWorkUnits(workUnits);
-    }
-    filter->Update();
-    benchmark::DoNotOptimize(filter->GetOutput()->GetPointData()->CastToSTLContainer().data());
-    units = filter->GetNumberOfWorkUnits();
-  }
-  SetCommonCounters(state, phantom, 0, 0, startRss, StageMemory{ 0, 48 }, units, ProcessCpuSeconds() - cpu0);
+    return filter;
+  });
 }
 
 /** Orientation vote (NormalOrientationVoteFilter) from a cached
@@ -569,9 +583,7 @@ BM_NormalSmoothing(benchmark::State & state)
 void
 BM_OrientationVote(benchmark::State & state)
 {
-  const auto      target = static_cast<std::size_t>(state.range(0));
-  const int       workUnits = static_cast<int>(state.range(1));
-  const Phantom & phantom = GetPhantom(target);
+  const Phantom & phantom = GetPhantom(static_cast<std::size_t>(state.range(0)));
   ReleaseMaps();
   const auto mixed = MixedOrientation(phantom);
   auto       both = MakeAccumulationFilter(phantom, 0);
@@ -579,30 +591,16 @@ BM_OrientationVote(benchmark::State & state)
   both->BidirectionalOn();
   both->Update();
   const auto * accumulation = both->GetOutput();
-  ResetPeakRss();
-  const double      startRss = ReadStatusMB("VmRSS");
-  itk::ThreadIdType units = 0;
-  itk::SizeValueType flipped = 0;
-  const double      cpu0 = ProcessCpuSeconds();
-  for (auto _ : state)
-  {
+  const double voxels = static_cast<double>(accumulation->GetLargestPossibleRegion().GetNumberOfPixels());
+  const auto   last = TimePointSetFilter(state, phantom, voxels, StageMemory{ 1, 48 }, [&]() {
     auto filter = itk::NormalOrientationVoteFilter<PointSetType, AccumulationImageType>::New();
     filter->SetInput(mixed);
     filter->SetAccumulationImage(accumulation);
     filter->SetMaximumRadius(phantom.MaximumRadius);
     filter->SetConsensusRadius(NeighbourRadius(phantom));
-    if (workUnits > 0)
-    {
-      filter->SetNumberOfWorkUnits(workUnits);
-    }
-    filter->Update();
-    benchmark::DoNotOptimize(filter->GetOutput()->GetPointData()->CastToSTLContainer().data());
-    units = filter->GetNumberOfWorkUnits();
-    flipped = filter->GetNumberOfFlippedNormals();
-  }
-  const double voxels = static_cast<double>(accumulation->GetLargestPossibleRegion().GetNumberOfPixels());
-  SetCommonCounters(state, phantom, voxels, 0, startRss, StageMemory{ 1, 48 }, units, ProcessCpuSeconds() - cpu0);
-  state.counters["flipped"] = static_cast<double>(flipped);
+    return filter;
+  });
+  state.counters["flipped"] = static_cast<double>(last->GetNumberOfFlippedNormals());
 }
 
 void

@@ -186,24 +186,12 @@ public:
   void
   ForEachNeighbour(SizeValueType rank, const RangesType & ranges, TVisitor && visit) const
   {
-    const double * p = &m_SortedCoordinates[rank * VDimension];
-    for (const RangeType & range : ranges)
-    {
-      for (SizeValueType s = range.first; s < range.second; ++s)
+    this->ForEachCandidate(rank, ranges, [&](SizeValueType s, double d2) {
+      if (d2 < m_SquaredRadius || (m_Closed && d2 == m_SquaredRadius))
       {
-        const double * q = &m_SortedCoordinates[s * VDimension];
-        double         d2 = 0.0;
-        for (unsigned int k = 0; k < VDimension; ++k)
-        {
-          const double d = q[k] - p[k];
-          d2 += d * d;
-        }
-        if (d2 < m_SquaredRadius || (m_Closed && d2 == m_SquaredRadius))
-        {
-          visit(s);
-        }
+        visit(s);
       }
-    }
+    });
   }
 
   /** Adds to sum[c], for every point within the radius (itself included)
@@ -228,12 +216,13 @@ public:
   }
 
 private:
-  template <unsigned int C, bool VClosed>
+  /** Calls visit(s, d2) for the rank s of every point of `ranges`, with its
+   * squared distance d2 to the point at `rank`, in the ranges' order. */
+  template <typename TVisitor>
   void
-  SumNeighboursWithin(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C]) const
+  ForEachCandidate(SizeValueType rank, const RangesType & ranges, TVisitor && visit) const
   {
     const double * p = &m_SortedCoordinates[rank * VDimension];
-    const double   r2 = m_SquaredRadius;
     for (const RangeType & range : ranges)
     {
       for (SizeValueType s = range.first; s < range.second; ++s)
@@ -245,13 +234,23 @@ private:
           const double d = q[k] - p[k];
           d2 += d * d;
         }
-        const double inside = (VClosed ? d2 <= r2 : d2 < r2) ? 1.0 : 0.0;
-        for (unsigned int c = 0; c < C; ++c)
-        {
-          sum[c] += inside * payload[C * s + c];
-        }
+        visit(s, d2);
       }
     }
+  }
+
+  template <unsigned int C, bool VClosed>
+  void
+  SumNeighboursWithin(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C]) const
+  {
+    const double r2 = m_SquaredRadius;
+    this->ForEachCandidate(rank, ranges, [&](SizeValueType s, double d2) {
+      const double inside = (VClosed ? d2 <= r2 : d2 < r2) ? 1.0 : 0.0;
+      for (unsigned int c = 0; c < C; ++c)
+      {
+        sum[c] += inside * payload[C * s + c];
+      }
+    });
   }
 
   static constexpr unsigned int BitsPerAxis = 21;

@@ -59,6 +59,30 @@ RunVote(const PointSet * ps, double rmax, const itk::Vector<double, 3> & spacing
   return v;
 }
 
+/** A tube of radius r along coordinate axis `axisIndex` from the origin,
+ * `length` mm long, sampled every 0.5 mm. */
+auto
+AxialTube(unsigned int axisIndex, double length, double r)
+{
+  Vec c0, axis;
+  c0.Fill(0.0);
+  axis.Fill(0.0);
+  axis[axisIndex] = 1.0;
+  return tvtest::Frustum(c0, axis, length, r, r, 0.5);
+}
+
+/** RunVote on a 1 mm grid with the identity direction. */
+Vote
+RunVoteOnUnitGrid(const PointSet * ps, double rmax,
+                  ConfidenceFilter::RadiusEstimatorEnum estimator = ConfidenceFilter::RadiusEstimatorEnum::Mean)
+{
+  itk::Vector<double, 3> spacing;
+  spacing.Fill(1.0);
+  FloatImage::DirectionType identity;
+  identity.SetIdentity();
+  return RunVote(ps, rmax, spacing, identity, 0, estimator);
+}
+
 struct AxisCheck
 {
   double maxDistance = 0;     // of confident voxels to the axis, mm
@@ -277,17 +301,8 @@ TEST(AccumulationConfidenceImageFilter, ThreadCountDoesNotChangeAnyOutput)
 TEST(AccumulationConfidenceImageFilter, ConfidenceIsARatioAndThicknessIsTheRadius)
 {
   const double r = 6.0;
-  Vec          c0, axis;
-  c0.Fill(0.0);
-  axis[0] = 0;
-  axis[1] = 0;
-  axis[2] = 1;
-  auto                   ps = tvtest::Frustum(c0, axis, 30.0, r, r, 0.5);
-  itk::Vector<double, 3> spacing;
-  spacing.Fill(1.0);
-  FloatImage::DirectionType identity;
-  identity.SetIdentity();
-  auto v = RunVote(ps, 8.0, spacing, identity);
+  auto         ps = AxialTube(2, 30.0, r);
+  auto         v = RunVoteOnUnitGrid(ps, 8.0);
 
   const auto * acc = v.accumulation->GetOutput();
   const auto * votes = v.confidence->GetVotesOutput();
@@ -325,18 +340,8 @@ TEST(AccumulationConfidenceImageFilter, ConfidenceIsARatioAndThicknessIsTheRadiu
 TEST(AccumulationConfidenceImageFilter, VotedRegionIsTheTightBoxOfTheVotes)
 {
   // A tube along z: its votes lie near the axis, a small part of the grid.
-  const double r = 6.0;
-  Vec          c0, axis;
-  c0.Fill(0.0);
-  axis[0] = 0;
-  axis[1] = 0;
-  axis[2] = 1;
-  auto                   ps = tvtest::Frustum(c0, axis, 30.0, r, r, 0.5);
-  itk::Vector<double, 3> spacing;
-  spacing.Fill(1.0);
-  FloatImage::DirectionType identity;
-  identity.SetIdentity();
-  auto v = RunVote(ps, 8.0, spacing, identity);
+  auto ps = AxialTube(2, 30.0, 6.0);
+  auto v = RunVoteOnUnitGrid(ps, 8.0);
 
   const auto * votes = v.confidence->GetVotesOutput();
   const auto * conf = v.confidence->GetConfidenceOutput();
@@ -376,20 +381,11 @@ TEST(AccumulationConfidenceImageFilter, VotedRegionIsTheTightBoxOfTheVotes)
 
 TEST(AccumulationConfidenceImageFilter, RadiusEstimatorsAreOrdered)
 {
-  Vec c0, axis;
-  c0.Fill(0.0);
-  axis[0] = 0;
-  axis[1] = 1;
-  axis[2] = 0;
-  auto                   ps = tvtest::Frustum(c0, axis, 30.0, 6.0, 6.0, 0.5);
-  itk::Vector<double, 3> spacing;
-  spacing.Fill(1.0);
-  FloatImage::DirectionType identity;
-  identity.SetIdentity();
+  auto ps = AxialTube(1, 30.0, 6.0);
   using E = ConfidenceFilter::RadiusEstimatorEnum;
-  auto         lo = RunVote(ps, 8.0, spacing, identity, 0, E::Minimum);
-  auto         mid = RunVote(ps, 8.0, spacing, identity, 0, E::Median);
-  auto         hi = RunVote(ps, 8.0, spacing, identity, 0, E::Maximum);
+  auto         lo = RunVoteOnUnitGrid(ps, 8.0, E::Minimum);
+  auto         mid = RunVoteOnUnitGrid(ps, 8.0, E::Median);
+  auto         hi = RunVoteOnUnitGrid(ps, 8.0, E::Maximum);
   const auto   n = lo.accumulation->GetOutput()->GetBufferedRegion().GetNumberOfPixels();
   const float *a = lo.confidence->GetRadiusOutput()->GetBufferPointer();
   const float *b = mid.confidence->GetRadiusOutput()->GetBufferPointer();
@@ -406,17 +402,8 @@ TEST(AccumulationConfidenceImageFilter, RadiusEstimatorsAreOrdered)
 
 TEST(AccumulationConfidenceImageFilter, MinimumAccumulationZeroesWeakVoxels)
 {
-  Vec c0, axis;
-  c0.Fill(0.0);
-  axis[0] = 0;
-  axis[1] = 0;
-  axis[2] = 1;
-  auto                   ps = tvtest::Frustum(c0, axis, 20.0, 5.0, 5.0, 0.5);
-  itk::Vector<double, 3> spacing;
-  spacing.Fill(1.0);
-  FloatImage::DirectionType identity;
-  identity.SetIdentity();
-  auto v = RunVote(ps, 6.0, spacing, identity);
+  auto ps = AxialTube(2, 20.0, 5.0);
+  auto v = RunVoteOnUnitGrid(ps, 6.0);
   v.confidence->SetMinimumAccumulation(1000000);
   v.confidence->Update();
   const auto * conf = v.confidence->GetConfidenceOutput();
