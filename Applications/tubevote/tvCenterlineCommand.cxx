@@ -164,6 +164,7 @@ struct LoadedInput
   double                      gridStep{ 0.0 };
   FloatImage::Pointer         grid;       // volumes only: the input's grid (no pixels)
   FloatImage::Pointer         volume;     // volumes only: the foreground box, as float
+  itk::Image<uint8_t, 3>::Pointer mask;   // volumes only: the foreground (1) on that box plus one voxel
   double                      automaticRadius{ 0.0 };
   std::vector<std::string>    notes;
 };
@@ -416,13 +417,12 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
   in.points = boundary->GetOutput();
   in.oriented = true;
 
-  // Automatic r_max: the largest inscribed ball of the foreground, x 1.2.
-  if (!(o.rmax > 0.0))
+  // The foreground as a mask on the foreground's bounding box plus one voxel
+  // of background (tvBranchLabelMap.h): a 512^3 volume with a small object
+  // stays small. The graph joins its components along it, and the automatic
+  // r_max measures it.
+  using Mask = itk::Image<uint8_t, 3>;
   {
-    steps.Begin("estimate r_max");
-    // Only on the foreground's bounding box plus one voxel of background
-    // (tvBranchLabelMap.h): a 512^3 volume with a small object stays small.
-    using Mask = itk::Image<uint8_t, 3>;
     const ForegroundRule rule = ForegroundRuleFromOptions(o);
     auto                 box = ForegroundBoundingRegion(in.volume.GetPointer(), rule);
     if (box.GetNumberOfPixels() == 0)
@@ -430,10 +430,10 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
       throw InputError(path, "the foreground is empty: no voxel matches the label or threshold");
     }
     box.PadByRadius(1);
-    auto mask = Mask::New();
-    mask->CopyInformation(in.volume);
-    mask->SetRegions(box);
-    mask->Allocate(true);
+    in.mask = Mask::New();
+    in.mask->CopyInformation(in.volume);
+    in.mask->SetRegions(box);
+    in.mask->Allocate(true);
     // The padding outside the volume stays 0; inside, one parallel pass.
     auto inside = box;
     inside.Crop(in.volume->GetBufferedRegion());
@@ -441,13 +441,21 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
       inside,
       [&](const itk::ImageRegion<3> & part) {
         itk::ImageRegionConstIterator<FloatImage> vit(in.volume, part);
-        itk::ImageRegionIterator<Mask>            mit(mask, part);
+        itk::ImageRegionIterator<Mask>            mit(in.mask, part);
         for (; !vit.IsAtEnd(); ++vit, ++mit)
         {
           mit.Set(rule.Inside(vit.Get()) ? 1 : 0);
         }
       },
       nullptr);
+  }
+
+  // Automatic r_max: the largest inscribed ball of the foreground, x 1.2.
+  if (!(o.rmax > 0.0))
+  {
+    steps.Begin("estimate r_max");
+    const auto box = in.mask->GetBufferedRegion();
+    const auto mask = in.mask;
     auto distance = itk::SignedMaurerDistanceMapImageFilter<Mask, FloatImage>::New();
     distance->SetInput(mask);
     distance->SetUseImageSpacing(true);
@@ -681,7 +689,7 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--start-rule", o.startRule, "Start voxel of each component: accumulation (largest) or radius (largest) "
                                             "(default accumulation)")
     ->check(CLI::IsMember({ "accumulation", "radius" }));
-  c.add_flag("--no-cleanup", o.noCleanup, "Keep the raw geodesic graph (no spur pruning, merging, bridging, smoothing)");
+  c.add_flag("--no-cleanup", o.noCleanup, "Keep the raw geodesic graph (no spur pruning, merging, bridging along the mask or the tube, smoothing)");
   c.add_flag("--no-refine", o.noRefine, "Keep the vertices at the centroids of their confident voxels (no move across the "
                                         "branch to the rays' least-squares centre, finer than the grid)");
   c.add_option("--spur-length", o.spurFactor, "Prune terminal branches shorter than this many radii (default 2)");
@@ -999,6 +1007,11 @@ RunCenterline(const CenterlineOptions & o)
   graph->SetStartRule(o.startRule == "radius" ? VoteFilter::GraphFilterType::StartRuleEnum::MaximumRadius
                                               : VoteFilter::GraphFilterType::StartRuleEnum::MaximumAccumulation);
   vote->SetCleanup(!o.noCleanup);
+  if (kind == InputKind::Volume && !o.noCleanup)
+  {
+    // Components that the segmentation connects are joined inside it.
+    vote->SetForegroundMask(in.mask);
+  }
   auto * cleanup = vote->GetCleanupFilter();
   cleanup->SetSpurLengthFactor(o.spurFactor);
   cleanup->SetMaximumGapFactor(o.gapFactor);
@@ -1121,6 +1134,7 @@ RunCenterline(const CenterlineOptions & o)
     { "minimumComponentLength", o.noCleanup ? 0.0 : o.minLength },
     { "componentsDroppedByLength", o.noCleanup ? 0.0 : static_cast<double>(cleanup->GetNumberOfDroppedComponents()) },
     { "gapsBridged", o.noCleanup ? 0.0 : static_cast<double>(cleanup->GetNumberOfBridges()) },
+    { "foregroundBridges", vote->GetForegroundMask() ? static_cast<double>(vote->GetForegroundBridgingFilter()->GetNumberOfBridges()) : 0.0 },
     { "outputComponents", static_cast<double>(result->GetNumberOfComponents()) }
   };
   // The VTK files (thickness.vtp, then the graph's VTP) are written on
@@ -1252,6 +1266,11 @@ RunCenterline(const CenterlineOptions & o)
       s << "  clean-up:    " << cleanup->GetNumberOfPrunedBranches() << " spurs pruned, "
         << cleanup->GetNumberOfMergedJunctions() << " junctions merged, " << cleanup->GetNumberOfBridges()
         << " gaps bridged, " << cleanup->GetNumberOfDroppedComponents() << " short components dropped\n";
+      if (vote->GetForegroundMask())
+      {
+        s << "  foreground:  " << vote->GetForegroundBridgingFilter()->GetNumberOfBridges()
+          << " components joined along the mask\n";
+      }
     }
     if (!o.noRefine)
     {

@@ -7,6 +7,7 @@
 
 #include "itkAccumulationConfidenceImageFilter.h"
 #include "itkCenterlineGraphCleanupFilter.h"
+#include "itkCenterlineGraphForegroundBridgingFilter.h"
 #include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkNormalAccumulationImageFilter.h"
@@ -20,7 +21,10 @@ namespace itk
  *
  * A mini-pipeline, in the spirit of CGAL's one-call skeletonization:
  * NormalAccumulationImageFilter -> AccumulationConfidenceImageFilter ->
- * ConfidenceToCenterlineGraphFilter -> CenterlineGraphCleanupFilter (when
+ * ConfidenceToCenterlineGraphFilter -> CenterlineGraphForegroundBridgingFilter
+ * (only when a foreground mask is set: a segmented volume's mask, so that
+ * components the mask connects are joined inside it) ->
+ * CenterlineGraphCleanupFilter (when
  * Cleanup is on, the default) -> CenterlineGraphRayRefinementFilter (when
  * Refinement is on, the default; its GridStep is set from the accumulation
  * grid). SetMaximumRadius() / SetAccumulationDistance()
@@ -59,6 +63,8 @@ public:
   using ConfidenceFilterType = AccumulationConfidenceImageFilter<TPointSet, AccumulationImageType>;
   using FloatImageType = typename ConfidenceFilterType::OutputImageType;
   using GraphFilterType = ConfidenceToCenterlineGraphFilter<FloatImageType, AccumulationImageType, FloatImageType>;
+  using MaskImageType = Image<unsigned char, 3>;
+  using ForegroundBridgingFilterType = CenterlineGraphForegroundBridgingFilter<MaskImageType>;
   using CleanupFilterType = CenterlineGraphCleanupFilter;
   using RefinementFilterType = CenterlineGraphRayRefinementFilter<TPointSet>;
   using GraphType = CenterlineGraph;
@@ -73,6 +79,20 @@ public:
   GetInput() const
   {
     return static_cast<const PointSetType *>(this->ProcessObject::GetInput(0));
+  }
+
+  /** Optional foreground (nonzero voxels) of the object the points came
+   * from, e.g. the segmented volume: graph components that it connects are
+   * joined along it (CenterlineGraphForegroundBridgingFilter). Default none. */
+  void
+  SetForegroundMask(const MaskImageType * mask)
+  {
+    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
+  }
+  const MaskImageType *
+  GetForegroundMask() const
+  {
+    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
   }
 
   /** r_max, mm, for both ray-casting steps. */
@@ -113,6 +133,11 @@ public:
   GetGraphFilter()
   {
     return m_GraphFilter;
+  }
+  ForegroundBridgingFilterType *
+  GetForegroundBridgingFilter()
+  {
+    return m_ForegroundBridgingFilter;
   }
   CleanupFilterType *
   GetCleanupFilter()
@@ -176,6 +201,7 @@ private:
   typename AccumulationFilterType::Pointer m_AccumulationFilter{ AccumulationFilterType::New() };
   typename ConfidenceFilterType::Pointer   m_ConfidenceFilter{ ConfidenceFilterType::New() };
   typename GraphFilterType::Pointer        m_GraphFilter{ GraphFilterType::New() };
+  typename ForegroundBridgingFilterType::Pointer m_ForegroundBridgingFilter{ ForegroundBridgingFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
   typename RefinementFilterType::Pointer   m_RefinementFilter{ RefinementFilterType::New() };
   bool                                     m_Cleanup{ true };

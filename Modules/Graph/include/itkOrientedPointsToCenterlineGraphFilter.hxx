@@ -74,6 +74,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_AccumulationFilter->GetMTime());
   t = std::max(t, m_ConfidenceFilter->GetMTime());
   t = std::max(t, m_GraphFilter->GetMTime());
+  t = std::max(t, m_ForegroundBridgingFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
   t = std::max(t, m_RefinementFilter->GetMTime());
   return t;
@@ -118,6 +119,14 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   m_GraphFilter->Update();
 
   const GraphType * extracted = m_GraphFilter->GetOutput();
+  if (const MaskImageType * mask = this->GetForegroundMask())
+  {
+    m_ForegroundBridgingFilter->SetInput(extracted);
+    m_ForegroundBridgingFilter->SetMaskImage(mask);
+    m_ForegroundBridgingFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    m_ForegroundBridgingFilter->Update();
+    extracted = m_ForegroundBridgingFilter->GetOutput();
+  }
   if (m_Cleanup)
   {
     m_CleanupFilter->SetInput(extracted);
@@ -155,6 +164,8 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, I
   m_ConfidenceFilter->Print(os, indent.GetNextIndent());
   os << indent << "GraphFilter:" << std::endl;
   m_GraphFilter->Print(os, indent.GetNextIndent());
+  os << indent << "ForegroundBridgingFilter:" << std::endl;
+  m_ForegroundBridgingFilter->Print(os, indent.GetNextIndent());
   os << indent << "CleanupFilter:" << std::endl;
   m_CleanupFilter->Print(os, indent.GetNextIndent());
   os << indent << "RefinementFilter:" << std::endl;
