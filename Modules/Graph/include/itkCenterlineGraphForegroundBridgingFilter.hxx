@@ -7,19 +7,16 @@
 
 #include "itkCenterlineGraphForegroundBridgingFilter.h"
 #include "itkDisjointSets.h"
+#include "itkForegroundVoxelSearch.h"
 #include "itkMultiThreaderBase.h"
 #include "itkNanoflannPointAdaptor.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdint>
 #include <functional>
 #include <limits>
 #include <map>
-#include <queue>
 #include <tuple>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -40,35 +37,6 @@ struct Bridge
   IdType                 From{ 0 };
   IdType                 To{ 0 };
   std::vector<PointType> Path;
-};
-
-/** The 26 neighbour offsets of a voxel and their physical lengths. */
-struct Neighbourhood
-{
-  std::array<std::array<int, 3>, 26> Offsets{};
-  std::array<double, 26>             Lengths{};
-
-  template <typename TSpacing>
-  explicit Neighbourhood(const TSpacing & spacing)
-  {
-    unsigned int k = 0;
-    for (int z = -1; z <= 1; ++z)
-    {
-      for (int y = -1; y <= 1; ++y)
-      {
-        for (int x = -1; x <= 1; ++x)
-        {
-          if (x == 0 && y == 0 && z == 0)
-          {
-            continue;
-          }
-          Offsets[k] = { x, y, z };
-          Lengths[k] = std::sqrt(std::pow(x * spacing[0], 2) + std::pow(y * spacing[1], 2) + std::pow(z * spacing[2], 2));
-          ++k;
-        }
-      }
-    }
-  }
 };
 } // namespace ForegroundBridgingDetail
 
@@ -157,79 +125,35 @@ CenterlineGraphForegroundBridgingFilter<TMaskImage>::GenerateData()
   TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
 
-  const Neighbourhood neighbourhood(spacing);
-  const auto          maskRegion = mask->GetBufferedRegion();
-  const auto *        maskBuffer = mask->GetBufferPointer();
-  const auto          maskStart = maskRegion.GetIndex();
-  const auto          maskSize = maskRegion.GetSize();
-  using MaskPixel = typename MaskImageType::PixelType;
-  auto isForeground = [&](const IndexValueType i[3]) {
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      if (i[k] < maskStart[k] || i[k] >= maskStart[k] + static_cast<IndexValueType>(maskSize[k]))
-      {
-        return false;
-      }
-    }
-    const auto offset = static_cast<std::size_t>(i[0] - maskStart[0]) +
-                        maskSize[0] * (static_cast<std::size_t>(i[1] - maskStart[1]) +
-                                       maskSize[1] * static_cast<std::size_t>(i[2] - maskStart[2]));
-    return maskBuffer[offset] != MaskPixel{};
-  };
-  auto voxelCentre = [&](const IndexValueType i[3]) {
-    typename MaskImageType::IndexType index;
-    index[0] = i[0];
-    index[1] = i[1];
-    index[2] = i[2];
-    PointType p;
-    mask->TransformIndexToPhysicalPoint(index, p);
-    return p;
-  };
+  using Search = TubeVoteDetail::ForegroundVoxelSearch<MaskImageType>;
+  using VoxelIndex = typename Search::IndexType;
 
   // One search from group g (groupOf[c] is the group of component c).
   auto search = [&](std::size_t g, const std::vector<std::size_t> & groupOf,
                     const std::vector<std::size_t> & members) -> Bridge {
-    // Seeds: the voxel of every vertex and of points every half voxel along
-    // the edges, each remembering the nearer end of its edge.
-    struct Seed
+    Search voxels(mask);
+    // Seeds: the voxel of every vertex, then of points every half voxel
+    // along the edges, each remembering the nearer end of its edge.
+    std::vector<VoxelIndex>      seedVoxels;
+    std::vector<double>          seedDistances;
+    std::map<VoxelIndex, IdType> seedOrigin;
+    auto                         addSeed = [&](const PointType & p, IdType origin) {
+      VoxelIndex i;
+      double     d = 0.0;
+      if (voxels.FindSeedVoxel(p, i, d))
+      {
+        seedVoxels.push_back(i);
+        seedDistances.push_back(d);
+        seedOrigin.emplace(i, origin); // the first point that seeds a voxel names its vertex
+      }
+    };
+    for (IdType v = 0; v < numberOfVertices; ++v)
     {
-      std::array<IndexValueType, 3> Index;
-      double                        Distance;
-      IdType                        Origin;
-    };
-    std::vector<Seed> seeds;
-    auto addSeed = [&](const PointType & p, IdType origin) {
-      const auto continuous = mask->template TransformPhysicalPointToContinuousIndex<double>(p);
-      IndexValueType centre[3];
-      for (unsigned int k = 0; k < 3; ++k)
+      if (groupOf[component[v]] == g)
       {
-        centre[k] = static_cast<IndexValueType>(std::floor(continuous[k] + 0.5));
+        addSeed(vertices[v].Position, v);
       }
-      if (isForeground(centre))
-      {
-        seeds.push_back({ { centre[0], centre[1], centre[2] }, voxelCentre(centre).EuclideanDistanceTo(p), origin });
-        return;
-      }
-      double         best = std::numeric_limits<double>::infinity();
-      IndexValueType bestIndex[3] = { 0, 0, 0 };
-      for (const auto & o : neighbourhood.Offsets)
-      {
-        const IndexValueType n[3] = { centre[0] + o[0], centre[1] + o[1], centre[2] + o[2] };
-        if (isForeground(n))
-        {
-          const double d = voxelCentre(n).EuclideanDistanceTo(p);
-          if (d < best)
-          {
-            best = d;
-            std::copy(n, n + 3, bestIndex);
-          }
-        }
-      }
-      if (std::isfinite(best))
-      {
-        seeds.push_back({ { bestIndex[0], bestIndex[1], bestIndex[2] }, best, origin });
-      }
-    };
+    }
     for (const std::size_t c : members)
     {
       for (const std::size_t e : edgesOfComponent[c])
@@ -244,144 +168,55 @@ CenterlineGraphForegroundBridgingFilter<TMaskImage>::GenerateData()
         }
       }
     }
-    for (IdType v = 0; v < numberOfVertices; ++v)
-    {
-      if (groupOf[component[v]] == g)
-      {
-        addSeed(vertices[v].Position, v);
-      }
-    }
     Bridge bridge;
-    if (seeds.empty())
+    if (seedVoxels.empty())
     {
       return bridge;
     }
-
-    // The search box: the seeds' box grown by the gap and the largest radius.
-    IndexValueType lo[3], hi[3];
-    for (unsigned int k = 0; k < 3; ++k)
+    voxels.SetBox(seedVoxels, gap + maximumRadius + h);
+    for (std::size_t i = 0; i < seedVoxels.size(); ++i)
     {
-      lo[k] = std::numeric_limits<IndexValueType>::max();
-      hi[k] = std::numeric_limits<IndexValueType>::lowest();
-    }
-    for (const Seed & s : seeds)
-    {
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], s.Index[k]);
-        hi[k] = std::max(hi[k], s.Index[k]);
-      }
-    }
-    std::size_t dims[3];
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      const auto pad = static_cast<IndexValueType>(std::ceil((gap + maximumRadius + h) / spacing[k]));
-      lo[k] = std::max(lo[k] - pad, maskStart[k]);
-      hi[k] = std::min(hi[k] + pad, maskStart[k] + static_cast<IndexValueType>(maskSize[k]) - 1);
-      dims[k] = static_cast<std::size_t>(hi[k] - lo[k] + 1);
-    }
-    const std::size_t  boxSize = dims[0] * dims[1] * dims[2];
-    std::vector<float> distance(boxSize, std::numeric_limits<float>::infinity());
-    constexpr std::uint8_t Seeded = 26;
-    std::vector<std::uint8_t> predecessor(boxSize, Seeded);
-    std::unordered_map<std::size_t, IdType> seedOrigin;
-    auto linear = [&](const IndexValueType i[3]) {
-      return static_cast<std::size_t>(i[0] - lo[0]) +
-             dims[0] * (static_cast<std::size_t>(i[1] - lo[1]) + dims[1] * static_cast<std::size_t>(i[2] - lo[2]));
-    };
-    auto unlinear = [&](std::size_t l, IndexValueType i[3]) {
-      i[0] = lo[0] + static_cast<IndexValueType>(l % dims[0]);
-      i[1] = lo[1] + static_cast<IndexValueType>((l / dims[0]) % dims[1]);
-      i[2] = lo[2] + static_cast<IndexValueType>(l / (dims[0] * dims[1]));
-    };
-    using QueueEntry = std::pair<double, std::size_t>;
-    std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> queue;
-    for (const Seed & s : seeds)
-    {
-      const std::size_t l = linear(s.Index.data());
-      const auto        d = static_cast<float>(s.Distance);
-      if (d < distance[l] || (d == distance[l] && s.Origin < seedOrigin[l]))
-      {
-        distance[l] = d;
-        seedOrigin[l] = s.Origin;
-        queue.emplace(d, l);
-      }
+      voxels.AddSeed(seedVoxels[i], seedDistances[i]);
     }
 
+    // The first voxel, in geodesic order, in the lumen of another group's
+    // vertex (the nearest such vertex; ties: lower id).
     std::vector<std::pair<std::size_t, double>> matches;
     const nanoflann::SearchParams               params(32, 0.0F, false);
-    const double searchRadius = maximumRadius + h;
-    while (!queue.empty())
-    {
-      const auto [d, l] = queue.top();
-      queue.pop();
-      if (d > static_cast<double>(distance[l]))
-      {
-        continue; // stale entry
-      }
-      if (d > gap)
-      {
-        break;
-      }
-      IndexValueType index[3];
-      unlinear(l, index);
-      const PointType x = voxelCentre(index);
+    const double                                searchRadius = maximumRadius + h;
+    double                                      contact = 0.0;
+    auto reachesAnotherGroup = [&](const VoxelIndex & index, double d) {
+      const PointType x = voxels.Centre(index);
       tree.radiusSearch(x.GetDataPointer(), searchRadius * searchRadius, matches, params);
       double best = std::numeric_limits<double>::infinity();
-      IdType target = 0;
       for (const auto & m : matches)
       {
         const IdType u = m.first;
-        if (groupOf[component[u]] == g)
-        {
-          continue;
-        }
         const double limit = std::max(vertices[u].Radius, h);
-        if (m.second <= limit * limit && (m.second < best || (m.second == best && u < target)))
+        if (groupOf[component[u]] != g && m.second <= limit * limit &&
+            (m.second < best || (m.second == best && u < bridge.To)))
         {
           best = m.second;
-          target = u;
+          bridge.To = u;
         }
       }
-      if (std::isfinite(best))
+      if (!std::isfinite(best))
       {
-        bridge.Found = true;
-        bridge.To = target;
-        bridge.Length = d + std::sqrt(best);
-        std::size_t current = l;
-        while (predecessor[current] != Seeded)
-        {
-          IndexValueType i[3];
-          unlinear(current, i);
-          bridge.Path.push_back(voxelCentre(i));
-          const auto & o = neighbourhood.Offsets[predecessor[current]];
-          const IndexValueType p[3] = { i[0] - o[0], i[1] - o[1], i[2] - o[2] };
-          current = linear(p);
-        }
-        IndexValueType i[3];
-        unlinear(current, i);
-        bridge.Path.push_back(voxelCentre(i));
-        bridge.From = seedOrigin[current];
-        std::reverse(bridge.Path.begin(), bridge.Path.end());
-        return bridge;
+        return false;
       }
-      for (unsigned int k = 0; k < 26; ++k)
+      contact = d + std::sqrt(best);
+      return true;
+    };
+    VoxelIndex end{};
+    if (voxels.Run(gap, reachesAnotherGroup, end))
+    {
+      bridge.Found = true;
+      bridge.Length = contact;
+      const auto path = voxels.TracePath(end);
+      bridge.From = seedOrigin.at(path.front());
+      for (const VoxelIndex & i : path)
       {
-        const auto &         o = neighbourhood.Offsets[k];
-        const IndexValueType n[3] = { index[0] + o[0], index[1] + o[1], index[2] + o[2] };
-        if (n[0] < lo[0] || n[0] > hi[0] || n[1] < lo[1] || n[1] > hi[1] || n[2] < lo[2] || n[2] > hi[2] ||
-            !isForeground(n))
-        {
-          continue;
-        }
-        const std::size_t nl = linear(n);
-        const double      nd = d + neighbourhood.Lengths[k];
-        if (nd < static_cast<double>(distance[nl]))
-        {
-          distance[nl] = static_cast<float>(nd);
-          predecessor[nl] = static_cast<std::uint8_t>(k);
-          queue.emplace(static_cast<double>(distance[nl]), nl);
-        }
+        bridge.Path.push_back(voxels.Centre(i));
       }
     }
     return bridge;

@@ -1,0 +1,290 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkForegroundVoxelSearch_h
+#define itkForegroundVoxelSearch_h
+
+#include "itkCenterlineGraph.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+#include <vector>
+
+namespace itk
+{
+namespace TubeVoteDetail
+{
+/** \brief Dijkstra over the foreground voxels of a mask, in a box.
+ *
+ * Shared by the filters that follow a segmentation's foreground from the
+ * graph (CenterlineGraphForegroundBridgingFilter,
+ * CenterlineGraphEndpointExtensionFilter). 26-connected; a step costs its
+ * physical length (the mask's spacing; its direction is orthonormal, so it
+ * does not change lengths). The box is a sub-region of the mask's buffered
+ * region; 5 bytes per box voxel (distance and predecessor).
+ *
+ * Hand-written rather than ITK's FastMarchingImageFilter: the callers need
+ * the predecessor of each voxel (to trace the path back), the search must
+ * stop at the first voxel that satisfies a test, and the box is small and
+ * local, so a whole-image speed image would cost more than the search.
+ */
+template <typename TMaskImage>
+class ForegroundVoxelSearch
+{
+public:
+  using IndexType = std::array<IndexValueType, 3>;
+  using PointType = CenterlineGraph::PointType;
+
+  explicit ForegroundVoxelSearch(const TMaskImage * mask)
+    : m_Mask(mask)
+    , m_Start(mask->GetBufferedRegion().GetIndex())
+    , m_Size(mask->GetBufferedRegion().GetSize())
+  {
+    const auto   spacing = mask->GetSpacing();
+    unsigned int k = 0;
+    for (int z = -1; z <= 1; ++z)
+    {
+      for (int y = -1; y <= 1; ++y)
+      {
+        for (int x = -1; x <= 1; ++x)
+        {
+          if (x == 0 && y == 0 && z == 0)
+          {
+            continue;
+          }
+          m_Offsets[k] = { x, y, z };
+          m_Lengths[k] =
+            std::sqrt(std::pow(x * spacing[0], 2) + std::pow(y * spacing[1], 2) + std::pow(z * spacing[2], 2));
+          ++k;
+        }
+      }
+    }
+  }
+
+  bool
+  IsForeground(const IndexType & i) const
+  {
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      if (i[k] < m_Start[k] || i[k] >= m_Start[k] + static_cast<IndexValueType>(m_Size[k]))
+      {
+        return false;
+      }
+    }
+    const auto offset = static_cast<std::size_t>(i[0] - m_Start[0]) +
+                        m_Size[0] * (static_cast<std::size_t>(i[1] - m_Start[1]) +
+                                     m_Size[1] * static_cast<std::size_t>(i[2] - m_Start[2]));
+    return m_Mask->GetBufferPointer()[offset] != typename TMaskImage::PixelType{};
+  }
+
+  /** True on the faces of the mask's buffered region. */
+  bool
+  IsOnRegionBorder(const IndexType & i) const
+  {
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      if (i[k] == m_Start[k] || i[k] == m_Start[k] + static_cast<IndexValueType>(m_Size[k]) - 1)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  PointType
+  Centre(const IndexType & i) const
+  {
+    typename TMaskImage::IndexType index;
+    std::copy(i.begin(), i.end(), index.m_InternalArray);
+    PointType p;
+    m_Mask->TransformIndexToPhysicalPoint(index, p);
+    return p;
+  }
+
+  /** The voxel of p (rounded), or, when that is background, the foreground
+   * voxel among its 26 neighbours nearest to p; false when there is none. */
+  bool
+  FindSeedVoxel(const PointType & p, IndexType & seed, double & distance) const
+  {
+    const auto continuous = m_Mask->template TransformPhysicalPointToContinuousIndex<double>(p);
+    IndexType  centre;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      centre[k] = static_cast<IndexValueType>(std::floor(continuous[k] + 0.5));
+    }
+    if (this->IsForeground(centre))
+    {
+      seed = centre;
+      distance = this->Centre(centre).EuclideanDistanceTo(p);
+      return true;
+    }
+    distance = std::numeric_limits<double>::infinity();
+    for (const auto & o : m_Offsets)
+    {
+      const IndexType n{ centre[0] + o[0], centre[1] + o[1], centre[2] + o[2] };
+      if (this->IsForeground(n))
+      {
+        const double d = this->Centre(n).EuclideanDistanceTo(p);
+        if (d < distance)
+        {
+          distance = d;
+          seed = n;
+        }
+      }
+    }
+    return std::isfinite(distance);
+  }
+
+  /** The box of the given voxels grown by `margin` mm, clipped to the mask. */
+  void
+  SetBox(const std::vector<IndexType> & voxels, double margin)
+  {
+    const auto spacing = m_Mask->GetSpacing();
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      m_Lo[k] = std::numeric_limits<IndexValueType>::max();
+      m_Hi[k] = std::numeric_limits<IndexValueType>::lowest();
+    }
+    for (const IndexType & v : voxels)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        m_Lo[k] = std::min(m_Lo[k], v[k]);
+        m_Hi[k] = std::max(m_Hi[k], v[k]);
+      }
+    }
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      const auto pad = static_cast<IndexValueType>(std::ceil(margin / spacing[k]));
+      m_Lo[k] = std::max(m_Lo[k] - pad, m_Start[k]);
+      m_Hi[k] = std::min(m_Hi[k] + pad, m_Start[k] + static_cast<IndexValueType>(m_Size[k]) - 1);
+      m_Dims[k] = static_cast<std::size_t>(std::max<IndexValueType>(0, m_Hi[k] - m_Lo[k] + 1));
+    }
+    const std::size_t n = m_Dims[0] * m_Dims[1] * m_Dims[2];
+    m_Distance.assign(n, std::numeric_limits<float>::infinity());
+    m_Predecessor.assign(n, Seeded);
+    m_Queue = Queue();
+  }
+
+  /** Adds a start voxel (inside the box) at the given distance. */
+  void
+  AddSeed(const IndexType & i, double distance)
+  {
+    const std::size_t l = this->Linear(i);
+    if (distance < static_cast<double>(m_Distance[l]))
+    {
+      m_Distance[l] = static_cast<float>(distance);
+      m_Predecessor[l] = Seeded;
+      m_Queue.emplace(static_cast<double>(m_Distance[l]), l);
+    }
+  }
+
+  /** Runs the search in order of distance up to `limit` mm. `visit(voxel,
+   * distance)` is called once per voxel reached; the search stops when it
+   * returns true, and then returns true with that voxel in `stop`. */
+  bool
+  Run(double limit, const std::function<bool(const IndexType &, double)> & visit, IndexType & stop)
+  {
+    while (!m_Queue.empty())
+    {
+      const auto [d, l] = m_Queue.top();
+      m_Queue.pop();
+      if (d > static_cast<double>(m_Distance[l]))
+      {
+        continue; // stale entry
+      }
+      if (d > limit)
+      {
+        return false;
+      }
+      const IndexType index = this->Unlinear(l);
+      if (visit(index, d))
+      {
+        stop = index;
+        return true;
+      }
+      for (unsigned int k = 0; k < 26; ++k)
+      {
+        const auto &    o = m_Offsets[k];
+        const IndexType n{ index[0] + o[0], index[1] + o[1], index[2] + o[2] };
+        if (!this->InBox(n) || !this->IsForeground(n))
+        {
+          continue;
+        }
+        const std::size_t nl = this->Linear(n);
+        const double      nd = d + m_Lengths[k];
+        if (nd < static_cast<double>(m_Distance[nl]))
+        {
+          m_Distance[nl] = static_cast<float>(nd);
+          m_Predecessor[nl] = static_cast<std::uint8_t>(k);
+          m_Queue.emplace(static_cast<double>(m_Distance[nl]), nl);
+        }
+      }
+    }
+    return false;
+  }
+
+  /** The voxels from the seed that reached `end` to `end`, both included. */
+  std::vector<IndexType>
+  TracePath(IndexType end) const
+  {
+    std::vector<IndexType> path{ end };
+    for (std::size_t l = this->Linear(end); m_Predecessor[l] != Seeded; l = this->Linear(end))
+    {
+      const auto & o = m_Offsets[m_Predecessor[l]];
+      end = { end[0] - o[0], end[1] - o[1], end[2] - o[2] };
+      path.push_back(end);
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  bool
+  InBox(const IndexType & i) const
+  {
+    return i[0] >= m_Lo[0] && i[0] <= m_Hi[0] && i[1] >= m_Lo[1] && i[1] <= m_Hi[1] && i[2] >= m_Lo[2] &&
+           i[2] <= m_Hi[2];
+  }
+
+private:
+  static constexpr std::uint8_t Seeded = 26;
+  using QueueEntry = std::pair<double, std::size_t>;
+  using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>>;
+
+  std::size_t
+  Linear(const IndexType & i) const
+  {
+    return static_cast<std::size_t>(i[0] - m_Lo[0]) +
+           m_Dims[0] * (static_cast<std::size_t>(i[1] - m_Lo[1]) + m_Dims[1] * static_cast<std::size_t>(i[2] - m_Lo[2]));
+  }
+  IndexType
+  Unlinear(std::size_t l) const
+  {
+    return { m_Lo[0] + static_cast<IndexValueType>(l % m_Dims[0]),
+             m_Lo[1] + static_cast<IndexValueType>((l / m_Dims[0]) % m_Dims[1]),
+             m_Lo[2] + static_cast<IndexValueType>(l / (m_Dims[0] * m_Dims[1])) };
+  }
+
+  const TMaskImage *                   m_Mask;
+  typename TMaskImage::IndexType       m_Start;
+  typename TMaskImage::SizeType        m_Size;
+  std::array<std::array<int, 3>, 26>   m_Offsets{};
+  std::array<double, 26>               m_Lengths{};
+  IndexType                            m_Lo{};
+  IndexType                            m_Hi{};
+  std::array<std::size_t, 3>           m_Dims{};
+  std::vector<float>                   m_Distance;
+  std::vector<std::uint8_t>            m_Predecessor;
+  Queue                                m_Queue;
+};
+} // namespace TubeVoteDetail
+} // namespace itk
+
+#endif
