@@ -15,6 +15,19 @@ find_package(CLI11 REQUIRED)
 add_executable(tvMakePhantom Tools/tvMakePhantom.cxx)
 target_link_libraries(tvMakePhantom PRIVATE TubeVoteTesting CLI11::CLI11 ${ITK_LIBRARIES})
 
+# tvTreeBench: vessel-tree phantoms as files, and the score of a tubevote
+# centerline.json on them. Reads the graph with the IO module (added after
+# Testing/, hence the guard on the option and VTK found here for its link
+# interface, as in Validation/).
+if(TubeVote_BUILD_APPLICATIONS)
+  find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOCore IOXML IOLegacy
+    IOPLY IOGeometry FiltersCore)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(tvTreeBench Tools/tvTreeBench.cxx)
+  target_link_libraries(tvTreeBench PRIVATE TubeVoteTesting TubeVoteIO nlohmann_json::nlohmann_json CLI11::CLI11
+    ${ITK_LIBRARIES})
+endif()
+
 # Validation on real data (../shared/data; skipped when absent). Needs the
 # tubevote application and the IO module, which are added after Testing/
 # (so `if(TARGET tubevote)` would be false here): guard on the option.

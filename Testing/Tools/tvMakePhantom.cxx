@@ -12,6 +12,7 @@
 #include "tvSurfaceSampler.h"
 #include "tvTriangleMesh.h"
 #include "tvTubeTree.h"
+#include "tvTubeTreeIO.h"
 #include "tvVoxelize.h"
 
 #include "itkImageFileWriter.h"
@@ -147,21 +148,7 @@ main(int argc, char ** argv)
       writer->Update();
     }
     std::ofstream truth(output + ".truth.json");
-    truth << std::setprecision(12) << "{\"shape\": \"" << shape << "\", \"junctions\": "
-          << tree.GetExpectedNumberOfJunctions() << ", \"endpoints\": " << tree.GetExpectedNumberOfEndpoints()
-          << ", \"branches\": [";
-    for (std::size_t b = 0; b < tree.GetBranches().size(); ++b)
-    {
-      const auto & br = tree.GetBranches()[b];
-      truth << (b ? ", " : "") << "{\"closed\": " << (br.Closed ? "true" : "false") << ", \"points\": [";
-      for (std::size_t i = 0; i < br.Points.size(); ++i)
-      {
-        truth << (i ? ", " : "") << "[" << br.Points[i][0] << ", " << br.Points[i][1] << ", " << br.Points[i][2]
-              << ", " << br.Radii[i] << "]";
-      }
-      truth << "]}";
-    }
-    truth << "]}\n";
+    WriteTubeTreeJSON(truth, tree, shape);
   }
   catch (const std::exception & e)
   {

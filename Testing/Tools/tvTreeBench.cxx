@@ -1,0 +1,227 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *  tvTreeBench: vessel / airway tree phantoms as files, and the score of a
+ *  tubevote centerline on them (issue 19).
+ *
+ *  tvTreeBench make --kind murray|artery-vein|right-angle --out PREFIX
+ *                   [--seed S] [--noise P] [--spacing SX SY SZ] [--rotate]
+ *                   [--gap G] [--root R] [--branches N] [--terminal T]
+ *                   [--taper F] [--mesh]
+ *    writes PREFIX.nrrd (uint8 mask, 0 / 1), PREFIX.truth.json (the axis
+ *    polylines with radii, tvMakePhantom's format) and, with --mesh,
+ *    PREFIX.off (the marching-cubes surface of the mask, wound outward);
+ *    prints one "key value" line: the tree and mask figures and the time.
+ *
+ *  tvTreeBench eval --truth PREFIX.truth.json --graph OUT/centerline.json
+ *                   [--mask PREFIX.nrrd] [--voxel 0.5] [--verbose]
+ *    prints one "key value" line (FormatTreeMetrics in tvGraphMetrics.h);
+ *    --verbose adds a table. Tolerance max(0.5 r, 0.5 voxel); junctions match
+ *    within max(2 voxels, 2 parent radii), free ends within max(2 voxels, r).
+ *=========================================================================*/
+#include "tvCenterlineGraphIO.h"
+#include "tvGraphMetrics.h"
+#include "tvMaskTools.h"
+#include "tvMurrayTree.h"
+#include "tvTriangleMesh.h"
+#include "tvTubeTree.h"
+#include "tvTubeTreeIO.h"
+#include "tvVoxelize.h"
+
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkMeshFileWriter.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+using namespace tubevote::testing;
+
+namespace
+{
+/** The rotation used by --rotate: about x, y, z by 0.3, -0.4, 0.5 rad. */
+itk::Matrix<double, 3, 3>
+TestRotation()
+{
+  const double              ax = 0.3, ay = -0.4, az = 0.5;
+  itk::Matrix<double, 3, 3> rx, ry, rz;
+  rx.SetIdentity();
+  ry.SetIdentity();
+  rz.SetIdentity();
+  rx(1, 1) = std::cos(ax), rx(1, 2) = -std::sin(ax), rx(2, 1) = std::sin(ax), rx(2, 2) = std::cos(ax);
+  ry(0, 0) = std::cos(ay), ry(0, 2) = std::sin(ay), ry(2, 0) = -std::sin(ay), ry(2, 2) = std::cos(ay);
+  rz(0, 0) = std::cos(az), rz(0, 1) = -std::sin(az), rz(1, 0) = std::sin(az), rz(1, 1) = std::cos(az);
+  return rz * ry * rx;
+}
+
+/** Reads a PREFIX.truth.json (WriteTubeTreeJSON) back into a TubeTree. */
+TubeTree
+ReadTruth(const std::string & path)
+{
+  std::ifstream in(path);
+  if (!in)
+  {
+    throw std::runtime_error("cannot open " + path);
+  }
+  const nlohmann::json j = nlohmann::json::parse(in);
+  TubeTree             tree;
+  for (const auto & b : j.at("branches"))
+  {
+    std::vector<Point3> points;
+    std::vector<double> radii;
+    for (const auto & p : b.at("points"))
+    {
+      Point3 q;
+      for (unsigned d = 0; d < 3; ++d)
+        q[d] = p.at(d).get<double>();
+      points.push_back(q);
+      radii.push_back(p.at(3).get<double>());
+    }
+    tree.AddBranch(points, radii, b.value("closed", false));
+  }
+  TopologyCounts counts = tree.ComputeTopology();
+  counts.Junctions = j.value("junctions", counts.Junctions);
+  counts.Endpoints = j.value("endpoints", counts.Endpoints);
+  counts.Components = j.value("components", counts.Components);
+  tree.SetExpectedTopology(counts);
+  return tree;
+}
+} // namespace
+
+int
+main(int argc, char ** argv)
+{
+  CLI::App app{ "Vessel-tree phantoms (make) and the score of a centerline graph on them (eval)" };
+  app.require_subcommand(1);
+
+  auto *              make = app.add_subcommand("make", "Write a tree phantom: PREFIX.nrrd, PREFIX.truth.json [, PREFIX.off]");
+  std::string         kind = "murray", prefix;
+  unsigned            seed = 1;
+  double              noise = 0.0, gap = 1.0, root = 4.0;
+  std::vector<double> spacing{ 0.5, 0.5, 0.5 };
+  bool                rotate = false, mesh = false;
+  std::size_t         branches = 300;
+  make->add_option("--kind", kind, "murray, artery-vein or right-angle (default murray)")
+    ->check(CLI::IsMember({ "murray", "artery-vein", "right-angle" }));
+  make->add_option("--out", prefix, "Output prefix")->required();
+  make->add_option("--seed", seed, "Random seed of the tree and of the noise (default 1)");
+  make->add_option("--noise", noise, "Boundary-noise flip probability on the boundary layer (default 0; try 0.3)");
+  make->add_option("--spacing", spacing, "Voxel spacing, mm (default 0.5 0.5 0.5)")->expected(3);
+  make->add_flag("--rotate", rotate, "Rotated image direction (0.3, -0.4, 0.5 rad about x, y, z)");
+  make->add_option("--gap", gap, "artery-vein: wall gap, mm; 0 tangent, < 0 overlap (default 1)");
+  make->add_option("--root", root, "murray: root radius, mm (default 4)");
+  make->add_option("--branches", branches, "murray: maximum number of branches (default 300)");
+  MurrayTreeParameters murray;
+  make->add_option("--terminal", murray.TerminalRadius, "murray: terminal radius, mm (default 0.5)");
+  make->add_option("--taper", murray.Taper, "murray: radius lost along each branch, fraction (default 0.05)");
+  make->add_flag("--mesh", mesh, "Also write PREFIX.off, the marching-cubes surface of the mask");
+
+  auto *      eval = app.add_subcommand("eval", "Score a centerline.json against a truth.json");
+  std::string truthPath, graphPath, maskPath;
+  bool        verbose = false;
+  TreeMetricOptions options;
+  eval->add_option("--truth", truthPath, "PREFIX.truth.json")->required();
+  eval->add_option("--graph", graphPath, "tubevote's centerline.json")->required();
+  eval->add_option("--mask", maskPath, "PREFIX.nrrd: also count the mask's connected components (face connectivity)");
+  eval->add_option("--voxel", options.VoxelSize, "Voxel size, mm (default 0.5)");
+  eval->add_option("--tolerance", options.Tolerance, "Match tolerance in local radii (default 0.5)");
+  eval->add_option("--min-tolerance", options.MinimumTolerance, "Tolerance floor in voxels (default 0.5)");
+  eval->add_option("--match-voxels", options.MatchVoxels, "Junction / end match radius floor, voxels (default 2)");
+  eval->add_option("--junction-radii", options.JunctionRadii, "Junction match radius, parent radii (default 2)");
+  eval->add_flag("--verbose", verbose, "Also print a table");
+  CLI11_PARSE(app, argc, argv);
+
+  try
+  {
+    if (*make)
+    {
+      const auto     start = std::chrono::steady_clock::now();
+      TubeTree       tree;
+      MurrayTreeStatistics stats;
+      if (kind == "murray")
+      {
+        MurrayTreeParameters p = murray;
+        p.Seed = seed;
+        p.RootRadius = root;
+        p.MaximumBranches = branches;
+        tree = MakeMurrayTree(p, &stats);
+      }
+      else if (kind == "artery-vein")
+      {
+        ArteryVeinParameters p;
+        p.Gap = gap;
+        tree = MakeArteryVeinPair(p);
+      }
+      else
+      {
+        tree = MakeRightAngleBranch();
+      }
+      const auto grown = std::chrono::steady_clock::now();
+      VoxelizeOptions v;
+      for (unsigned d = 0; d < 3; ++d)
+        v.Spacing[d] = spacing[d];
+      if (rotate)
+        v.Direction = TestRotation();
+      auto mask = Voxelize(tree, v);
+      if (noise > 0.0)
+        mask = AddBoundaryNoise(mask, noise, seed);
+      const auto voxelized = std::chrono::steady_clock::now();
+      auto       writer = itk::ImageFileWriter<MaskImageType>::New();
+      writer->SetInput(mask);
+      writer->SetFileName(prefix + ".nrrd");
+      writer->SetUseCompression(true);
+      writer->Update();
+      std::ofstream truth(prefix + ".truth.json");
+      WriteTubeTreeJSON(truth, tree, kind);
+      std::size_t faces = 0;
+      if (mesh)
+      {
+        const TriangleMesh surface = MakeMarchingCubesMesh(mask);
+        faces = surface.faces.size();
+        auto meshWriter = itk::MeshFileWriter<ITKMeshType>::New();
+        meshWriter->SetInput(ToITKMesh(surface));
+        meshWriter->SetFileName(prefix + ".off");
+        meshWriter->Update();
+      }
+      const auto   done = std::chrono::steady_clock::now();
+      const auto   size = mask->GetBufferedRegion().GetSize();
+      const double seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); }(start, done);
+      std::cout << "kind " << kind << " branches " << tree.GetNumberOfBranches() << " junctions "
+                << tree.GetExpectedNumberOfJunctions() << " endpoints " << tree.GetExpectedNumberOfEndpoints()
+                << " blocked_splits " << stats.BlockedSplits << " min_radius " << tree.GetMinimumRadius()
+                << " max_radius " << tree.GetMaximumRadius() << " length " << tree.GetTotalLength() << " size "
+                << size[0] << "x" << size[1] << "x" << size[2] << " foreground "
+                << static_cast<std::size_t>(std::llround(MaskVolume(mask) / (spacing[0] * spacing[1] * spacing[2])))
+                << " mask_components " << CountConnectedComponents(mask) << " mesh_faces " << faces << " tree_s "
+                << std::chrono::duration<double>(grown - start).count() << " voxelize_s "
+                << std::chrono::duration<double>(voxelized - grown).count() << " total_s " << seconds << std::endl;
+      return 0;
+    }
+    const TubeTree truth = ReadTruth(truthPath);
+    auto           graph = tubevote::ReadCenterlineGraphJSON(graphPath);
+    MaskImageType::Pointer mask;
+    if (!maskPath.empty())
+    {
+      mask = itk::ReadImage<MaskImageType>(maskPath);
+    }
+    const TreeMetrics m = EvaluateTree(*graph, truth, options, mask.GetPointer());
+    std::cout << FormatTreeMetrics(m) << std::endl;
+    if (verbose)
+    {
+      std::cout << FormatTreeMetricsTable(m);
+    }
+  }
+  catch (const std::exception & e)
+  {
+    std::cerr << "tvTreeBench: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}
