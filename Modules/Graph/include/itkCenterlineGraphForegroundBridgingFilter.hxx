@@ -202,10 +202,10 @@ CenterlineGraphForegroundBridgingFilter<TMaskImage>::GenerateData()
       }
       if (!std::isfinite(best))
       {
-        return false;
+        return Search::Visit::Expand;
       }
       contact = d + std::sqrt(best);
-      return true;
+      return Search::Visit::Stop;
     };
     VoxelIndex end{};
     if (voxels.Run(gap, reachesAnotherGroup, end))

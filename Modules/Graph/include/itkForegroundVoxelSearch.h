@@ -186,11 +186,19 @@ public:
     }
   }
 
+  /** What the search does after visiting a voxel. */
+  enum class Visit
+  {
+    Expand, ///< go on through its neighbours
+    Skip,   ///< do not pass through it
+    Stop    ///< end the search here
+  };
+
   /** Runs the search in order of distance up to `limit` mm. `visit(voxel,
-   * distance)` is called once per voxel reached; the search stops when it
-   * returns true, and then returns true with that voxel in `stop`. */
+   * distance)` is called once per voxel reached; when it returns Stop, the
+   * search returns true with that voxel in `stop`. */
   bool
-  Run(double limit, const std::function<bool(const IndexType &, double)> & visit, IndexType & stop)
+  Run(double limit, const std::function<Visit(const IndexType &, double)> & visit, IndexType & stop)
   {
     while (!m_Queue.empty())
     {
@@ -205,10 +213,15 @@ public:
         return false;
       }
       const IndexType index = this->Unlinear(l);
-      if (visit(index, d))
+      const Visit next = visit(index, d);
+      if (next == Visit::Stop)
       {
         stop = index;
         return true;
+      }
+      if (next == Visit::Skip)
+      {
+        continue;
       }
       for (unsigned int k = 0; k < 26; ++k)
       {

@@ -7,6 +7,7 @@
 
 #include "itkAccumulationConfidenceImageFilter.h"
 #include "itkCenterlineGraphCleanupFilter.h"
+#include "itkCenterlineGraphEndpointExtensionFilter.h"
 #include "itkCenterlineGraphForegroundBridgingFilter.h"
 #include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
@@ -24,8 +25,9 @@ namespace itk
  * ConfidenceToCenterlineGraphFilter -> CenterlineGraphForegroundBridgingFilter
  * (only when a foreground mask is set: a segmented volume's mask, so that
  * components the mask connects are joined inside it) ->
- * CenterlineGraphCleanupFilter (when
- * Cleanup is on, the default) -> CenterlineGraphRayRefinementFilter (when
+ * CenterlineGraphCleanupFilter (when Cleanup is on, the default) ->
+ * CenterlineGraphEndpointExtensionFilter (with the mask only: free ends
+ * followed to the end of their tube) -> CenterlineGraphRayRefinementFilter (when
  * Refinement is on, the default; its GridStep is set from the accumulation
  * grid). SetMaximumRadius() / SetAccumulationDistance()
  * set the ray length of both ray-casting steps, so they always agree. Every
@@ -65,6 +67,7 @@ public:
   using GraphFilterType = ConfidenceToCenterlineGraphFilter<FloatImageType, AccumulationImageType, FloatImageType>;
   using MaskImageType = Image<unsigned char, 3>;
   using ForegroundBridgingFilterType = CenterlineGraphForegroundBridgingFilter<MaskImageType>;
+  using EndpointExtensionFilterType = CenterlineGraphEndpointExtensionFilter<MaskImageType>;
   using CleanupFilterType = CenterlineGraphCleanupFilter;
   using RefinementFilterType = CenterlineGraphRayRefinementFilter<TPointSet>;
   using GraphType = CenterlineGraph;
@@ -139,6 +142,11 @@ public:
   {
     return m_ForegroundBridgingFilter;
   }
+  EndpointExtensionFilterType *
+  GetEndpointExtensionFilter()
+  {
+    return m_EndpointExtensionFilter;
+  }
   CleanupFilterType *
   GetCleanupFilter()
   {
@@ -203,6 +211,7 @@ private:
   typename GraphFilterType::Pointer        m_GraphFilter{ GraphFilterType::New() };
   typename ForegroundBridgingFilterType::Pointer m_ForegroundBridgingFilter{ ForegroundBridgingFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
+  typename EndpointExtensionFilterType::Pointer m_EndpointExtensionFilter{ EndpointExtensionFilterType::New() };
   typename RefinementFilterType::Pointer   m_RefinementFilter{ RefinementFilterType::New() };
   bool                                     m_Cleanup{ true };
   bool                                     m_Refinement{ true };

@@ -76,6 +76,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_GraphFilter->GetMTime());
   t = std::max(t, m_ForegroundBridgingFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
+  t = std::max(t, m_EndpointExtensionFilter->GetMTime());
   t = std::max(t, m_RefinementFilter->GetMTime());
   return t;
 }
@@ -133,6 +134,14 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_CleanupFilter->Update();
     extracted = m_CleanupFilter->GetOutput();
   }
+  if (const MaskImageType * mask = this->GetForegroundMask())
+  {
+    m_EndpointExtensionFilter->SetInput(extracted);
+    m_EndpointExtensionFilter->SetMaskImage(mask);
+    m_EndpointExtensionFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    m_EndpointExtensionFilter->Update();
+    extracted = m_EndpointExtensionFilter->GetOutput();
+  }
   if (m_Refinement)
   {
     const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
@@ -168,6 +177,8 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, I
   m_ForegroundBridgingFilter->Print(os, indent.GetNextIndent());
   os << indent << "CleanupFilter:" << std::endl;
   m_CleanupFilter->Print(os, indent.GetNextIndent());
+  os << indent << "EndpointExtensionFilter:" << std::endl;
+  m_EndpointExtensionFilter->Print(os, indent.GetNextIndent());
   os << indent << "RefinementFilter:" << std::endl;
   m_RefinementFilter->Print(os, indent.GetNextIndent());
 }
