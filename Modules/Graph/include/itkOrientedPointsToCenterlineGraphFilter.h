@@ -9,6 +9,8 @@
 #include "itkCenterlineGraphCleanupFilter.h"
 #include "itkCenterlineGraphEndpointExtensionFilter.h"
 #include "itkCenterlineGraphForegroundBridgingFilter.h"
+#include "itkCenterlineGraphForegroundCenteringFilter.h"
+#include "itkCenterlineGraphJunctionPlacementFilter.h"
 #include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkNormalAccumulationImageFilter.h"
@@ -68,6 +70,8 @@ public:
   using MaskImageType = Image<unsigned char, 3>;
   using ForegroundBridgingFilterType = CenterlineGraphForegroundBridgingFilter<MaskImageType>;
   using EndpointExtensionFilterType = CenterlineGraphEndpointExtensionFilter<MaskImageType>;
+  using ForegroundCenteringFilterType = CenterlineGraphForegroundCenteringFilter<MaskImageType>;
+  using JunctionPlacementFilterType = CenterlineGraphJunctionPlacementFilter;
   using CleanupFilterType = CenterlineGraphCleanupFilter;
   using RefinementFilterType = CenterlineGraphRayRefinementFilter<TPointSet>;
   using GraphType = CenterlineGraph;
@@ -147,6 +151,16 @@ public:
   {
     return m_EndpointExtensionFilter;
   }
+  ForegroundCenteringFilterType *
+  GetForegroundCenteringFilter()
+  {
+    return m_ForegroundCenteringFilter;
+  }
+  JunctionPlacementFilterType *
+  GetJunctionPlacementFilter()
+  {
+    return m_JunctionPlacementFilter;
+  }
   CleanupFilterType *
   GetCleanupFilter()
   {
@@ -212,6 +226,8 @@ private:
   typename ForegroundBridgingFilterType::Pointer m_ForegroundBridgingFilter{ ForegroundBridgingFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
   typename EndpointExtensionFilterType::Pointer m_EndpointExtensionFilter{ EndpointExtensionFilterType::New() };
+  typename ForegroundCenteringFilterType::Pointer m_ForegroundCenteringFilter{ ForegroundCenteringFilterType::New() };
+  typename JunctionPlacementFilterType::Pointer m_JunctionPlacementFilter{ JunctionPlacementFilterType::New() };
   typename RefinementFilterType::Pointer   m_RefinementFilter{ RefinementFilterType::New() };
   bool                                     m_Cleanup{ true };
   bool                                     m_Refinement{ true };

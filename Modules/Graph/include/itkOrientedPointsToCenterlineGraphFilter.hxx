@@ -77,6 +77,8 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_ForegroundBridgingFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
   t = std::max(t, m_EndpointExtensionFilter->GetMTime());
+  t = std::max(t, m_ForegroundCenteringFilter->GetMTime());
+  t = std::max(t, m_JunctionPlacementFilter->GetMTime());
   t = std::max(t, m_RefinementFilter->GetMTime());
   return t;
 }
@@ -151,6 +153,22 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_RefinementFilter->SetRayMaxima(m_ConfidenceFilter->GetRayMaximaOutput());
     m_RefinementFilter->Update();
     extracted = m_RefinementFilter->GetOutput();
+  }
+  if (const MaskImageType * mask = this->GetForegroundMask())
+  {
+    m_ForegroundCenteringFilter->SetInput(extracted);
+    m_ForegroundCenteringFilter->SetMaskImage(mask);
+    m_ForegroundCenteringFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    m_ForegroundCenteringFilter->Update();
+    extracted = m_ForegroundCenteringFilter->GetOutput();
+  }
+  if (m_Cleanup)
+  {
+    // Branches centred on a mask give reliable axes (the filter's comment).
+    m_JunctionPlacementFilter->SetMaximumDisplacementFactor(this->GetForegroundMask() ? 1.0 : 0.5);
+    m_JunctionPlacementFilter->SetInput(extracted);
+    m_JunctionPlacementFilter->Update();
+    extracted = m_JunctionPlacementFilter->GetOutput();
   }
   this->GetOutput()->DeepCopy(extracted);
   this->ProcessObject::GetOutput(1)->Graft(m_AccumulationFilter->GetOutput());

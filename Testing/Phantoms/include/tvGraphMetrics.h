@@ -128,6 +128,13 @@ struct TreeMetrics
   double Precision{ 0.0 };
   double Recall{ 0.0 };
   double F1{ 0.0 }; ///< 2 P R / (P + R), 0 when both are 0
+  /** Missed truth samples of the thinnest class (< 1.5 voxels): within 3
+   * voxels of a truth junction, else within 3 voxels of a free end, else
+   * along a branch. */
+  std::array<std::size_t, 3> ThinMisses{ { 0, 0, 0 } };
+  /** Graph samples that match nothing, by where their nearest truth axis
+   * point lies (the same three places). */
+  std::array<std::size_t, 3> FalseSamples{ { 0, 0, 0 } };
   /** Recall per truth radius class (NaN for a class without samples) and
    * the number of truth samples in it. */
   std::array<double, 4>      ClassRecall{ { 0.0, 0.0, 0.0, 0.0 } };

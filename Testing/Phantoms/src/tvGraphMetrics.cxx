@@ -378,10 +378,22 @@ EvaluateTree(const itk::CenterlineGraph & graph,
         samples.push_back(a + (b - a) * (static_cast<double>(i) / static_cast<double>(n)));
     }
     std::size_t matched = 0;
+    const std::vector<AxisNode> nodes = truth.GetNodes();
     for (const auto & p : samples)
     {
       const AxisQuery q = truth.FindClosestAxisPoint(p);
-      matched += q.Distance <= limitOf(q.Point.Radius) ? 1 : 0;
+      const bool      ok = q.Distance <= limitOf(q.Point.Radius);
+      matched += ok ? 1 : 0;
+      if (!ok)
+      {
+        double nearestJunction = std::numeric_limits<double>::infinity(), nearestEnd = nearestJunction;
+        for (const AxisNode & node : nodes)
+        {
+          double & nearest = node.GetDegree() >= 3 ? nearestJunction : nearestEnd;
+          nearest = std::min(nearest, q.Point.Position.EuclideanDistanceTo(node.Position));
+        }
+        ++m.FalseSamples[nearestJunction <= 3.0 * voxel ? 0 : nearestEnd <= 3.0 * voxel ? 1 : 2];
+      }
     }
     m.NumberOfGraphSamples = samples.size();
     m.Precision = static_cast<double>(matched) / static_cast<double>(samples.size());
@@ -401,6 +413,7 @@ EvaluateTree(const itk::CenterlineGraph & graph,
   const SegmentGrid                   grid(std::move(segments), std::max(limitOf(truth.GetMaximumRadius()), 4.0 * voxel));
   std::array<std::size_t, 4>          classRecalled{ { 0, 0, 0, 0 } };
   std::size_t                         recalled = 0;
+  const std::vector<AxisNode>         nodes = truth.GetNodes();
   for (const AxisPoint & s : truth.SampleAxis(m.Step))
   {
     const double rv = s.Radius / voxel;
@@ -408,6 +421,18 @@ EvaluateTree(const itk::CenterlineGraph & graph,
     while (c < 3 && (c < 2 ? rv >= TreeMetrics::ClassBounds[c] : rv > TreeMetrics::ClassBounds[c]))
       ++c;
     const bool found = grid.AnyWithin(s.Position, limitOf(s.Radius));
+    if (!found && c == 0)
+    {
+      // Where the thin class's misses lie: near a junction, near a free end,
+      // or along a branch (3 voxels, Euclidean, from the truth node).
+      double nearestJunction = std::numeric_limits<double>::infinity(), nearestEnd = nearestJunction;
+      for (const AxisNode & node : nodes)
+      {
+        double & nearest = node.GetDegree() >= 3 ? nearestJunction : nearestEnd;
+        nearest = std::min(nearest, s.Position.EuclideanDistanceTo(node.Position));
+      }
+      ++m.ThinMisses[nearestJunction <= 3.0 * voxel ? 0 : nearestEnd <= 3.0 * voxel ? 1 : 2];
+    }
     ++m.NumberOfTruthSamples;
     ++m.ClassSamples[c];
     recalled += found ? 1 : 0;
@@ -538,6 +563,10 @@ FormatTreeMetricsTable(const TreeMetrics & m)
   const char * names[4] = { "  < 1.5    ", "  1.5-2.5  ", "  2.5-4    ", "  > 4      " };
   for (std::size_t c = 0; c < 4; ++c)
     os << names[c] << m.ClassRecall[c] << "  (" << m.ClassSamples[c] << " samples)\n";
+  os << "thin misses: " << m.ThinMisses[0] << " near a junction, " << m.ThinMisses[1] << " near a free end, "
+     << m.ThinMisses[2] << " along branches\n";
+  os << "unmatched graph samples: " << m.FalseSamples[0] << " near a junction, " << m.FalseSamples[1]
+     << " near a free end, " << m.FalseSamples[2] << " along branches (within 3 voxels of the truth node)\n";
   os << "components: graph " << m.Components << ", mask " << m.MaskComponents << "\n";
   os << "junctions: graph " << m.Junctions << " clustered (" << m.JunctionVertices << " vertices), truth "
      << m.TruthJunctions << ", matched " << m.MatchedJunctions << "\n";
