@@ -18,9 +18,13 @@
  *=========================================================================*/
 #include "tvCenterlineGraphIO.h"
 #include "tvGraphMetrics.h"
+#include "tvMaskTools.h"
+#include "tvMurrayTree.h"
+#include "tvVoxelize.h"
 #include "tvTubeTree.h"
 
 #include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -942,6 +946,114 @@ TEST(Determinism, SameJSONAcrossRunsAndThreadCounts)
   ASSERT_FALSE(json[0].empty());
   EXPECT_TRUE(json[1] == json[0]) << "two runs with --threads 2 differ";
   EXPECT_TRUE(json[2] == json[0]) << "--threads 1 and --threads 2 differ";
+}
+
+// ====================================================== vessel trees (issue 19)
+namespace
+{
+/** Writes a tree's mask (0.5 mm voxels, boundary noise p) to `dir`, runs
+ * tubevote with the defaults (--threads as given) and scores the graph. */
+tubevote::testing::TreeMetrics
+RunVesselTree(const TubeTree & tree, double noise, const fs::path & dir, const std::string & threads = "2",
+              itk::CenterlineGraph::Pointer * graph = nullptr)
+{
+  namespace tvt = tubevote::testing;
+  auto mask = tvt::Voxelize(tree, itk::Vector<double, 3>(0.5));
+  if (noise > 0.0)
+    mask = tvt::AddBoundaryNoise(mask, noise, 7);
+  const fs::path input = dir / "tree.nrrd";
+  auto           writer = itk::ImageFileWriter<tvt::MaskImageType>::New();
+  writer->SetInput(mask);
+  writer->SetFileName(input.string());
+  writer->Update();
+  const fs::path out = dir / "out";
+  GoodRun        g = RunGood(input.string(), out, { "--quiet", "--threads", threads });
+  if (graph != nullptr)
+    *graph = g.graph;
+  tvt::TreeMetricOptions options;
+  options.VoxelSize = 0.5;
+  return g.graph ? tvt::EvaluateTree(*g.graph, tree, options, mask.GetPointer()) : tvt::TreeMetrics();
+}
+
+TubeTree
+SmallMurrayTree(std::uint32_t seed)
+{
+  tubevote::testing::MurrayTreeParameters p;
+  p.Seed = seed;
+  p.RootRadius = 2.0; // 4 voxels, tips 1 voxel
+  p.MaximumBranches = 61;
+  return tubevote::testing::MakeMurrayTree(p);
+}
+} // namespace
+
+// Murray's-law trees (root 4 voxels, tips 1 voxel), clean and with boundary
+// noise: the whole tree, one piece, its junctions and ends.
+class VesselTreeCLI : public ::testing::TestWithParam<std::tuple<std::uint32_t, double>>
+{};
+
+TEST_P(VesselTreeCLI, MurrayTreeIsOneAccurateTree)
+{
+  const auto [seed, noise] = GetParam();
+  const TubeTree tree = SmallMurrayTree(seed);
+  const auto     m = RunVesselTree(tree, noise, FreshDir("tree"));
+  SCOPED_TRACE(tubevote::testing::FormatTreeMetrics(m));
+  // Measured (seeds 11, 12; noise 0, 0.3): F1 0.92-0.98, thin recall
+  // 0.84-0.95 (Documentation/Validation.md, vessel trees).
+  EXPECT_GE(m.F1, 0.91);
+  EXPECT_GE(m.ClassRecall[0], 0.82); // radius < 1.5 voxels
+  EXPECT_GE(m.ClassRecall[1], 0.97);
+  EXPECT_GE(m.ClassRecall[2], 0.97);
+  EXPECT_EQ(m.Components, 1u);
+  EXPECT_EQ(m.MaskComponents, 1u);
+  EXPECT_LE(std::abs(static_cast<double>(m.Junctions) - static_cast<double>(m.TruthJunctions)), 2.0);
+  EXPECT_LE(std::abs(static_cast<double>(m.Endpoints) - static_cast<double>(m.TruthEndpoints)), 2.0);
+  EXPECT_GE(m.MatchedJunctions + 4, m.TruthJunctions);
+  EXPECT_GE(m.TipWithin2, 0.8);
+}
+
+INSTANTIATE_TEST_SUITE_P(SeedsAndNoise,
+                         VesselTreeCLI,
+                         ::testing::Combine(::testing::Values(11u, 12u), ::testing::Values(0.0, 0.3)));
+
+TEST(VesselTreeCLI, MurrayTreeDoesNotDependOnTheThreads)
+{
+  const TubeTree                tree = SmallMurrayTree(11);
+  itk::CenterlineGraph::Pointer one, two;
+  RunVesselTree(tree, 0.3, FreshDir("one"), "1", &one);
+  RunVesselTree(tree, 0.3, FreshDir("two"), "2", &two);
+  ASSERT_TRUE(one && two);
+  ASSERT_EQ(one->GetNumberOfVertices(), two->GetNumberOfVertices());
+  for (std::size_t v = 0; v < one->GetNumberOfVertices(); ++v)
+    EXPECT_EQ(one->GetVertex(v).Position, two->GetVertex(v).Position);
+  EXPECT_EQ(one->GetEdges(), two->GetEdges());
+}
+
+TEST(VesselTreeCLI, ArteryBesideVeinStayTwoTrees)
+{
+  for (const double gap : { 0.5, 1.0 }) // one and two voxels of background between the walls
+  {
+    tubevote::testing::ArteryVeinParameters p;
+    p.Gap = gap;
+    const auto m = RunVesselTree(tubevote::testing::MakeArteryVeinPair(p), 0.0, FreshDir("gap" + std::to_string(gap)));
+    SCOPED_TRACE(tubevote::testing::FormatTreeMetrics(m));
+    EXPECT_EQ(m.MaskComponents, 2u);
+    EXPECT_EQ(m.Components, 2u);
+    EXPECT_GE(m.Precision, 0.95);
+    EXPECT_GE(m.Recall, 0.93);
+    EXPECT_EQ(m.MatchedJunctions, m.TruthJunctions);
+  }
+}
+
+TEST(VesselTreeCLI, ThinBranchLeavingAThickTrunkIsJoined)
+{
+  const auto m = RunVesselTree(tubevote::testing::MakeRightAngleBranch(), 0.0, FreshDir("t"));
+  SCOPED_TRACE(tubevote::testing::FormatTreeMetrics(m));
+  EXPECT_EQ(m.Components, 1u);
+  EXPECT_EQ(m.Junctions, 1u);
+  EXPECT_EQ(m.MatchedJunctions, 1u);
+  EXPECT_EQ(m.MatchedEndpoints, 3u);
+  EXPECT_GE(m.ClassRecall[0], 0.95);
+  EXPECT_GE(m.F1, 0.97);
 }
 
 // =========================================================== interruption

@@ -39,8 +39,9 @@ namespace itk
  * whole way lowered its precision from 0.955 to 0.931; half a radius keeps
  * it (0.957). When the branches' vertices were centred on a segmentation
  * (OrientedPointsToCenterlineGraphFilter with a foreground mask), their
- * axes are reliable and 1 is used: on the Murray-tree phantoms the
- * junctions then match the truth's 99 times in 114 instead of 89.
+ * axes are reliable and 4 is used: on the Murray-tree phantoms (seeds 1
+ * and 2, clean and noisy masks) F1 rises from 0.92-0.93 at 1 radius to
+ * 0.95-0.97 (small junctions sit up to two radii downstream of the node).
  * Vertices shared by two junctions' windows take the move of the nearer
  * junction. Every junction is computed from the input positions, so the
  * order of the junctions does not matter.

@@ -165,7 +165,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   if (m_Cleanup)
   {
     // Branches centred on a mask give reliable axes (the filter's comment).
-    m_JunctionPlacementFilter->SetMaximumDisplacementFactor(this->GetForegroundMask() ? 1.0 : 0.5);
+    m_JunctionPlacementFilter->SetMaximumDisplacementFactor(this->GetForegroundMask() ? 4.0 : 0.5);
     m_JunctionPlacementFilter->SetInput(extracted);
     m_JunctionPlacementFilter->Update();
     extracted = m_JunctionPlacementFilter->GetOutput();
