@@ -5,6 +5,7 @@
 #   Utilities/validate.sh [BUILD_DIR] [DATA_DIR]
 #
 # BUILD_DIR (default: build) must hold bin/tubevote and bin/tvCompareCenterline
+# (and bin/tvTreeBench for the vessel-tree phantoms, which need no data)
 # (cmake --build BUILD_DIR --target tubevote tvCompareCenterline).
 # DATA_DIR defaults to <repo>/../shared/data (or $TUBEVOTE_SHARED_DATA).
 # Outputs go to a temporary folder, removed at the end (KEEP=1 keeps it).
@@ -64,5 +65,40 @@ run neuron-10      navis-hemibrain/754534424.ply "--rmax 60 --grid-step 10 --ori
 run airways        chaste-lung-airways/airway_mask_0.5mm.nrrd "--rmax 10 --min-length 20" \
   chaste-lung-airways/TestSubject002MajorAirways.swc "--tolerance 1 --precision-tolerance 1 --min-radius 1" \
   "tolerance 1 r, r_ref >= 1 mm"
+run airways-thin   chaste-lung-airways/airway_mask_0.5mm.nrrd "--rmax 10 --min-length 20" \
+  chaste-lung-airways/TestSubject002MajorAirways.swc "--tolerance 1 --precision-tolerance 1 --max-radius 1" \
+  "tolerance 1 r, r_ref < 1 mm"
 run aorta-levelset vmtk-test-data/aorta-final-levelset.mha "--threshold 0 --inside below --rmax 9" \
   vmtk-test-data/aorta-centerline.vtp "--scale -1 -1 1" "reference RAS -> LPS"
+
+# Vessel-tree phantoms (Documentation/Validation.md, "Vessel and airway
+# trees"): seeded Murray's-law trees at 0.5 mm, 213-229 branches, root 8
+# voxels, tips 1 voxel; made by tvTreeBench (no shared data needed).
+bench="$build/bin/tvTreeBench"
+if [[ -x "$bench" ]]; then
+  printf '\n%-16s %7s %6s %9s %7s %6s %7s %6s %6s %9s %9s %5s\n' phantom seconds f1 precision recall "r<1.5" "1.5-2.5" "2.5-4" ">4" junctions endpoints comp
+  tree() { # name, make options, tubevote options
+    local name=$1 make=$2 options=${3:-} start end line
+    # shellcheck disable=SC2086
+    "$bench" make $make --out "$work/$name" >/dev/null
+    start=$(date +%s.%N)
+    # shellcheck disable=SC2086
+    "$tv" centerline "$work/$name.nrrd" $options ${EXTRA_OPTIONS:-} -q --no-maps -o "$work/$name-out"
+    end=$(date +%s.%N)
+    line=$("$bench" eval --truth "$work/$name.truth.json" --graph "$work/$name-out/centerline.json" --mask "$work/$name.nrrd")
+    get() { awk -v k="$1" '{for (i = 1; i < NF; ++i) if ($i == k) print $(i + 1)}' <<<"$line"; }
+    printf '%-16s %7.1f %6.3f %9.3f %7.3f %6.3f %7.3f %6.3f %6.3f %4s/%-4s %4s/%-4s %2s/%-2s\n' "$name" \
+      "$(awk -v a="$start" -v b="$end" 'BEGIN {print b - a}')" "$(get f1)" "$(get precision)" "$(get recall)" \
+      "$(get recall_lt1.5)" "$(get recall_1.5_2.5)" "$(get recall_2.5_4)" "$(get recall_gt4)" "$(get junctions)" \
+      "$(get truth_junctions)" "$(get endpoints)" "$(get truth_endpoints)" "$(get components)" "$(get mask_components)"
+  }
+  for seed in 1 2; do
+    tree "murray-$seed" "--seed $seed"
+    tree "murray-$seed-noisy" "--seed $seed --noise 0.3"
+    tree "murray-$seed-aniso" "--seed $seed --spacing 0.5 0.5 0.7 --rotate"
+  done
+  tree artery-vein-1vox "--kind artery-vein --gap 0.5"
+  tree artery-vein-2vox "--kind artery-vein --gap 1"
+  tree artery-vein-touch "--kind artery-vein --gap -0.5"
+  tree right-angle "--kind right-angle"
+fi

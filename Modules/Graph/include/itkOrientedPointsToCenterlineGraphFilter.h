@@ -24,15 +24,18 @@ namespace itk
  *
  * A mini-pipeline, in the spirit of CGAL's one-call skeletonization:
  * NormalAccumulationImageFilter -> AccumulationConfidenceImageFilter ->
- * ConfidenceToCenterlineGraphFilter -> CenterlineGraphForegroundBridgingFilter
- * (only when a foreground mask is set: a segmented volume's mask, so that
- * components the mask connects are joined inside it) ->
- * CenterlineGraphCleanupFilter (when Cleanup is on, the default) ->
- * CenterlineGraphEndpointExtensionFilter (with the mask only: free ends
- * followed to the end of their tube) -> CenterlineGraphRayRefinementFilter (when
- * Refinement is on, the default; its GridStep is set from the accumulation
- * grid). SetMaximumRadius() / SetAccumulationDistance()
- * set the ray length of both ray-casting steps, so they always agree. Every
+ * ConfidenceToCenterlineGraphFilter -> then, when Cleanup is on (the
+ * default): [CenterlineGraphForegroundBridgingFilter] ->
+ * CenterlineGraphCleanupFilter -> [CenterlineGraphEndpointExtensionFilter];
+ * CenterlineGraphRayRefinementFilter (when Refinement is on, the default;
+ * its GridStep is set from the accumulation grid); and, with Cleanup,
+ * [CenterlineGraphForegroundCenteringFilter] ->
+ * CenterlineGraphJunctionPlacementFilter (up to 4 junction radii with a
+ * mask, 0.5 without). The steps in brackets run only when a foreground
+ * mask is set (SetForegroundMask: the segmented volume the points came
+ * from), so that components the mask connects are joined inside it, free
+ * ends reach the end of their tube and thin branches are centred on it.
+ * SetMaximumRadius() / SetAccumulationDistance() set the ray length of both ray-casting steps, so they always agree. Every
  * other parameter is set on the step itself, reached through
  * GetAccumulationFilter(), GetConfidenceFilter(), GetGraphFilter(),
  * GetCleanupFilter() and GetRefinementFilter(); a user who needs another wiring can build the same

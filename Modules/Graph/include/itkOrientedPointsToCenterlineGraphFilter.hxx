@@ -122,7 +122,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   m_GraphFilter->Update();
 
   const GraphType * extracted = m_GraphFilter->GetOutput();
-  if (const MaskImageType * mask = this->GetForegroundMask())
+  if (const MaskImageType * mask = m_Cleanup ? this->GetForegroundMask() : nullptr)
   {
     m_ForegroundBridgingFilter->SetInput(extracted);
     m_ForegroundBridgingFilter->SetMaskImage(mask);
@@ -136,7 +136,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_CleanupFilter->Update();
     extracted = m_CleanupFilter->GetOutput();
   }
-  if (const MaskImageType * mask = this->GetForegroundMask())
+  if (const MaskImageType * mask = m_Cleanup ? this->GetForegroundMask() : nullptr)
   {
     m_EndpointExtensionFilter->SetInput(extracted);
     m_EndpointExtensionFilter->SetMaskImage(mask);
@@ -154,7 +154,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_RefinementFilter->Update();
     extracted = m_RefinementFilter->GetOutput();
   }
-  if (const MaskImageType * mask = this->GetForegroundMask())
+  if (const MaskImageType * mask = m_Cleanup ? this->GetForegroundMask() : nullptr)
   {
     m_ForegroundCenteringFilter->SetInput(extracted);
     m_ForegroundCenteringFilter->SetMaskImage(mask);

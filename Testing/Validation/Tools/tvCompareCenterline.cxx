@@ -30,6 +30,7 @@ main(int argc, char * argv[])
   app.add_option("--tolerance", o.Tolerance, "Recall tolerance, in reference radii (default 0.5)");
   app.add_option("--precision-tolerance", o.PrecisionTolerance, "Precision tolerance, in reference radii (default 0.5)");
   app.add_option("--min-radius", o.MinimumRadius, "Recall and radius error over reference radius >= this (mm)");
+  app.add_option("--max-radius", o.MaximumRadius, "... and reference radius < this (mm; default: no limit)");
   app.add_option("--end-allowance", o.EndAllowance, "Beyond-the-end zone at free reference ends, in radii (default 2)");
   app.add_option("--step", o.Step, "Sampling step (default 0.2 x median reference radius)");
   CLI11_PARSE(app, argc, argv);

@@ -219,6 +219,7 @@ struct CompareOptions
   double Tolerance{ 0.5 };          ///< recall: distance <= Tolerance x r_ref
   double PrecisionTolerance{ 0.5 }; ///< precision: distance <= this x r_ref
   double MinimumRadius{ 0.0 };      ///< recall and radius error only over r_ref >= this
+  double MaximumRadius{ std::numeric_limits<double>::infinity() }; ///< ... and r_ref < this
   double EndAllowance{ 2.0 };       ///< beyond-the-end zone, in end radii
   double Step{ 0.0 };               ///< sampling step (mm); 0: 0.2 x median reference radius
   double DedupFactor{ 0.5 };        ///< shared-trunk deduplication distance, in radii
@@ -388,7 +389,7 @@ Compare(const itk::CenterlineGraph & graph, const Reference & ref, const Compare
   std::size_t matched = 0;
   for (const auto & s : kept)
   {
-    if (s.R < o.MinimumRadius)
+    if (s.R < o.MinimumRadius || !(s.R < o.MaximumRadius))
       continue;
     ++c.NumberOfReferenceSamples;
     if (distanceToGraph(s.P) <= o.Tolerance * s.R)
@@ -426,7 +427,7 @@ Compare(const itk::CenterlineGraph & graph, const Reference & ref, const Compare
     const bool ok = n.Distance <= o.PrecisionTolerance * n.Radius;
     if (ok)
       ++good;
-    if (ok && i < gp.size() && n.Radius >= o.MinimumRadius && n.Radius > 0.0)
+    if (ok && i < gp.size() && n.Radius >= o.MinimumRadius && n.Radius < o.MaximumRadius && n.Radius > 0.0)
     {
       const double rel = (gr[i] - n.Radius) / n.Radius;
       radiusErrors.push_back(std::abs(rel));
