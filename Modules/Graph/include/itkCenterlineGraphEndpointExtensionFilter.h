@@ -28,15 +28,17 @@ namespace itk
  *     (|x - u| <= radius(u)) of a vertex u of another branch faces a gap or
  *     a junction, not the end of its tube, and is left as it is;
  *  2. f: the reached voxel farthest along d (ties: nearest the line e + t d,
- *     then lower index), the tip of the tube;
- *  3. the end's radius s: the tube's half-width w(t) at t mm behind f along
- *     d (the largest distance from the line e + t d of the reached voxels in
- *     that slab of width h) is at least t over the length of a round end cap
- *     (w(t) = sqrt(2 r t - t^2) >= t for t <= r) and below t on a tip that
- *     narrows faster than 45 degrees; s is the largest t, in steps of h/2,
- *     with w(t) >= t (0 when f is on the mask's border: a tube cut by the
- *     image edge ends there);
- *  4. the new end q = f - s d; when |q - e| >= h, vertices every h (at most)
+ *     then lower index); the tube's tip is half a voxel (h / 2) beyond it,
+ *     where the mask's surface lies (at f itself when f is on the mask's
+ *     border: a tube cut by the image edge ends there);
+ *  3. the end cap's length s behind the tip: the tube's half-width w(t) at t
+ *     mm behind the tip along d (the largest distance from the line e + t d
+ *     of the reached voxels in that slab of width h, plus h / 2 to the
+ *     surface) is at least t over a round end cap (w(t) = sqrt(2 r t - t^2)
+ *     >= t for t <= r) and below t on a tip that narrows faster than 45
+ *     degrees; s is the largest t, in steps of h/2, with w(t) >= t (0 at the
+ *     image's edge);
+ *  4. the new end q = tip - s d; when |q - e| >= h, vertices every h (at most)
  *     from e to q are added, with e's radius decreasing linearly to
  *     min(s, r) at q, and e's label; nothing else moves.
  * Run it after the spur pruning (a spur's end is no tube end).

@@ -171,10 +171,15 @@ CenterlineGraphEndpointExtensionFilter<TMaskImage>::GenerateData()
     const auto tip = *std::min_element(reached.begin(), reached.end(), [](const auto & a, const auto & b) {
       return std::make_tuple(-std::get<0>(a), std::get<1>(a)) < std::make_tuple(-std::get<0>(b), std::get<1>(b));
     });
-    const double tipAlong = std::get<0>(tip);
-    // s: the length of the round end cap behind f.
+    // The mask's surface lies about half a voxel beyond its outermost voxel
+    // centres, along d and across it (not at the image's edge, where the
+    // tube is cut).
+    const bool   cut = std::get<2>(tip);
+    const double surface = cut ? 0.0 : 0.5 * h;
+    const double tipAlong = std::get<0>(tip) + surface;
+    // s: the length of the round end cap behind the tip.
     double s = 0.0;
-    if (!std::get<2>(tip))
+    if (!cut)
     {
       for (double t = 0.5 * h; t <= tipAlong; t += 0.5 * h)
       {
@@ -186,7 +191,7 @@ CenterlineGraphEndpointExtensionFilter<TMaskImage>::GenerateData()
             width = std::max(width, std::get<1>(v));
           }
         }
-        if (width < t)
+        if (width + surface < t)
         {
           break;
         }
@@ -194,7 +199,7 @@ CenterlineGraphEndpointExtensionFilter<TMaskImage>::GenerateData()
       }
     }
     const double length = tipAlong - s;
-    if (length < h)
+    if (length < 0.25 * h)
     {
       return;
     }
