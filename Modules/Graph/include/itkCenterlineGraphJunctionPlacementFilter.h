@@ -24,14 +24,15 @@ namespace itk
  * neighbours:
  *  1. each branch leaving J is walked to its other node; its *axis* is the
  *     line through the centroid of its vertices at path distance s from J in
- *     [R, R + 3 L] (L the mean edge length of the graph), along the direction
+ *     [W R, W R + 3 L] (W = AxisWindowStart, L the mean edge length of the
+ *     graph), along the direction
  *     from the first to the last of them; at least 2 vertices are needed,
  *     else (a short branch) that branch gives no axis;
  *  2. with at least 2 axes, J moves to the point nearest to them in the
  *     least-squares sense, sum_b |(I - d_b d_b^T)(x - c_b)|^2 + eps |x - J|^2
  *     (eps = 1e-3: two nearly parallel axes leave J where it is along them),
  *     by at most MaximumDisplacementFactor x radius(J);
- *  3. the vertices of each branch at s < R are moved onto its axis (their
+ *  3. the vertices of each branch at s < W R are moved onto its axis (their
  *     projection on it), by at most as much.
  * MaximumDisplacementFactor defaults to 0.5: on curved vessels (the
  * cerebral mesh of Documentation/Validation.md) the extrapolated axes meet
@@ -62,6 +63,10 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(CenterlineGraphJunctionPlacementFilter, CenterlineGraphToCenterlineGraphFilter);
 
+  /** Start of the axis window, in radii R (>= 0). Default 1. */
+  itkSetMacro(AxisWindowStart, double);
+  itkGetConstMacro(AxisWindowStart, double);
+
   /** Largest move of a junction, in its radii (>= 0). Default 0.5. */
   itkSetMacro(MaximumDisplacementFactor, double);
   itkGetConstMacro(MaximumDisplacementFactor, double);
@@ -84,6 +89,7 @@ protected:
   VerifyPreconditions() ITKv5_CONST override;
 
 private:
+  double      m_AxisWindowStart{ 1.0 };
   double      m_MaximumDisplacementFactor{ 0.5 };
   std::size_t m_NumberOfMovedJunctions{ 0 };
   double      m_MedianJunctionDisplacement{ 0.0 };

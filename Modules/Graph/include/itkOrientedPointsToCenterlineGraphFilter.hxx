@@ -166,6 +166,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   {
     // Branches centred on a mask give reliable axes (the filter's comment).
     m_JunctionPlacementFilter->SetMaximumDisplacementFactor(this->GetForegroundMask() ? 4.0 : 0.5);
+    m_JunctionPlacementFilter->SetAxisWindowStart(this->GetForegroundMask() ? 1.5 : 1.0);
     m_JunctionPlacementFilter->SetInput(extracted);
     m_JunctionPlacementFilter->Update();
     extracted = m_JunctionPlacementFilter->GetOutput();

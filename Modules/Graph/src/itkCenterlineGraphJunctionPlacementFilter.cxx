@@ -44,6 +44,10 @@ void
 CenterlineGraphJunctionPlacementFilter::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
+  if (!(m_AxisWindowStart >= 0.0) || !std::isfinite(m_AxisWindowStart))
+  {
+    itkExceptionMacro("AxisWindowStart must be finite and >= 0 (got " << m_AxisWindowStart << ")");
+  }
   if (!(m_MaximumDisplacementFactor >= 0.0) || !std::isfinite(m_MaximumDisplacementFactor))
   {
     itkExceptionMacro("MaximumDisplacementFactor must be finite and >= 0 (got " << m_MaximumDisplacementFactor << ")");
@@ -86,6 +90,7 @@ CenterlineGraphJunctionPlacementFilter::GenerateData()
     {
       radius = std::max(radius, vertices[n].Radius);
     }
+    const double windowStart = m_AxisWindowStart * radius;
     // Each branch: its vertices and their path distance from j, to its other node.
     struct Axis
     {
@@ -102,7 +107,7 @@ CenterlineGraphJunctionPlacementFilter::GenerateData()
       for (;;)
       {
         s += vertices[previous].Position.EuclideanDistanceTo(vertices[current].Position);
-        if (current == j || s > radius + 3.0 * meanEdge)
+        if (current == j || s > windowStart + 3.0 * meanEdge)
         {
           break;
         }
@@ -121,11 +126,11 @@ CenterlineGraphJunctionPlacementFilter::GenerateData()
       {
         // Nodes are not part of a branch's axis; the near part stops at them.
         const bool node = adjacency[w.first].size() != 2;
-        if (w.second >= radius && !node)
+        if (w.second >= windowStart && !node)
         {
           window.push_back(w.first);
         }
-        else if (w.second < radius && !node)
+        else if (w.second < windowStart && !node)
         {
           axis.Near.push_back(w);
         }
@@ -217,7 +222,8 @@ void
 CenterlineGraphJunctionPlacementFilter::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
- os << indent << "MaximumDisplacementFactor: " << m_MaximumDisplacementFactor << std::endl;
+ os << indent << "AxisWindowStart: " << m_AxisWindowStart << std::endl;
+  os << indent << "MaximumDisplacementFactor: " << m_MaximumDisplacementFactor << std::endl;
   os << indent << "NumberOfMovedJunctions: " << m_NumberOfMovedJunctions << std::endl;
   os << indent << "MedianJunctionDisplacement: " << m_MedianJunctionDisplacement << std::endl;
 }
