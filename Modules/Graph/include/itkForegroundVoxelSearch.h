@@ -14,6 +14,7 @@
 #include <functional>
 #include <limits>
 #include <queue>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -28,7 +29,8 @@ namespace TubeVoteDetail
  * CenterlineGraphEndpointExtensionFilter). 26-connected; a step costs its
  * physical length (the mask's spacing; its direction is orthonormal, so it
  * does not change lengths). The box is a sub-region of the mask's buffered
- * region; 5 bytes per box voxel (distance and predecessor).
+ * region; 5 bytes per box voxel (distance and predecessor) up to 16 Mi
+ * voxels, and a hash map of the reached voxels beyond.
  *
  * Hand-written rather than ITK's FastMarchingImageFilter: the callers need
  * the predecessor of each voxel (to trace the path back), the search must
@@ -168,8 +170,10 @@ public:
       m_Dims[k] = static_cast<std::size_t>(std::max<IndexValueType>(0, m_Hi[k] - m_Lo[k] + 1));
     }
     const std::size_t n = m_Dims[0] * m_Dims[1] * m_Dims[2];
-    m_Distance.assign(n, std::numeric_limits<float>::infinity());
-    m_Predecessor.assign(n, Seeded);
+    m_Sparse = n > DenseLimit;
+    m_Distance.assign(m_Sparse ? 0 : n, std::numeric_limits<float>::infinity());
+    m_Predecessor.assign(m_Sparse ? 0 : n, Seeded);
+    m_SparseState.clear();
     m_Queue = Queue();
   }
 
@@ -178,11 +182,10 @@ public:
   AddSeed(const IndexType & i, double distance)
   {
     const std::size_t l = this->Linear(i);
-    if (distance < static_cast<double>(m_Distance[l]))
+    if (distance < static_cast<double>(this->DistanceAt(l)))
     {
-      m_Distance[l] = static_cast<float>(distance);
-      m_Predecessor[l] = Seeded;
-      m_Queue.emplace(static_cast<double>(m_Distance[l]), l);
+      this->Set(l, static_cast<float>(distance), Seeded);
+      m_Queue.emplace(static_cast<double>(this->DistanceAt(l)), l);
     }
   }
 
@@ -204,7 +207,7 @@ public:
     {
       const auto [d, l] = m_Queue.top();
       m_Queue.pop();
-      if (d > static_cast<double>(m_Distance[l]))
+      if (d > static_cast<double>(this->DistanceAt(l)))
       {
         continue; // stale entry
       }
@@ -233,11 +236,10 @@ public:
         }
         const std::size_t nl = this->Linear(n);
         const double      nd = d + m_Lengths[k];
-        if (nd < static_cast<double>(m_Distance[nl]))
+        if (nd < static_cast<double>(this->DistanceAt(nl)))
         {
-          m_Distance[nl] = static_cast<float>(nd);
-          m_Predecessor[nl] = static_cast<std::uint8_t>(k);
-          m_Queue.emplace(static_cast<double>(m_Distance[nl]), nl);
+          this->Set(nl, static_cast<float>(nd), static_cast<std::uint8_t>(k));
+          m_Queue.emplace(static_cast<double>(this->DistanceAt(nl)), nl);
         }
       }
     }
@@ -249,9 +251,9 @@ public:
   TracePath(IndexType end) const
   {
     std::vector<IndexType> path{ end };
-    for (std::size_t l = this->Linear(end); m_Predecessor[l] != Seeded; l = this->Linear(end))
+    for (std::size_t l = this->Linear(end); this->PredecessorAt(l) != Seeded; l = this->Linear(end))
     {
-      const auto & o = m_Offsets[m_Predecessor[l]];
+      const auto & o = m_Offsets[this->PredecessorAt(l)];
       end = { end[0] - o[0], end[1] - o[1], end[2] - o[2] };
       path.push_back(end);
     }
@@ -268,6 +270,42 @@ public:
 
 private:
   static constexpr std::uint8_t Seeded = 26;
+  /** Boxes of more voxels keep the reached voxels in a hash map instead of
+   * dense arrays (16 Mi voxels: 80 MB dense): a search from a large group of
+   * components reaches only the foreground within the gap of its seeds. */
+  static constexpr std::size_t DenseLimit = std::size_t{ 1 } << 24;
+
+  float
+  DistanceAt(std::size_t l) const
+  {
+    if (!m_Sparse)
+    {
+      return m_Distance[l];
+    }
+    const auto it = m_SparseState.find(l);
+    return it == m_SparseState.end() ? std::numeric_limits<float>::infinity() : it->second.first;
+  }
+  std::uint8_t
+  PredecessorAt(std::size_t l) const
+  {
+    if (!m_Sparse)
+    {
+      return m_Predecessor[l];
+    }
+    const auto it = m_SparseState.find(l);
+    return it == m_SparseState.end() ? Seeded : it->second.second;
+  }
+  void
+  Set(std::size_t l, float distance, std::uint8_t predecessor)
+  {
+    if (m_Sparse)
+    {
+      m_SparseState[l] = { distance, predecessor };
+      return;
+    }
+    m_Distance[l] = distance;
+    m_Predecessor[l] = predecessor;
+  }
   using QueueEntry = std::pair<double, std::size_t>;
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>>;
 
@@ -295,6 +333,8 @@ private:
   std::array<std::size_t, 3>           m_Dims{};
   std::vector<float>                   m_Distance;
   std::vector<std::uint8_t>            m_Predecessor;
+  bool                                 m_Sparse{ false };
+  std::unordered_map<std::size_t, std::pair<float, std::uint8_t>> m_SparseState;
   Queue                                m_Queue;
 };
 } // namespace TubeVoteDetail

@@ -242,3 +242,39 @@ TEST(CenterlineGraphForegroundBridgingFilter, BadInputThrows)
   filter->SetMaximumGapLength(std::nan(""));
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
 }
+
+TEST(CenterlineGraphForegroundBridgingFilter, LargeSearchBoxGivesTheSameBridge)
+{
+  // A 300 x 300 x 200 mask (18 Mi voxels): with a 100 mm gap limit the
+  // search box is the whole mask, beyond the dense limit (16 Mi voxels), so
+  // the search keeps its voxels in a hash map; the bridge is the same as
+  // with a 25 mm limit and a dense box.
+  const TubeTree                     tree = TubeTree::MakeCylinder(140.0, 1.0, TubeTree::MakeVector(1, 0, 0));
+  tubevote::testing::VoxelizeOptions options;
+  options.Spacing.Fill(0.5);
+  options.ExplicitGeometry = true;
+  options.Origin = P(-75, -75, -50);
+  options.Size[0] = options.Size[1] = 300;
+  options.Size[2] = 200;
+  const auto mask = tubevote::testing::Voxelize(tree, options);
+  auto       g = GraphType::New();
+  AddChain(g, P(-60, 0, 0), P(-10, 0, 0), 1.5, 1.0);
+  AddChain(g, P(10, 0, 0), P(30, 0, 0), 1.5, 1.0);
+  GraphType::Pointer results[2];
+  const double       gaps[2] = { 25.0, 100.0 };
+  for (int i = 0; i < 2; ++i)
+  {
+    auto filter = FilterType::New();
+    filter->SetMaximumGapLength(gaps[i]);
+    results[i] = Bridge(g, mask, filter);
+    results[i]->DisconnectPipeline();
+    EXPECT_EQ(filter->GetNumberOfBridges(), 1u);
+  }
+  EXPECT_EQ(results[0]->GetNumberOfComponents(), 1u);
+  ASSERT_EQ(results[0]->GetNumberOfVertices(), results[1]->GetNumberOfVertices());
+  for (Id v = 0; v < results[0]->GetNumberOfVertices(); ++v)
+  {
+    EXPECT_EQ(results[0]->GetVertex(v).Position, results[1]->GetVertex(v).Position);
+  }
+  EXPECT_EQ(results[0]->GetEdges(), results[1]->GetEdges());
+}
