@@ -273,6 +273,17 @@ LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReport
     steps.Watch(pca, "PCA normals");
     pca->Update();
     in.points = pca->GetOutput();
+    // A grid finer than the surface's noise resolves the noise, not the
+    // tube: the PCA normals of a densely sampled noisy cloud scatter over
+    // several voxels and the confident voxels fragment (a one-sided branching
+    // tube with 0.2 mm noise sampled every 0.15 mm: 17 components at its
+    // 0.12 mm spacing, one at 0.4 mm). So the default step is at least four
+    // median plane residuals (k = 16 neighbours absorb part of the noise:
+    // 0.2 mm of noise gave a residual of 0.115 mm), but no coarser than
+    // r_max / 6: on a sparse cloud the residual measures the tube's
+    // curvature across the neighbourhood, not noise, and a coarser grid lost
+    // accuracy there (F1 0.87 -> 0.79 at 0.4 mm spacing).
+    in.gridStep = std::max(in.gridStep, std::min(4.0 * pca->GetMedianPlaneResidual(), o.rmax / 6.0));
     in.oriented = false; // the sign of a PCA normal is arbitrary
     if (o.orientation != "auto")
     {
@@ -671,7 +682,8 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
                                  "volumes: default 1.2 x largest inscribed ball)");
   c.add_option("--output-dir,--outputDir,-o", o.outputDir, "Output folder (default: ./<input stem>_tubevote)");
   c.add_option("--grid-step", o.gridStep, "Grid step, mm (default: mean edge length of a mesh, mean "
-                                          "nearest-neighbour spacing of a cloud; volumes use their own grid)");
+                                          "nearest-neighbour spacing of a cloud, coarser on a noisy cloud without normals; volumes use "
+                                          "their own grid)");
   c.add_option("--confidence-threshold,--confidenceThreshold", o.confidenceThreshold, "Centerline voxels have confidence >= T, in [0, 1] (default 0.5)")
     ->check(CLI::Range(0.0, 1.0));
   c.add_option("--min-accumulation", o.minimumAccumulation, "Confidence is 0 where fewer rays cross a voxel (default 3)");

@@ -42,6 +42,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <functional>
 #include <map>
 #include <regex>
@@ -759,30 +760,56 @@ TEST(GoodRun, PointCloudWithNormals)
   ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
 }
 
+/** Copies an x y z nx ny nz cloud to `cloud` as x y z only. */
+void
+StripNormals(const std::string & withNormals, const fs::path & cloud)
+{
+  std::ifstream in(withNormals);
+  std::ofstream o(cloud);
+  std::string   line;
+  o << std::setprecision(10);
+  while (std::getline(in, line))
+  {
+    if (line.empty() || line[0] == '#')
+      continue;
+    std::istringstream s(line);
+    double             x, y, z;
+    s >> x >> y >> z;
+    o << x << " " << y << " " << z << "\n";
+  }
+}
+
 TEST(GoodRun, PointCloudWithoutNormals)
 {
   // x y z only: the normals are estimated (PCA), their sign voted.
   const std::string withNormals = Phantom("ybranch.xyz", { "ybranch" });
   const fs::path    dir = FreshDir("in");
   const fs::path    cloud = dir / "ybranch_xyz_only.xyz";
-  {
-    std::ifstream in(withNormals);
-    std::ofstream o(cloud);
-    std::string   line;
-    while (std::getline(in, line))
-    {
-      if (line.empty() || line[0] == '#')
-        continue;
-      std::istringstream s(line);
-      double             x, y, z;
-      s >> x >> y >> z;
-      o << x << " " << y << " " << z << "\n";
-    }
-  }
+  StripNormals(withNormals, cloud);
   const fs::path out = FreshDir("out");
   const GoodRun  g = RunGood(cloud.string(), out, { "--rmax", "3", "--quiet" });
   ASSERT_TRUE(g.graph);
   ExpectMatchesTruth(*g.graph, YBranch(), 0.85, 0.75);
+}
+
+TEST(GoodRun, DenseNoisyOneSidedCloudIsOneTree)
+{
+  // A one-sided scan of the branching tree (radii 2, 1.4, 1 mm), a point
+  // every 0.15 mm with 0.2 mm of noise, no normals: at its 0.12 mm spacing
+  // the grid resolved the noise (17 components, 57 endpoints); the default
+  // step now follows the noise (0.4 mm here) and the tree comes out whole.
+  const std::string withNormals =
+    Phantom("tree_dense_noisy.xyz", { "tree", "--one-sided", "--noise", "0.2", "--edge", "0.15", "--seed", "5" });
+  const fs::path cloud = FreshDir("in") / "tree_xyz_only.xyz";
+  StripNormals(withNormals, cloud);
+  const fs::path out = FreshDir("out");
+  const GoodRun  g = RunGood(cloud.string(), out, { "--rmax", "2.4", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  EXPECT_EQ(g.graph->GetNumberOfComponents(), 1u);
+  EXPECT_EQ(g.graph->GetJunctions().size(), 3u);
+  EXPECT_EQ(g.graph->GetEndpoints().size(), 5u);
+  EXPECT_GT(NumericParameter(g.meta, "gridStep"), 0.3);
+  ExpectMatchesTruth(*g.graph, TubeTree::MakeBinaryTree(), 0.9, 0.9);
 }
 
 TEST(GoodRun, MaskVolume)

@@ -116,6 +116,11 @@ public:
 
   /** Results of the last update. */
   itkGetConstMacro(NumberOfSkippedPoints, SizeValueType);
+  /** The median, over the points given a normal, of the RMS distance of a
+   * point's neighbours to their least-squares plane (same unit as the
+   * points): the roughness of the sampled surface, its noise on a smooth
+   * one. */
+  itkGetConstMacro(MedianPlaneResidual, double);
   /** True when the last update oriented the normals by the input normals. */
   itkGetConstMacro(OrientedByInputNormals, bool);
   const std::vector<IdentifierType> &
@@ -145,6 +150,7 @@ private:
   bool         m_UseInputNormals{ true };
 
   SizeValueType               m_NumberOfSkippedPoints{ 0 };
+  double                      m_MedianPlaneResidual{ 0.0 };
   bool                        m_OrientedByInputNormals{ false };
   std::vector<IdentifierType> m_PointIds;
 };

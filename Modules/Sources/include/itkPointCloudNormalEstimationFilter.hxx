@@ -86,6 +86,7 @@ PointCloudNormalEstimationFilter<TInputPointSet, TOutputPointSet>::GenerateData(
   const auto *              points = input->GetPoints();
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   m_NumberOfSkippedPoints = 0;
+  m_MedianPlaneResidual = 0.0;
   m_PointIds.clear();
 
   // 1. Flatten coordinates (and orientation hints) in container order.
@@ -144,6 +145,7 @@ PointCloudNormalEstimationFilter<TInputPointSet, TOutputPointSet>::GenerateData(
   const double                          squaredRadius = m_NeighborhoodRadius * m_NeighborhoodRadius;
   const std::size_t                     k = std::min<std::size_t>(m_NumberOfNeighbors, n);
   std::vector<double>                   normals(3 * n, 0.0);
+  std::vector<double>                   residuals(n, 0.0);
   std::vector<unsigned char>            valid(n, 0);
 
   ImageRegion<1> pointRegion;
@@ -251,6 +253,7 @@ PointCloudNormalEstimationFilter<TInputPointSet, TOutputPointSet>::GenerateData(
         {
           normals[3 * i + d] = flip * nrm[d];
         }
+        residuals[i] = std::sqrt(std::max(0.0, values[0]) / static_cast<double>(found));
         valid[i] = 1;
       }
     },
@@ -267,6 +270,18 @@ PointCloudNormalEstimationFilter<TInputPointSet, TOutputPointSet>::GenerateData(
                                      << (useRadius ? ", or fewer than 3 points within NeighborhoodRadius" : "")
                                      << ").");
   }
+  std::vector<double> keptResiduals;
+  keptResiduals.reserve(kept);
+  for (SizeValueType i = 0; i < n; ++i)
+  {
+    if (valid[i])
+    {
+      keptResiduals.push_back(residuals[i]);
+    }
+  }
+  auto middle = keptResiduals.begin() + keptResiduals.size() / 2;
+  std::nth_element(keptResiduals.begin(), middle, keptResiduals.end());
+  m_MedianPlaneResidual = *middle;
   outPoints->Reserve(kept);
   outNormals->Reserve(kept);
   m_PointIds.reserve(kept);
@@ -305,6 +320,7 @@ PointCloudNormalEstimationFilter<TInputPointSet, TOutputPointSet>::PrintSelf(std
   os << indent << "NeighborhoodRadius: " << m_NeighborhoodRadius << std::endl;
   os << indent << "UseInputNormals: " << m_UseInputNormals << std::endl;
   os << indent << "NumberOfSkippedPoints: " << m_NumberOfSkippedPoints << std::endl;
+  os << indent << "MedianPlaneResidual: " << m_MedianPlaneResidual << std::endl;
   os << indent << "OrientedByInputNormals: " << m_OrientedByInputNormals << std::endl;
 }
 

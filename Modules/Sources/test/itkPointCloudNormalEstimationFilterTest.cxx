@@ -219,3 +219,30 @@ TEST(PointCloudNormalEstimationFilter, BadInputsThrow)
     EXPECT_THROW(filter->Update(), itk::ExceptionObject);
   }
 }
+
+TEST(PointCloudNormalEstimationFilter, MedianPlaneResidualMeasuresTheNoise)
+{
+  // A 40 x 40 grid on the plane z = 0 (spacing 0.1), then the same grid with
+  // z = +/- a on a checkerboard: the neighbours' RMS distance to their
+  // fitted plane is 0 and then close to a (the plane fits z = 0 by symmetry).
+  for (const double a : { 0.0, 0.02 })
+  {
+    auto                  cloud = CloudType::New();
+    itk::IdentifierType   id = 0;
+    for (int i = 0; i < 40; ++i)
+    {
+      for (int j = 0; j < 40; ++j)
+      {
+        CloudType::PointType p;
+        p[0] = 0.1F * static_cast<float>(i);
+        p[1] = 0.1F * static_cast<float>(j);
+        p[2] = static_cast<float>((i + j) % 2 == 0 ? a : -a);
+        cloud->SetPoint(id++, p);
+      }
+    }
+    auto filter = FilterType::New();
+    filter->SetInput(cloud);
+    filter->Update();
+    EXPECT_NEAR(filter->GetMedianPlaneResidual(), a, 0.15 * a + 1e-6) << "a = " << a;
+  }
+}
