@@ -77,15 +77,16 @@ run aorta-levelset vmtk-test-data/aorta-final-levelset.mha "--threshold 0 --insi
 bench="$build/bin/tvTreeBench"
 if [[ -x "$bench" ]]; then
   printf '\n%-16s %7s %6s %9s %7s %6s %7s %6s %6s %9s %9s %5s\n' phantom seconds f1 precision recall "r<1.5" "1.5-2.5" "2.5-4" ">4" junctions endpoints comp
-  tree() { # name, make options, tubevote options
-    local name=$1 make=$2 options=${3:-} start end line
+  tree() { # name, make options, tubevote options, eval options
+    local name=$1 make=$2 options=${3:-} evaluation=${4:-} start end line
     # shellcheck disable=SC2086
     "$bench" make $make --out "$work/$name" >/dev/null
     start=$(date +%s.%N)
     # shellcheck disable=SC2086
     "$tv" centerline "$work/$name.nrrd" $options ${EXTRA_OPTIONS:-} -q --no-maps -o "$work/$name-out"
     end=$(date +%s.%N)
-    line=$("$bench" eval --truth "$work/$name.truth.json" --graph "$work/$name-out/centerline.json" --mask "$work/$name.nrrd")
+    # shellcheck disable=SC2086
+    line=$("$bench" eval --truth "$work/$name.truth.json" --graph "$work/$name-out/centerline.json" --mask "$work/$name.nrrd" $evaluation)
     get() { awk -v k="$1" '{for (i = 1; i < NF; ++i) if ($i == k) print $(i + 1)}' <<<"$line"; }
     printf '%-16s %7.1f %6.3f %9.3f %7.3f %6.3f %7.3f %6.3f %6.3f %4s/%-4s %4s/%-4s %2s/%-2s\n' "$name" \
       "$(awk -v a="$start" -v b="$end" 'BEGIN {print b - a}')" "$(get f1)" "$(get precision)" "$(get recall)" \
@@ -101,4 +102,8 @@ if [[ -x "$bench" ]]; then
   tree artery-vein-2vox "--kind artery-vein --gap 1"
   tree artery-vein-touch "--kind artery-vein --gap -0.5"
   tree right-angle "--kind right-angle"
+  tree knots-1mm "--kind knots --spacing 1 1 1" "" "--voxel 1"
+  printf '(knots-1mm: ends within 2 voxels of the pith and the cap: %s)\n' \
+    "$("$bench" eval --truth "$work/knots-1mm.truth.json" --graph "$work/knots-1mm-out/centerline.json" --voxel 1 |
+      awk '{for (i = 1; i < NF; ++i) if ($i == "tip_within2" || $i == "tip_max") printf "%s %s ", $i, $(i + 1)}')"
 fi

@@ -21,6 +21,7 @@
 #include "tvMaskTools.h"
 #include "tvMurrayTree.h"
 #include "tvVoxelize.h"
+#include "tvWoodKnots.h"
 #include "tvTubeTree.h"
 
 #include "itkImageFileReader.h"
@@ -1069,6 +1070,34 @@ TEST(VesselTreeCLI, ArteryBesideVeinStayTwoTrees)
     EXPECT_GE(m.Recall, 0.93);
     EXPECT_EQ(m.MatchedJunctions, m.TruthJunctions);
   }
+}
+
+TEST(VesselTreeCLI, WoodKnotsAreFollowedToThePithAndTheCap)
+{
+  // Twelve knots, cones from 1 mm at the pith to 5-15 mm, in a 1 mm mask
+  // (voxelized at 1 mm below): before the end extension the centerline
+  // stopped up to 4.5 mm short (75 % of the ends within 2 voxels).
+  std::vector<tubevote::testing::WoodKnot> knots;
+  const TubeTree tree = tubevote::testing::MakeWoodKnots(tubevote::testing::WoodKnotsParameters(), knots);
+  namespace tvt = tubevote::testing;
+  const auto     mask = tvt::Voxelize(tree, itk::Vector<double, 3>(1.0));
+  const fs::path dir = FreshDir("knots");
+  auto           writer = itk::ImageFileWriter<tvt::MaskImageType>::New();
+  writer->SetInput(mask);
+  writer->SetFileName((dir / "knots.nrrd").string());
+  writer->Update();
+  const GoodRun g = RunGood((dir / "knots.nrrd").string(), dir / "out", { "--quiet" });
+  ASSERT_TRUE(g.graph);
+  tvt::TreeMetricOptions options;
+  options.VoxelSize = 1.0;
+  const auto m = tvt::EvaluateTree(*g.graph, tree, options, mask.GetPointer());
+  SCOPED_TRACE(tvt::FormatTreeMetrics(m));
+  EXPECT_EQ(m.Components, 12u);
+  EXPECT_EQ(m.Endpoints, 24u);
+  EXPECT_EQ(m.MatchedEndpoints, 24u);
+  EXPECT_DOUBLE_EQ(m.TipWithin2, 1.0);
+  EXPECT_LE(m.TipMax, 2.0);
+  EXPECT_GE(m.F1, 0.98);
 }
 
 TEST(VesselTreeCLI, ThinBranchLeavingAThickTrunkIsJoined)

@@ -5,7 +5,7 @@
  *  tvTreeBench: vessel / airway tree phantoms as files, and the score of a
  *  tubevote centerline on them (issue 19).
  *
- *  tvTreeBench make --kind murray|artery-vein|right-angle --out PREFIX
+ *  tvTreeBench make --kind murray|artery-vein|right-angle|knots --out PREFIX
  *                   [--seed S] [--noise P] [--spacing SX SY SZ] [--rotate]
  *                   [--gap G] [--root R] [--branches N] [--terminal T]
  *                   [--taper F] [--mesh]
@@ -28,6 +28,7 @@
 #include "tvTubeTree.h"
 #include "tvTubeTreeIO.h"
 #include "tvVoxelize.h"
+#include "tvWoodKnots.h"
 
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
@@ -108,8 +109,8 @@ main(int argc, char ** argv)
   std::vector<double> spacing{ 0.5, 0.5, 0.5 };
   bool                rotate = false, mesh = false;
   std::size_t         branches = 300;
-  make->add_option("--kind", kind, "murray, artery-vein or right-angle (default murray)")
-    ->check(CLI::IsMember({ "murray", "artery-vein", "right-angle" }));
+  make->add_option("--kind", kind, "murray, artery-vein, right-angle or knots (default murray)")
+    ->check(CLI::IsMember({ "murray", "artery-vein", "right-angle", "knots" }));
   make->add_option("--out", prefix, "Output prefix")->required();
   make->add_option("--seed", seed, "Random seed of the tree and of the noise (default 1)");
   make->add_option("--noise", noise, "Boundary-noise flip probability on the boundary layer (default 0; try 0.3)");
@@ -158,6 +159,11 @@ main(int argc, char ** argv)
         ArteryVeinParameters p;
         p.Gap = gap;
         tree = MakeArteryVeinPair(p);
+      }
+      else if (kind == "knots")
+      {
+        std::vector<WoodKnot> knots; // 12 cones from the pith, radius 1 mm there, 5-15 mm at the end
+        tree = MakeWoodKnots(WoodKnotsParameters(), knots);
       }
       else
       {
