@@ -47,21 +47,6 @@ using namespace tubevote::testing;
 
 namespace
 {
-/** The rotation used by --rotate: about x, y, z by 0.3, -0.4, 0.5 rad. */
-itk::Matrix<double, 3, 3>
-TestRotation()
-{
-  const double              ax = 0.3, ay = -0.4, az = 0.5;
-  itk::Matrix<double, 3, 3> rx, ry, rz;
-  rx.SetIdentity();
-  ry.SetIdentity();
-  rz.SetIdentity();
-  rx(1, 1) = std::cos(ax), rx(1, 2) = -std::sin(ax), rx(2, 1) = std::sin(ax), rx(2, 2) = std::cos(ax);
-  ry(0, 0) = std::cos(ay), ry(0, 2) = std::sin(ay), ry(2, 0) = -std::sin(ay), ry(2, 2) = std::cos(ay);
-  rz(0, 0) = std::cos(az), rz(0, 1) = -std::sin(az), rz(1, 0) = std::sin(az), rz(1, 1) = std::cos(az);
-  return rz * ry * rx;
-}
-
 /** Reads a PREFIX.truth.json (WriteTubeTreeJSON) back into a TubeTree. */
 TubeTree
 ReadTruth(const std::string & path)
@@ -174,7 +159,7 @@ main(int argc, char ** argv)
       for (unsigned d = 0; d < 3; ++d)
         v.Spacing[d] = spacing[d];
       if (rotate)
-        v.Direction = TestRotation();
+        v.Direction = MakeRotation(0.3, -0.4, 0.5); // --rotate
       auto mask = Voxelize(tree, v);
       if (noise > 0.0)
         mask = AddBoundaryNoise(mask, noise, seed);

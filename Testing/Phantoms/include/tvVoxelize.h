@@ -8,6 +8,8 @@
 #include "itkImage.h"
 #include "tvTubeTree.h"
 
+#include <cmath>
+
 namespace tubevote
 {
 namespace testing
@@ -54,6 +56,21 @@ Voxelize(const TubeTree &                  tree,
          const itk::Vector<double, 3> &    spacing,
          const itk::Matrix<double, 3, 3> & direction = itk::Matrix<double, 3, 3>::GetIdentity(),
          double                            margin = 2.0);
+
+/** The rotation by ax, then ay, then az radians about x, y and z
+ * (Rz Ry Rx): an image direction for rotated-grid phantoms. */
+inline itk::Matrix<double, 3, 3>
+MakeRotation(double ax, double ay, double az)
+{
+  itk::Matrix<double, 3, 3> rx, ry, rz;
+  rx.SetIdentity();
+  ry.SetIdentity();
+  rz.SetIdentity();
+  rx(1, 1) = std::cos(ax), rx(1, 2) = -std::sin(ax), rx(2, 1) = std::sin(ax), rx(2, 2) = std::cos(ax);
+  ry(0, 0) = std::cos(ay), ry(0, 2) = std::sin(ay), ry(2, 0) = -std::sin(ay), ry(2, 2) = std::cos(ay);
+  rz(0, 0) = std::cos(az), rz(0, 1) = -std::sin(az), rz(1, 0) = std::sin(az), rz(1, 1) = std::cos(az);
+  return rz * ry * rx;
+}
 
 /** Number of voxels equal to 1, times the voxel volume (mm^3). */
 double

@@ -35,18 +35,6 @@ P(double x, double y, double z)
   return p;
 }
 
-itk::Matrix<double, 3, 3>
-Rotation(double ax, double ay, double az)
-{
-  itk::Matrix<double, 3, 3> rx, ry, rz;
-  rx.SetIdentity();
-  ry.SetIdentity();
-  rz.SetIdentity();
-  rx(1, 1) = std::cos(ax), rx(1, 2) = -std::sin(ax), rx(2, 1) = std::sin(ax), rx(2, 2) = std::cos(ax);
-  ry(0, 0) = std::cos(ay), ry(0, 2) = std::sin(ay), ry(2, 0) = -std::sin(ay), ry(2, 2) = std::cos(ay);
-  rz(0, 0) = std::cos(az), rz(0, 1) = -std::sin(az), rz(1, 0) = std::sin(az), rz(1, 1) = std::cos(az);
-  return rz * ry * rx;
-}
 } // namespace
 
 // ---------------------------------------------------------------- TubeTree
@@ -500,7 +488,7 @@ TEST(Voxelize, RotatedAnisotropicGridHonoursGeometry)
   spacing[0] = 0.15;
   spacing[1] = 0.25;
   spacing[2] = 0.35;
-  const auto direction = Rotation(0.3, -0.5, 0.8);
+  const auto direction = MakeRotation(0.3, -0.5, 0.8);
   const auto mask = Voxelize(tree, spacing, direction, 1.0);
   EXPECT_NEAR(MaskVolume(mask), expected, 0.03 * expected);
   // Every voxel agrees with the analytic inside test at its physical centre,

@@ -48,18 +48,6 @@ Spacing(double x, double y, double z)
   return s;
 }
 
-itk::Matrix<double, 3, 3>
-Rotation(double ax, double ay, double az)
-{
-  itk::Matrix<double, 3, 3> rx, ry, rz;
-  rx.SetIdentity();
-  ry.SetIdentity();
-  rz.SetIdentity();
-  rx(1, 1) = std::cos(ax), rx(1, 2) = -std::sin(ax), rx(2, 1) = std::sin(ax), rx(2, 2) = std::cos(ax);
-  ry(0, 0) = std::cos(ay), ry(0, 2) = std::sin(ay), ry(2, 0) = -std::sin(ay), ry(2, 2) = std::cos(ay);
-  rz(0, 0) = std::cos(az), rz(0, 1) = -std::sin(az), rz(1, 0) = std::sin(az), rz(1, 1) = std::cos(az);
-  return rz * ry * rx;
-}
 
 Vector3
 Unit(const Vector3 & v)
@@ -295,7 +283,7 @@ TEST(MaskTools, MarchingCubesMeshIsClosedOutwardAndOnTheSurface)
   // A rotated, anisotropic grid: the mesh must be in physical space.
   const TubeTree tree = MakeRightAngleBranch({ 2.0, 16.0, 0.75, 8.0 });
   const auto     spacing = Spacing(0.4, 0.5, 0.6);
-  const auto     mask = Voxelize(tree, spacing, Rotation(0.3, -0.4, 0.5), 1.5);
+  const auto     mask = Voxelize(tree, spacing, MakeRotation(0.3, -0.4, 0.5), 1.5);
   const TriangleMesh mesh = MakeMarchingCubesMesh(mask);
   ASSERT_GT(mesh.faces.size(), 1000u);
   bool consistent = false;
@@ -310,7 +298,7 @@ TEST(MaskTools, MarchingCubesMeshIsClosedOutwardAndOnTheSurface)
   EXPECT_LE(worst, 0.6) << "vertices within a voxel of the true surface";
 
   // A left-handed direction: still wound outward.
-  auto flipped = Rotation(0.0, 0.0, 0.0);
+  auto flipped = MakeRotation(0.0, 0.0, 0.0);
   flipped(0, 0) = -1.0;
   const TriangleMesh mirrored = MakeMarchingCubesMesh(Voxelize(tree, spacing, flipped, 1.5));
   EXPECT_GT(SignedVolume(mirrored), 0.0);
