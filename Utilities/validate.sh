@@ -81,9 +81,11 @@ if [[ -x "$bench" ]]; then
     local name=$1 make=$2 options=${3:-} evaluation=${4:-} start end line
     # shellcheck disable=SC2086
     "$bench" make $make --out "$work/$name" >/dev/null
+    local input="$work/$name.nrrd"
+    [[ "$make" == *--mesh* ]] && input="$work/$name.off" # the mask's marching-cubes surface
     start=$(date +%s.%N)
     # shellcheck disable=SC2086
-    "$tv" centerline "$work/$name.nrrd" $options ${EXTRA_OPTIONS:-} -q --no-maps -o "$work/$name-out"
+    "$tv" centerline "$input" $options ${EXTRA_OPTIONS:-} -q --no-maps -o "$work/$name-out"
     end=$(date +%s.%N)
     # shellcheck disable=SC2086
     line=$("$bench" eval --truth "$work/$name.truth.json" --graph "$work/$name-out/centerline.json" --mask "$work/$name.nrrd" $evaluation)
@@ -97,6 +99,8 @@ if [[ -x "$bench" ]]; then
     tree "murray-$seed" "--seed $seed"
     tree "murray-$seed-noisy" "--seed $seed --noise 0.3"
     tree "murray-$seed-aniso" "--seed $seed --spacing 0.5 0.5 0.7 --rotate"
+    tree "murray-$seed-mesh" "--seed $seed --mesh" "--rmax 4"
+    tree "murray-$seed-mesh-noisy" "--seed $seed --noise 0.3 --mesh" "--rmax 4"
   done
   tree artery-vein-1vox "--kind artery-vein --gap 0.5"
   tree artery-vein-2vox "--kind artery-vein --gap 1"

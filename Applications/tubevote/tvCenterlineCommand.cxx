@@ -26,6 +26,7 @@
 #include "itkImageAlgorithm.h"
 #include "itkRegionOfInterestImageFilter.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
+#include "itkTriangleMeshToInsideMaskImageFilter.h"
 #include "tvBranchLabelMap.h"
 #include "tvBranchTableIO.h"
 #include "tvCenterlineGraphIO.h"
@@ -164,7 +165,7 @@ struct LoadedInput
   double                      gridStep{ 0.0 };
   FloatImage::Pointer         grid;       // volumes only: the input's grid (no pixels)
   FloatImage::Pointer         volume;     // volumes only: the foreground box, as float
-  itk::Image<uint8_t, 3>::Pointer mask;   // volumes only: the foreground (1) on that box plus one voxel
+  itk::Image<uint8_t, 3>::Pointer mask;   // volumes: the foreground (1) on that box plus one voxel; closed meshes: the inside
   double                      automaticRadius{ 0.0 };
   std::vector<std::string>    notes;
 };
@@ -224,6 +225,57 @@ LoadMesh(const std::string & path, const CenterlineOptions & o, double budget, S
                        std::to_string(faces->GetEffectiveSampleSpacing()) + " mm) cast several rays: " +
                        std::to_string(in.points->GetNumberOfPoints()) + " rays in all");
   }
+}
+
+/** Meshes: the inside of a closed surface as a mask on a grid of step h,
+ * for the mask steps of the graph (bridging, tip extension, centering).
+ * None (with a note saying why) when the surface has a border (an open end
+ * or a hole gives no reliable inside), when the mask would not fit in the
+ * memory left, or when the oriented normals do not point into it (the
+ * surface is, e.g., the inner wall of a pipe). */
+itk::Image<uint8_t, 3>::Pointer
+MeshInsideMask(const TriangleMeshType & mesh, const PointSet & points, double h, double bytesLeft,
+               std::vector<std::string> & notes)
+{
+  using Filter = itk::TriangleMeshToInsideMaskImageFilter<TriangleMeshType, itk::Image<uint8_t, 3>>;
+  if (!Filter::IsClosed(&mesh))
+    return nullptr;
+  auto inside = Filter::New();
+  inside->SetInput(&mesh);
+  inside->SetSpacing(h);
+  const auto   size = inside->ComputeOutputSize();
+  const double voxels = static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]);
+  if (!(voxels <= bytesLeft))
+  {
+    notes.push_back("closed surface: its inside mask (" + std::to_string(static_cast<long long>(voxels / 1e6)) +
+                    " MB) exceeds the memory budget left, so the mask steps are skipped");
+    return nullptr;
+  }
+  inside->Update();
+  auto mask = inside->GetOutput();
+  // The inward normals must point into the inside: sample one grid step in.
+  std::size_t agree = 0, total = 0;
+  for (auto it = points.GetPoints()->Begin(); it != points.GetPoints()->End(); ++it)
+  {
+    const auto &          n = points.GetPointData()->ElementAt(it.Index());
+    itk::Point<double, 3> q;
+    for (int k = 0; k < 3; ++k)
+      q[k] = static_cast<double>(it.Value()[k]) + h * static_cast<double>(n[k]);
+    itk::Index<3> idx;
+    if (mask->TransformPhysicalPointToIndex(q, idx))
+      agree += mask->GetPixel(idx) != 0;
+    ++total;
+  }
+  if (inside->GetNumberOfOddRows() > 0 || 4 * agree < 3 * total)
+  {
+    notes.push_back("closed surface, but its inside does not match the inward normals (" +
+                    std::to_string(total > 0 ? (100 * agree) / total : 0) + " % agree): the mask steps are skipped");
+    return nullptr;
+  }
+  const auto s = mask->GetLargestPossibleRegion().GetSize();
+  notes.push_back("closed surface: its inside (" + std::to_string(s[0]) + " x " + std::to_string(s[1]) + " x " +
+                  std::to_string(s[2]) + " voxels) guides the bridging, tip extension and centering");
+  return mask;
 }
 
 void
@@ -1023,6 +1075,17 @@ RunCenterline(const CenterlineOptions & o)
   {
     // Components that the segmentation connects are joined inside it.
     vote->SetForegroundMask(in.mask);
+  }
+  if (kind == InputKind::Mesh && !o.noCleanup)
+  {
+    // A closed surface bounds an inside, which then plays the segmentation's
+    // part in the mask steps (Validation.md, "Vessel and airway trees").
+    in.mask = MeshInsideMask(*in.mesh, *points, h, budget - estimatedPeak, in.notes);
+    if (in.mask)
+    {
+      estimatedPeak += static_cast<double>(in.mask->GetLargestPossibleRegion().GetNumberOfPixels());
+      vote->SetForegroundMask(in.mask);
+    }
   }
   auto * cleanup = vote->GetCleanupFilter();
   cleanup->SetSpurLengthFactor(o.spurFactor);

@@ -26,6 +26,8 @@
 
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
+#include "itkMeshFileWriter.h"
+#include "tvTriangleMesh.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -1042,6 +1044,41 @@ TEST_P(VesselTreeCLI, MurrayTreeIsOneAccurateTree)
 INSTANTIATE_TEST_SUITE_P(SeedsAndNoise,
                          VesselTreeCLI,
                          ::testing::Combine(::testing::Values(11u, 12u), ::testing::Values(0.0, 0.3)));
+
+// The marching-cubes surface of the same trees (a closed mesh; --rmax the
+// root radius): its inside is rasterised and plays the mask's part, so the
+// mesh gives the whole tree in one piece too.
+TEST_P(VesselTreeCLI, MurrayTreeMeshIsOneAccurateTree)
+{
+  namespace tvt = tubevote::testing;
+  const auto [seed, noise] = GetParam();
+  const TubeTree tree = SmallMurrayTree(seed);
+  auto           mask = tvt::Voxelize(tree, itk::Vector<double, 3>(0.5));
+  if (noise > 0.0)
+    mask = tvt::AddBoundaryNoise(mask, noise, 7);
+  const fs::path dir = FreshDir("mesh");
+  const fs::path input = dir / "tree.off";
+  auto           writer = itk::MeshFileWriter<tvt::ITKMeshType>::New();
+  writer->SetInput(tvt::ToITKMesh(tvt::MakeMarchingCubesMesh(mask)));
+  writer->SetFileName(input.string());
+  writer->Update();
+  const GoodRun g = RunGood(input.string(), dir / "out", { "--rmax", "2", "--quiet" });
+  ASSERT_TRUE(g.graph);
+  tvt::TreeMetricOptions options;
+  options.VoxelSize = 0.5;
+  const auto m = tvt::EvaluateTree(*g.graph, tree, options, mask.GetPointer());
+  SCOPED_TRACE(tvt::FormatTreeMetrics(m));
+  // Measured (seeds 11, 12; noise 0, 0.3): F1 0.95-0.99, thin recall
+  // 0.91-0.99. Without the inside mask, the 229-branch tree's surface gave
+  // F1 0.86 and thin recall 0.69 (Documentation/Validation.md).
+  EXPECT_GE(m.F1, 0.93);
+  EXPECT_GE(m.ClassRecall[0], 0.85);
+  EXPECT_GE(m.ClassRecall[2], 0.97);
+  EXPECT_EQ(m.Components, 1u);
+  EXPECT_LE(std::abs(static_cast<double>(m.Junctions) - static_cast<double>(m.TruthJunctions)), 2.0);
+  EXPECT_LE(std::abs(static_cast<double>(m.Endpoints) - static_cast<double>(m.TruthEndpoints)), 2.0);
+  EXPECT_GE(m.TipWithin2, 0.8);
+}
 
 TEST(VesselTreeCLI, MurrayTreeDoesNotDependOnTheThreads)
 {
