@@ -63,6 +63,9 @@ public:
   /** Spur length limit, in junction radii. Default 2. */
   itkSetMacro(SpurLengthFactor, double);
   itkGetConstMacro(SpurLengthFactor, double);
+  /** Spur length floor, mm (CenterlineGraphSpurPruningFilter). Default 0. */
+  itkSetMacro(MinimumSpurLength, double);
+  itkGetConstMacro(MinimumSpurLength, double);
   /** Junction merge distance, in radii. Default 1. */
   itkSetMacro(MergeDistanceFactor, double);
   itkGetConstMacro(MergeDistanceFactor, double);
@@ -100,6 +103,7 @@ private:
   bool         m_BridgeGaps{ true };
   bool         m_Smooth{ true };
   double       m_SpurLengthFactor{ 2.0 };
+  double       m_MinimumSpurLength{ 0.0 };
   double       m_MergeDistanceFactor{ 1.0 };
   double       m_MaximumGapFactor{ 4.0 };
   double       m_MaximumGapAngle{ 45.0 };

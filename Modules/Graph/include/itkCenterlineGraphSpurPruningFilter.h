@@ -14,7 +14,7 @@ namespace itk
  *
  * A terminal branch runs from an endpoint (degree 1) to a junction (degree
  * >= 3). It is a spur when its length is shorter than SpurLengthFactor times
- * the radius of its junction vertex. The spur's vertices are removed, except
+ * the radius of its junction vertex, or than MinimumSpurLength. The spur's vertices are removed, except
  * the junction. At one junction the spurs go shortest first (ties: lower branch
  * index in CenterlineGraph::GetBranches() order), and never below degree 2, so a
  * component always keeps at least one branch (a junction with only short arms
@@ -51,6 +51,12 @@ public:
   itkSetMacro(SpurLengthFactor, double);
   itkGetConstMacro(SpurLengthFactor, double);
 
+  /** A terminal branch shorter than this is removed whatever the junction's
+   * radius (mm, >= 0): a floor in voxels, where radii of a voxel or less make
+   * the factor's limit finer than the grid. Default: 0. */
+  itkSetMacro(MinimumSpurLength, double);
+  itkGetConstMacro(MinimumSpurLength, double);
+
   /** Maximum number of prune passes (>= 1). Default: 10. */
   itkSetMacro(MaximumNumberOfIterations, unsigned int);
   itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
@@ -78,6 +84,7 @@ private:
   PruneOnce(GraphType * graph) const;
 
   double       m_SpurLengthFactor{ 2.0 };
+  double       m_MinimumSpurLength{ 0.0 };
   unsigned int m_MaximumNumberOfIterations{ 10 };
   std::size_t  m_NumberOfPrunedBranches{ 0 };
   unsigned int m_NumberOfIterations{ 0 };

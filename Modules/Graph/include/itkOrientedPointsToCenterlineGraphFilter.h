@@ -7,6 +7,7 @@
 
 #include "itkAccumulationConfidenceImageFilter.h"
 #include "itkCenterlineGraphCleanupFilter.h"
+#include "itkCenterlineGraphBranchRecoveryFilter.h"
 #include "itkCenterlineGraphEndpointExtensionFilter.h"
 #include "itkCenterlineGraphForegroundBridgingFilter.h"
 #include "itkCenterlineGraphForegroundCenteringFilter.h"
@@ -26,15 +27,18 @@ namespace itk
  * NormalAccumulationImageFilter -> AccumulationConfidenceImageFilter ->
  * ConfidenceToCenterlineGraphFilter -> then, when Cleanup is on (the
  * default): [CenterlineGraphForegroundBridgingFilter] ->
- * CenterlineGraphCleanupFilter -> [CenterlineGraphEndpointExtensionFilter];
+ * CenterlineGraphCleanupFilter -> [CenterlineGraphEndpointExtensionFilter ->
+ * CenterlineGraphBranchRecoveryFilter];
  * CenterlineGraphRayRefinementFilter (when Refinement is on, the default;
  * its GridStep is set from the accumulation grid); and, with Cleanup,
  * [CenterlineGraphForegroundCenteringFilter] ->
  * CenterlineGraphJunctionPlacementFilter (up to 4 junction radii with a
  * mask, 0.5 without). The steps in brackets run only when a foreground
  * mask is set (SetForegroundMask: the segmented volume the points came
- * from), so that components the mask connects are joined inside it, free
- * ends reach the end of their tube and thin branches are centred on it.
+ * from, or the inside of a closed surface), so that components the mask
+ * connects are joined inside it, free ends reach the end of their tube,
+ * branches the vote missed are traced from the uncovered surface points, and
+ * thin branches are centred on it.
  * SetMaximumRadius() / SetAccumulationDistance() set the ray length of both ray-casting steps, so they always agree. Every
  * other parameter is set on the step itself, reached through
  * GetAccumulationFilter(), GetConfidenceFilter(), GetGraphFilter(),
@@ -73,6 +77,7 @@ public:
   using MaskImageType = Image<unsigned char, 3>;
   using ForegroundBridgingFilterType = CenterlineGraphForegroundBridgingFilter<MaskImageType>;
   using EndpointExtensionFilterType = CenterlineGraphEndpointExtensionFilter<MaskImageType>;
+  using BranchRecoveryFilterType = CenterlineGraphBranchRecoveryFilter<MaskImageType, PointSetType>;
   using ForegroundCenteringFilterType = CenterlineGraphForegroundCenteringFilter<MaskImageType>;
   using JunctionPlacementFilterType = CenterlineGraphJunctionPlacementFilter;
   using CleanupFilterType = CenterlineGraphCleanupFilter;
@@ -154,6 +159,11 @@ public:
   {
     return m_EndpointExtensionFilter;
   }
+  BranchRecoveryFilterType *
+  GetBranchRecoveryFilter()
+  {
+    return m_BranchRecoveryFilter;
+  }
   ForegroundCenteringFilterType *
   GetForegroundCenteringFilter()
   {
@@ -229,6 +239,7 @@ private:
   typename ForegroundBridgingFilterType::Pointer m_ForegroundBridgingFilter{ ForegroundBridgingFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
   typename EndpointExtensionFilterType::Pointer m_EndpointExtensionFilter{ EndpointExtensionFilterType::New() };
+  typename BranchRecoveryFilterType::Pointer m_BranchRecoveryFilter{ BranchRecoveryFilterType::New() };
   typename ForegroundCenteringFilterType::Pointer m_ForegroundCenteringFilter{ ForegroundCenteringFilterType::New() };
   typename JunctionPlacementFilterType::Pointer m_JunctionPlacementFilter{ JunctionPlacementFilterType::New() };
   typename RefinementFilterType::Pointer   m_RefinementFilter{ RefinementFilterType::New() };

@@ -77,6 +77,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_ForegroundBridgingFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
   t = std::max(t, m_EndpointExtensionFilter->GetMTime());
+  t = std::max(t, m_BranchRecoveryFilter->GetMTime());
   t = std::max(t, m_ForegroundCenteringFilter->GetMTime());
   t = std::max(t, m_JunctionPlacementFilter->GetMTime());
   t = std::max(t, m_RefinementFilter->GetMTime());
@@ -132,6 +133,13 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   }
   if (m_Cleanup)
   {
+    // With a mask, tips are extended to their ends and missed branches are
+    // traced afterwards: a terminal branch shorter than 3 voxels is a fork
+    // of a thin tip (the factor's limit, 2 junction radii, is finer than the
+    // grid on 1-voxel branches) and goes.
+    const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
+    m_CleanupFilter->SetMinimumSpurLength(
+      this->GetForegroundMask() ? 3.0 * *std::max_element(spacing.Begin(), spacing.End()) : 0.0);
     m_CleanupFilter->SetInput(extracted);
     m_CleanupFilter->Update();
     extracted = m_CleanupFilter->GetOutput();
@@ -143,6 +151,12 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_EndpointExtensionFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
     m_EndpointExtensionFilter->Update();
     extracted = m_EndpointExtensionFilter->GetOutput();
+    m_BranchRecoveryFilter->SetInput(extracted);
+    m_BranchRecoveryFilter->SetMaskImage(mask);
+    m_BranchRecoveryFilter->SetSurfacePoints(points);
+    m_BranchRecoveryFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    m_BranchRecoveryFilter->Update();
+    extracted = m_BranchRecoveryFilter->GetOutput();
   }
   if (m_Refinement)
   {
@@ -198,6 +212,8 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, I
   m_CleanupFilter->Print(os, indent.GetNextIndent());
   os << indent << "EndpointExtensionFilter:" << std::endl;
   m_EndpointExtensionFilter->Print(os, indent.GetNextIndent());
+  os << indent << "BranchRecoveryFilter:" << std::endl;
+  m_BranchRecoveryFilter->Print(os, indent.GetNextIndent());
   os << indent << "RefinementFilter:" << std::endl;
   m_RefinementFilter->Print(os, indent.GetNextIndent());
 }

@@ -27,6 +27,7 @@ CenterlineGraphCleanupFilter::GenerateData()
   auto prune = [&]() {
     auto step = CenterlineGraphSpurPruningFilter::New();
     step->SetSpurLengthFactor(m_SpurLengthFactor);
+    step->SetMinimumSpurLength(m_MinimumSpurLength);
     run(step);
     m_NumberOfPrunedBranches += step->GetNumberOfPrunedBranches();
   };

@@ -19,6 +19,10 @@ CenterlineGraphSpurPruningFilter::VerifyPreconditions() ITKv5_CONST
   {
     itkExceptionMacro("SpurLengthFactor must be finite and >= 0, got " << m_SpurLengthFactor << ".");
   }
+  if (!(m_MinimumSpurLength >= 0.0) || !std::isfinite(m_MinimumSpurLength))
+  {
+    itkExceptionMacro("MinimumSpurLength must be finite and >= 0, got " << m_MinimumSpurLength << ".");
+  }
   if (m_MaximumNumberOfIterations < 1)
   {
     itkExceptionMacro("MaximumNumberOfIterations must be >= 1, got " << m_MaximumNumberOfIterations << ".");
@@ -54,7 +58,7 @@ CenterlineGraphSpurPruningFilter::PruneOnce(GraphType * graph) const
       continue;
     }
     const double length = graph->GetPathLength(branch);
-    if (length < m_SpurLengthFactor * graph->GetVertex(junction).Radius)
+    if (length < std::max(m_SpurLengthFactor * graph->GetVertex(junction).Radius, m_MinimumSpurLength))
     {
       spursAtJunction[junction].emplace_back(length, b);
     }
@@ -118,6 +122,7 @@ CenterlineGraphSpurPruningFilter::PrintSelf(std::ostream & os, Indent indent) co
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "SpurLengthFactor: " << m_SpurLengthFactor << std::endl;
+  os << indent << "MinimumSpurLength: " << m_MinimumSpurLength << std::endl;
   os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations << std::endl;
   os << indent << "NumberOfPrunedBranches: " << m_NumberOfPrunedBranches << std::endl;
   os << indent << "NumberOfIterations: " << m_NumberOfIterations << std::endl;

@@ -244,3 +244,28 @@ TEST(CenterlineGraphSpurPruningFilter, BadInputThrows)
   filter->SetMaximumNumberOfIterations(0);
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
 }
+
+// The floor in mm prunes a short arm whatever the junction's radius: a 1.2
+// mm arm at a junction of radius 0.3 stays with the factor alone (limit
+// 0.6 mm) and goes with a 1.5 mm floor; a 2 mm arm stays.
+TEST(CenterlineGraphSpurPruningFilter, MinimumLengthIsAFloor)
+{
+  auto g = GraphType::New();
+  for (int i = 0; i <= 20; ++i)
+  {
+    AddPoint(g, i, 0, 0.3);
+    if (i > 0)
+      g->AddEdge(i - 1, i);
+  }
+  AddSideChain(g, 5, 3, 0.4);  // 1.2 mm
+  AddSideChain(g, 14, 4, 0.5); // 2.0 mm
+  auto filter = FilterType::New();
+  EXPECT_EQ(RunFilter(g, filter)->GetJunctions().size(), 2u);
+  filter->SetMinimumSpurLength(1.5);
+  const auto out = RunFilter(g, filter);
+  EXPECT_EQ(out->GetJunctions().size(), 1u);
+  EXPECT_EQ(filter->GetNumberOfPrunedBranches(), 1u);
+  EXPECT_EQ(out->GetNumberOfVertices(), g->GetNumberOfVertices() - 3);
+  filter->SetMinimumSpurLength(-1.0);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+}
