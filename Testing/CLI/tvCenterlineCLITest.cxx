@@ -1027,18 +1027,20 @@ TEST_P(VesselTreeCLI, MurrayTreeIsOneAccurateTree)
   const TubeTree tree = SmallMurrayTree(seed);
   const auto     m = RunVesselTree(tree, noise, FreshDir("tree"));
   SCOPED_TRACE(tubevote::testing::FormatTreeMetrics(m));
-  // Measured (seeds 11, 12; noise 0, 0.3): F1 0.92-0.98, thin recall
-  // 0.84-0.95 (Documentation/Validation.md, vessel trees).
-  EXPECT_GE(m.F1, 0.91);
-  EXPECT_GE(m.ClassRecall[0], 0.82); // radius < 1.5 voxels
+  // Measured (seeds 11, 12; noise 0, 0.3): F1 0.949-0.993, thin recall
+  // 0.92-0.99, at most one truth junction unmatched; the recall floors are
+  // issue 19's, its F1 floor (0.95) holds on the 229-branch trees of
+  // Documentation/Validation.md, this 61-branch tree is thinner overall.
+  EXPECT_GE(m.F1, 0.94);
+  EXPECT_GE(m.ClassRecall[0], 0.90); // radius < 1.5 voxels
   EXPECT_GE(m.ClassRecall[1], 0.97);
   EXPECT_GE(m.ClassRecall[2], 0.97);
   EXPECT_EQ(m.Components, 1u);
   EXPECT_EQ(m.MaskComponents, 1u);
   EXPECT_LE(std::abs(static_cast<double>(m.Junctions) - static_cast<double>(m.TruthJunctions)), 2.0);
   EXPECT_LE(std::abs(static_cast<double>(m.Endpoints) - static_cast<double>(m.TruthEndpoints)), 2.0);
-  EXPECT_GE(m.MatchedJunctions + 4, m.TruthJunctions);
-  EXPECT_GE(m.TipWithin2, 0.8);
+  EXPECT_GE(m.MatchedJunctions + 1, m.TruthJunctions);
+  EXPECT_GE(m.TipWithin2, 0.9);
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedsAndNoise,
