@@ -11,7 +11,7 @@ cmake_minimum_required(VERSION 3.16)
 # ITK's HDF5 configuration needs the C language enabled.
 project(TubeVote VERSION 0.1.0 LANGUAGES C CXX)
 
-set(TubeVote_MODULE_DIRS Core Sources Graph IO)
+set(TubeVote_MODULE_DIRS Core Sources Graph Pipeline IO)
 
 if(ITK_SOURCE_DIR)
   # Inside an ITK source tree: the ITK-only template modules form one ITK
@@ -85,6 +85,7 @@ endif()
 add_subdirectory(Modules/Core)
 add_subdirectory(Modules/Sources)
 add_subdirectory(Modules/Graph)
+add_subdirectory(Modules/Pipeline)
 add_subdirectory(Testing)
 
 if(TubeVote_BUILD_APPLICATIONS)

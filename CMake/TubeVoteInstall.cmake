@@ -7,7 +7,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(TubeVote_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/TubeVote)
-set(_tv_modules Core Sources Graph)
+set(_tv_modules Core Sources Graph Pipeline)
 if(TARGET TubeVoteIO)
   list(APPEND _tv_modules IO)
 endif()

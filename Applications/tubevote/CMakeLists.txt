@@ -1,4 +1,4 @@
-# The tubevote command line: CLI11 over the TubeVote filters and IO.
+# The tubevote command line: CLI11 over the TubeVote pipeline (RunPipeline) and IO.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 configure_file(tvVersion.h.in ${CMAKE_CURRENT_BINARY_DIR}/tvVersion.h @ONLY)
@@ -12,7 +12,7 @@ foreach(_source IN LISTS _render_sources)
 endforeach()
 add_executable(tubevote ${tubevote_sources})
 target_include_directories(tubevote PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tubevote PRIVATE TubeVoteIO TubeVoteGraph TubeVoteSources TubeVoteCore
+target_link_libraries(tubevote PRIVATE TubeVotePipeline TubeVoteIO TubeVoteGraph TubeVoteSources TubeVoteCore
   CLI11::CLI11 nlohmann_json::nlohmann_json ${TubeVote_VTK_IO_LIBRARIES} ${ITK_LIBRARIES} ${CMAKE_DL_LIBS})
 vtk_module_autoinit(TARGETS tubevote MODULES ${TubeVote_VTK_IO_LIBRARIES})
 
@@ -23,7 +23,7 @@ set_target_properties(tubevote-render PROPERTIES
   OUTPUT_NAME tubevote-render
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/tubevote)
 target_include_directories(tubevote-render PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tubevote-render PRIVATE TubeVoteIO TubeVoteGraph TubeVoteSources TubeVoteCore
+target_link_libraries(tubevote-render PRIVATE TubeVotePipeline TubeVoteIO TubeVoteGraph TubeVoteSources TubeVoteCore
   ${VTK_LIBRARIES} ${ITK_LIBRARIES})
 vtk_module_autoinit(TARGETS tubevote-render MODULES ${VTK_LIBRARIES})
 # tvHeadless.cxx checks the X display itself (VTK's X11 render window aborts without one).

@@ -30,7 +30,7 @@ gtest_discover_tests(tvCenterlineCLITest
 # directly.
 add_executable(tvForegroundBoxTest tvForegroundBoxTest.cxx)
 target_include_directories(tvForegroundBoxTest PRIVATE ${PROJECT_SOURCE_DIR}/Applications/tubevote)
-target_link_libraries(tvForegroundBoxTest PRIVATE TubeVoteGraph ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
+target_link_libraries(tvForegroundBoxTest PRIVATE TubeVotePipeline TubeVoteGraph ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tvForegroundBoxTest
   TEST_PREFIX "CLI."
   DISCOVERY_TIMEOUT 120

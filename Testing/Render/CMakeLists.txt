@@ -5,7 +5,7 @@
 set(_app ${PROJECT_SOURCE_DIR}/Applications/tubevote)
 add_executable(tvRenderTest tvRenderTest.cxx ${_app}/tvRender.cxx ${_app}/tvRenderOptions.cxx ${_app}/tvHeadless.cxx)
 target_include_directories(tvRenderTest PRIVATE ${_app})
-target_link_libraries(tvRenderTest PRIVATE TubeVoteIO TubeVoteTesting TubeVoteGraph
+target_link_libraries(tvRenderTest PRIVATE TubeVotePipeline TubeVoteIO TubeVoteTesting TubeVoteGraph
   ${VTK_LIBRARIES} ${ITK_LIBRARIES} X11::X11 GTest::gtest GTest::gtest_main)
 vtk_module_autoinit(TARGETS tvRenderTest MODULES ${VTK_LIBRARIES})
 # Under the sanitizers, Mesa's software OpenGL (dlopen'ed, then unloaded, so

@@ -1,8 +1,10 @@
 // Links against an installed TubeVote: accumulates the inward rays of a ring
-// of points around the z axis, and builds a two-edge CenterlineGraph.
+// of points around the z axis, builds a two-edge CenterlineGraph, and asks the
+// pipeline library (TubeVote::Pipeline) for its step count.
 #include "itkCenterlineGraph.h"
 #include "itkNormalAccumulationImageFilter.h"
 #include "itkMinimumMaximumImageCalculator.h"
+#include "tvPipeline.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -53,7 +55,11 @@ main()
   std::cout << "max accumulation " << range->GetMaximum() << ", graph length " << graph->GetTotalLength()
             << " mm, " << graph->GetBranches().size() << " branch" << std::endl;
   // Every ray crosses the axis voxel; the graph is one 4 mm branch.
+  // The pipeline library is installed and linked: a mesh run with the
+  // defaults has 9 steps (face normals ... refinement).
+  const std::size_t steps = tubevote::PipelineStepCount(tubevote::PipelineInputKind::Mesh, tubevote::PipelineParameters());
+  std::cout << "pipeline steps " << steps << std::endl;
   const bool ok = range->GetMaximum() >= 30 && std::abs(graph->GetTotalLength() - 4.0) < 1e-9 &&
-                  graph->GetBranches().size() == 1;
+                  graph->GetBranches().size() == 1 && steps == 9;
   return ok ? EXIT_SUCCESS : EXIT_FAILURE;
 }

@@ -19,7 +19,7 @@ namespace tubevote
  * "mesh.off: face 12 references vertex 99 but the mesh has 40 vertices".
  * The command line prints it as is and exits with a failure code.
  *
- * \ingroup TubeVoteIO
+ * \ingroup TubeVoteCore
  */
 class InputError : public std::runtime_error
 {

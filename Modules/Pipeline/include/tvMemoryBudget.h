@@ -1,0 +1,71 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef tvMemoryBudget_h
+#define tvMemoryBudget_h
+
+#include <cstddef>
+
+namespace tubevote
+{
+/** \brief The memory model of a run (issue 6): what the vote, the maps and
+ * the graph will need, checked against a budget before the vote.
+ *
+ * RunPipeline calls CheckMemoryBudget() once the grid is known. The
+ * functions are free so that a front end can also ask for the default
+ * budget or an estimate on its own.
+ *
+ * \sa RunPipeline
+ * \ingroup TubeVotePipeline
+ */
+
+/** Default memory budget: 3/4 of the physical memory, bytes (8 GiB when the
+ * system does not say). */
+double
+DefaultMemoryBudget();
+
+/** Resident memory of this process now and its peak so far, bytes (Linux
+ * /proc/self/status VmRSS and VmHWM; 0 where unavailable). Image buffers
+ * released to itk::LazyZeroImageContainer's cache count as free. */
+void
+ResidentBytes(double & current, double & peak);
+
+/** Voxels of the graph's dilation ball, as ConfidenceToCenterlineGraphFilter
+ * paints them (GetDilationOffsets) for `distance` mm on a grid of `spacing`
+ * mm; for a ball over 64 voxels in radius along an axis, its volume in
+ * voxels instead of a count over 129^3 offsets or more. */
+double
+BallVoxels(const double spacing[3], double distance);
+
+/** Peak-memory estimate of the rest of the run, checked against the budget
+ * before the vote. What is still to come:
+ * - the four maps of the full grid (accumulation, votes, confidence, radius:
+ *   4 B each), 16 B per grid voxel, alive until the end. The last three are
+ *   resident only where rays have their maxima (small lazy pages), mostly a
+ *   small part, but all of it for a dense input: counted in full, so that
+ *   the estimate stays an upper bound;
+ * - the graph's lists over its dilated set (offsets, components, centre
+ *   flags, the fast marching's neighbours, times, labels and heap, levels and
+ *   regions): about 64 B per voxel of the set. No image of the crop is
+ *   allocated (SparseFaceComponents, SparseFastMarching). The set is the
+ *   balls of the dilation around the centerline voxels, which line the
+ *   axes: a tube of radius r has about 2 pi r / h surface points per grid
+ *   step of its axis, so with r = r_max / 2 and an axis 4 voxels thick
+ *   there are about 4 h points / (pi r_max) centerline voxels; at most one
+ *   per point (each ray has one maximum), and the set at most the crop (the
+ *   centerline box plus the dilation);
+ * - per point: two copies of its ray maximum (16 B each), its thickness and
+ *   the thickness model: ~96 B;
+ * - extraBytes: what the caller adds at the peak (the command line: one map
+ *   pasted into the full input grid at a time, for the maps asked for in
+ *   formats other than NRRD).
+ * `grid` and `crop` are voxel counts per axis, `step` the grid step (mm).
+ * Added to the resident size now; the peak so far is a lower bound. Throws
+ * UsageError naming the bytes needed and the budget. Returns the estimate. */
+double
+CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels, double rmax,
+                  std::size_t numberOfPoints, double extraBytes, double budget, double step);
+} // namespace tubevote
+
+#endif

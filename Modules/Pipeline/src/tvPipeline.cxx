@@ -1,0 +1,463 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *  RunPipeline: the one run that every front end calls (tvPipeline.h).
+ *=========================================================================*/
+#include "tvPipeline.h"
+
+#include "itkMultiThreaderBase.h"
+#include "itkNormalOrientationVoteFilter.h"
+#include "itkOrientedPointSetNormalSmoothingFilter.h"
+#include "itkOrientedPointsToCenterlineGraphFilter.h"
+#include "tvInputError.h"
+#include "tvMemoryBudget.h"
+#include "tvPipelineSources.h"
+#include "tvPipelineSteps.h"
+#include "tvUsageError.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tubevote
+{
+namespace
+{
+using PointSet = itk::OrientedPointSet3;
+using VoteFilter = itk::OrientedPointsToCenterlineGraphFilter<PointSet>;
+
+bool
+VotesOrientation(const PipelineParameters & p)
+{
+  return p.orientation == NormalOrientation::Auto || p.orientation == NormalOrientation::Winding;
+}
+
+/** ITK's global thread counts for the run, restored after it. */
+class ScopedThreadCount
+{
+public:
+  explicit ScopedThreadCount(unsigned threads)
+    : m_Set(threads > 0)
+  {
+    if (!m_Set)
+      return;
+    m_Default = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+    m_Maximum = itk::MultiThreaderBase::GetGlobalMaximumNumberOfThreads();
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+    itk::MultiThreaderBase::SetGlobalMaximumNumberOfThreads(threads);
+  }
+  ~ScopedThreadCount()
+  {
+    if (!m_Set)
+      return;
+    itk::MultiThreaderBase::SetGlobalMaximumNumberOfThreads(m_Maximum);
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(m_Default);
+  }
+  ScopedThreadCount(const ScopedThreadCount &) = delete;
+  ScopedThreadCount &
+  operator=(const ScopedThreadCount &) = delete;
+
+private:
+  bool                    m_Set;
+  itk::ThreadIdType       m_Default{ 0 };
+  itk::ThreadIdType       m_Maximum{ 0 };
+};
+
+/** Memory check of meshes and clouds: the accumulation grid of the points'
+ * box (as NormalAccumulationImageFilter derives it) and the graph crop. */
+double
+CheckPointsMemory(const PointSet * points, double rmax, double h, double dilation, double budget)
+{
+  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], static_cast<double>(it.Value()[k]));
+      hi[k] = std::max(hi[k], static_cast<double>(it.Value()[k]));
+    }
+  }
+  double grid[3], crop[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    grid[k] = std::ceil((hi[k] - lo[k] + 2.0 * (1.2 * rmax + h)) / h) + 1.0;
+    crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilation + h)) / h) + 1.0;
+  }
+  const double spacing[3] = { h, h, h };
+  return CheckMemoryBudget(grid, crop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(), 0.0, budget, h);
+}
+
+/** Volumes: the accumulation on the image's own grid, cropped to the points
+ * plus the ray length; then the memory check. Returns the estimate. */
+double
+SetVolumeGrid(VoteFilter::AccumulationFilterType * accumulation, const VolumeImageType * inputGrid,
+              const PointSet * points, double rmax, double h, double dilation, double extraBytes, double budget)
+{
+  const double dacc = accumulation->GetEffectiveAccumulationDistance();
+  const auto   region = inputGrid->GetLargestPossibleRegion();
+  itk::Index<3> lo, hi;
+  lo.Fill(itk::NumericTraits<itk::IndexValueType>::max());
+  hi.Fill(itk::NumericTraits<itk::IndexValueType>::NonpositiveMin());
+  for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
+  {
+    itk::Point<double, 3> p;
+    for (int k = 0; k < 3; ++k)
+      p[k] = it.Value()[k];
+    itk::Index<3> idx;
+    inputGrid->TransformPhysicalPointToIndex(p, idx);
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], idx[k]);
+      hi[k] = std::max(hi[k], idx[k]);
+    }
+  }
+  itk::ImageRegion<3> crop;
+  for (int k = 0; k < 3; ++k)
+  {
+    const auto margin = static_cast<itk::IndexValueType>(std::ceil(dacc / inputGrid->GetSpacing()[k])) + 1;
+    const auto first = std::max(lo[k] - margin, region.GetIndex()[k]);
+    const auto last =
+      std::min(hi[k] + margin, region.GetIndex()[k] + static_cast<itk::IndexValueType>(region.GetSize()[k]) - 1);
+    crop.SetIndex(k, first);
+    crop.SetSize(k, static_cast<itk::SizeValueType>(std::max<itk::IndexValueType>(last - first + 1, 1)));
+  }
+  itk::Point<double, 3> origin;
+  inputGrid->TransformIndexToPhysicalPoint(crop.GetIndex(), origin);
+  accumulation->SetSpacing(inputGrid->GetSpacing());
+  accumulation->SetDirection(inputGrid->GetDirection());
+  accumulation->SetOrigin(origin);
+  accumulation->SetSize(crop.GetSize());
+  double grid[3], graphCrop[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    grid[k] = static_cast<double>(crop.GetSize()[k]);
+    graphCrop[k] = std::min(grid[k], static_cast<double>(hi[k] - lo[k] + 1) +
+                                       2.0 * (std::ceil(dilation / inputGrid->GetSpacing()[k]) + 1.0));
+  }
+  const double spacing[3] = { inputGrid->GetSpacing()[0], inputGrid->GetSpacing()[1], inputGrid->GetSpacing()[2] };
+  return CheckMemoryBudget(grid, graphCrop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(),
+                           extraBytes, budget, h);
+}
+
+/** Automatic orientation: bidirectional accumulation, then the vote. */
+PointSet::Pointer
+VoteOrientation(const PointSet * points, const OrientedInput & in, double rmax, double h, double budget,
+                PipelineSteps & steps)
+{
+  using Accumulation = itk::NormalAccumulationImageFilter<PointSet>;
+  auto both = Accumulation::New();
+  both->SetInput(points);
+  both->SetMaximumRadius(rmax);
+  Accumulation::SpacingType spacing;
+  spacing.Fill(h);
+  both->SetSpacing(spacing);
+  both->SetBidirectional(true);
+  both->SetMaximumNumberOfBytes(budget / 4.0);
+  steps.Watch(both, "orientation rays");
+  auto vote = itk::NormalOrientationVoteFilter<PointSet>::New();
+  vote->SetInput(points);
+  vote->SetAccumulationImage(both->GetOutput());
+  vote->SetMaximumRadius(rmax);
+  vote->SetPatchIds(in.patches); // empty unless winding: every point decides alone
+  steps.Watch(vote, "orientation vote");
+  vote->Update();
+  PointSet::Pointer out = vote->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+/** Per face (meshes: area-weighted over its rays that found a maximum) or
+ * per point: the distance to the ray maximum, NaN without one. */
+std::vector<float>
+Thickness(const VoteFilter::ConfidenceFilterType::RayMaximumContainer & maxima, const OrientedInput & in,
+          PipelineInputKind kind)
+{
+  if (kind == PipelineInputKind::Mesh)
+  {
+    std::vector<double> sum(in.numberOfFaces, 0.0);
+    std::vector<double> weight(in.numberOfFaces, 0.0);
+    for (std::size_t i = 0; i < maxima.size() && i < in.faceIds.size(); ++i)
+    {
+      if (maxima[i].Offset >= 0 && in.faceIds[i] < sum.size())
+      {
+        sum[in.faceIds[i]] += in.weights[i] * maxima[i].Distance;
+        weight[in.faceIds[i]] += in.weights[i];
+      }
+    }
+    std::vector<float> thickness(in.numberOfFaces, std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t f = 0; f < thickness.size(); ++f)
+    {
+      if (weight[f] > 0.0)
+        thickness[f] = static_cast<float>(sum[f] / weight[f]);
+    }
+    return thickness;
+  }
+  std::vector<float> thickness(maxima.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < maxima.size(); ++i)
+  {
+    if (maxima[i].Offset >= 0)
+      thickness[i] = maxima[i].Distance;
+  }
+  return thickness;
+}
+
+/** A copy of `graph` with every vertex Label set to `label`. */
+itk::CenterlineGraph::Pointer
+TagLabel(const itk::CenterlineGraph & graph, int label)
+{
+  auto tagged = itk::CenterlineGraph::New();
+  tagged->DeepCopy(&graph);
+  for (std::size_t v = 0; v < tagged->GetNumberOfVertices(); ++v)
+  {
+    auto vertex = tagged->GetVertex(v);
+    vertex.Label = label;
+    tagged->SetVertex(v, vertex);
+  }
+  return tagged;
+}
+} // namespace
+
+ForegroundRule
+MakeForegroundRule(const PipelineParameters & p)
+{
+  ForegroundRule rule;
+  if (!std::isnan(p.threshold))
+  {
+    rule.mode = ForegroundRule::Mode::Threshold;
+    rule.threshold = p.threshold;
+    rule.insideBelow = p.insideBelow;
+  }
+  else if (!std::isnan(p.label))
+  {
+    rule.mode = ForegroundRule::Mode::Label;
+    rule.label = static_cast<float>(p.label);
+  }
+  return rule;
+}
+
+void
+VerifyPipelineParameters(const PipelineParameters & p)
+{
+  if (p.rmax < 0.0 || !std::isfinite(p.rmax))
+  {
+    throw UsageError("--rmax must be a positive radius in mm, got " + std::to_string(p.rmax));
+  }
+  if (p.gridStep < 0.0 || !std::isfinite(p.gridStep))
+  {
+    throw UsageError("--grid-step must be positive, got " + std::to_string(p.gridStep));
+  }
+  if (!std::isfinite(p.sampleSpacing))
+  {
+    throw UsageError("--sample-spacing must be a distance in mm (0: one ray per face), got " +
+                     std::to_string(p.sampleSpacing));
+  }
+  if (!(p.confidenceThreshold >= 0.0 && p.confidenceThreshold <= 1.0))
+  {
+    throw UsageError("--confidence-threshold must be in [0, 1], got " + std::to_string(p.confidenceThreshold));
+  }
+}
+
+std::size_t
+PipelineStepCount(PipelineInputKind kind, const PipelineParameters & p)
+{
+  // Normals, accumulation, confidence, graph, clean-up, refinement; then
+  // per kind: the r_max estimate, or orientation (2) and smoothing.
+  std::size_t steps = (p.cleanup ? 4 : 3) + (p.refinement ? 1 : 0) + 1;
+  if (kind == PipelineInputKind::Volume)
+    steps += p.rmax > 0.0 ? 0 : 1;
+  else
+    steps += (VotesOrientation(p) || kind == PipelineInputKind::PointCloud ? 2 : 0) + 1;
+  return steps;
+}
+
+PipelineResult
+RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineMonitor * monitor)
+{
+  VerifyPipelineParameters(p);
+  if (input.kind != PipelineInputKind::Volume && !(p.rmax > 0.0))
+  {
+    throw UsageError("--rmax R (the largest tube radius, mm) is required for meshes and point clouds");
+  }
+  const ScopedThreadCount threads(p.threads);
+  const double            budget = p.memoryBudget > 0.0 ? p.memoryBudget : DefaultMemoryBudget();
+  PipelineSteps           steps(monitor, PipelineStepCount(input.kind, p));
+  const PipelineInputKind kind = input.kind;
+
+  // The input as oriented points.
+  OrientedInput in;
+  if (kind == PipelineInputKind::Mesh)
+  {
+    if (!input.mesh)
+      throw InputError(input.name, "no mesh given");
+    in = MeshToPoints(input, p, budget, steps);
+  }
+  else if (kind == PipelineInputKind::PointCloud)
+  {
+    if (!input.points)
+      throw InputError(input.name, "no point cloud given");
+    in = CloudToPoints(input, p, steps);
+  }
+  else
+  {
+    if (!input.volume || !input.grid)
+      throw InputError(input.name, "no volume given");
+    in = VolumeToPoints(input, p, steps);
+  }
+
+  // Defaults that need the input.
+  const double rmax = p.rmax > 0.0 ? p.rmax : in.automaticRadius;
+  if (!(rmax > 0.0))
+  {
+    throw InputError(input.name, "cannot estimate r_max: the foreground has no interior");
+  }
+  double h = p.gridStep > 0.0 ? p.gridStep : in.gridStep;
+  if (kind == PipelineInputKind::Volume)
+  {
+    // Volumes vote on their own grid.
+    const auto & spacing = input.volume->GetSpacing();
+    h = std::max({ spacing[0], spacing[1], spacing[2] });
+  }
+  if (!(h > 0.0) || !std::isfinite(h))
+  {
+    throw InputError(input.name, "cannot derive a grid step (all points coincide?)");
+  }
+  if (rmax > 1e4 * h)
+  {
+    throw UsageError("--rmax " + std::to_string(rmax) + " mm is absurd for a grid step of " + std::to_string(h) +
+                     " mm (over 10000 voxels): check the units");
+  }
+  const double dilationDistance = p.dilation > 0.0 ? p.dilation : 2.0 * h;
+  double       estimatedPeak = 0.0;
+  if (kind != PipelineInputKind::Volume)
+  {
+    estimatedPeak = CheckPointsMemory(in.points, rmax, h, dilationDistance, budget);
+  }
+
+  // Orientation, then smoothing (meshes and clouds with given normals).
+  PointSet::Pointer points = in.points;
+  if (!in.oriented)
+  {
+    points = VoteOrientation(points, in, rmax, h, budget, steps);
+  }
+  // Default radius: 2 grid steps, but at least r_max / 10. On a fine mesh of
+  // a noisy scan (sectionS0.1: 0.21 mm edges, r_max 8 mm) 2 edges are too
+  // few, and the rays from the bumps converge into short sub-surface pieces
+  // that break the axis; a tenth of the largest radius smooths the bumps
+  // without rounding off the tube (Validation.md, case 3).
+  const double smoothing = p.normalSmoothing >= 0.0 ? p.normalSmoothing : std::max(2.0 * h, 0.1 * rmax);
+  const bool   smooths = kind == PipelineInputKind::Mesh || (kind == PipelineInputKind::PointCloud && in.givenNormals);
+  if (smoothing > 0.0 && smooths)
+  {
+    auto smooth = itk::OrientedPointSetNormalSmoothingFilter<PointSet>::New();
+    smooth->SetInput(points);
+    smooth->SetNormalSmoothingRadius(smoothing);
+    smooth->SetWeights(in.weights);
+    steps.Watch(smooth, "normal smoothing");
+    smooth->Update();
+    points = smooth->GetOutput();
+    points->DisconnectPipeline();
+  }
+  steps.ThrowIfAborted();
+
+  // The vote.
+  auto vote = VoteFilter::New();
+  vote->SetInput(points);
+  vote->SetMaximumRadius(rmax);
+  auto * accumulation = vote->GetAccumulationFilter();
+  accumulation->SetMaximumNumberOfBytes(budget / 4.0);
+  if (kind == PipelineInputKind::Volume)
+  {
+    estimatedPeak =
+      SetVolumeGrid(accumulation, input.grid, points, rmax, h, dilationDistance, p.extraPeakBytes, budget);
+  }
+  else
+  {
+    VoteFilter::AccumulationFilterType::SpacingType spacing;
+    spacing.Fill(h);
+    accumulation->SetSpacing(spacing);
+  }
+  vote->GetConfidenceFilter()->SetMinimumAccumulation(p.minimumAccumulation);
+  auto * graph = vote->GetGraphFilter();
+  graph->SetConfidenceThreshold(p.confidenceThreshold);
+  graph->SetDilationDistance(p.dilation);
+  graph->SetGeodesicInterval(p.geodesicInterval);
+  graph->SetStartRule(p.startRule == GraphStartRule::MaximumRadius
+                        ? VoteFilter::GraphFilterType::StartRuleEnum::MaximumRadius
+                        : VoteFilter::GraphFilterType::StartRuleEnum::MaximumAccumulation);
+  vote->SetCleanup(p.cleanup);
+  if (in.mask && p.cleanup)
+  {
+    // Components that the foreground connects are joined inside it.
+    vote->SetForegroundMask(in.mask);
+  }
+  auto * cleanup = vote->GetCleanupFilter();
+  cleanup->SetSpurLengthFactor(p.spurFactor);
+  cleanup->SetMaximumGapFactor(p.gapFactor);
+  cleanup->SetMaximumGapAngle(p.gapAngle);
+  cleanup->SetMinimumComponentLength(p.minLength);
+  steps.Watch(accumulation, "accumulation");
+  steps.Watch(vote->GetConfidenceFilter(), "confidence");
+  steps.Watch(graph, "geodesic graph");
+  steps.Watch(cleanup, "clean-up");
+  vote->SetRefinement(p.refinement);
+  auto * refinement = vote->GetRefinementFilter();
+  if (p.refinement)
+    steps.Watch(refinement, "refinement");
+  // The maps are final once the confidence has run.
+  PipelineMaps maps;
+  vote->GetConfidenceFilter()->AddObserver(itk::EndEvent(), [&](const itk::EventObject &) {
+    maps.accumulation = vote->GetAccumulationFilter()->GetOutput();
+    maps.confidence = vote->GetConfidenceFilter()->GetConfidenceOutput();
+    maps.radius = vote->GetConfidenceFilter()->GetRadiusOutput();
+    maps.votedRegion = vote->GetConfidenceFilter()->GetVotedRegion();
+    if (monitor)
+      monitor->SetMaps(maps);
+  });
+  vote->Update();
+
+  PipelineResult result;
+  itk::CenterlineGraph::Pointer output = vote->GetOutput();
+  // A label: every vertex carries it (the Label of the outputs; issue 8).
+  if (kind == PipelineInputKind::Volume && !std::isnan(p.label) && std::isnan(p.threshold))
+    result.graph = TagLabel(*output, static_cast<int>(std::lround(p.label)));
+  else
+    result.graph = output;
+  if (p.keepMaps)
+    result.maps = maps;
+  result.points = points;
+  result.thickness = Thickness(vote->GetRayMaxima(), in, kind);
+  result.branches = itk::MeasureBranches(result.graph, p.referenceAxis);
+  result.components = itk::SummarizeComponents(result.graph);
+
+  PipelineSummary & s = result.summary;
+  s.kind = kind;
+  s.numberOfPoints = points->GetNumberOfPoints();
+  s.gridStep = h;
+  s.rmax = rmax;
+  s.rmaxEstimated = !(p.rmax > 0.0);
+  s.accumulationDistance = accumulation->GetEffectiveAccumulationDistance();
+  s.normalSmoothing = smooths ? smoothing : 0.0;
+  s.sampleSpacing = in.sampleSpacing;
+  s.dilation = graph->GetEffectiveDilationDistance();
+  s.geodesicInterval = graph->GetEffectiveGeodesicInterval();
+  s.gridSize = vote->GetAccumulationOutput()->GetLargestPossibleRegion().GetSize();
+  s.centerlineVoxels = graph->GetNumberOfCenterlineVoxels();
+  s.minimumComponentSize = graph->GetMinimumComponentSize();
+  s.maximumNumberOfComponents = graph->GetMaximumNumberOfComponents();
+  s.componentsExtracted = graph->GetNumberOfComponents();
+  s.componentsDroppedBySize = graph->GetNumberOfDroppedComponents();
+  s.componentsDroppedByLength = p.cleanup ? cleanup->GetNumberOfDroppedComponents() : 0;
+  s.gapsBridged = p.cleanup ? cleanup->GetNumberOfBridges() : 0;
+  s.spursPruned = cleanup->GetNumberOfPrunedBranches();
+  s.junctionsMerged = cleanup->GetNumberOfMergedJunctions();
+  s.foregroundMask = vote->GetForegroundMask() != nullptr;
+  s.foregroundBridges = s.foregroundMask ? vote->GetForegroundBridgingFilter()->GetNumberOfBridges() : 0;
+  s.verticesMoved = refinement->GetNumberOfMovedVertices();
+  s.medianDisplacement = refinement->GetMedianDisplacement();
+  s.estimatedPeakBytes = estimatedPeak;
+  s.memoryBudget = budget;
+  s.notes = in.notes;
+  s.stepTimes = steps.GetTimes();
+  return result;
+}
+} // namespace tubevote

@@ -1,0 +1,54 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef tvPipelineSources_h
+#define tvPipelineSources_h
+
+#include "tvPipeline.h"
+#include "tvPipelineSteps.h"
+
+namespace tubevote
+{
+/** \brief The input as oriented points (internal to RunPipeline), plus what
+ * the later steps need.
+ *
+ * `mask`: the foreground that the graph is joined along, centred in and
+ * extended to (OrientedPointsToCenterlineGraphFilter::SetForegroundMask);
+ * set for volumes. Meshes: where an inside mask of a closed mesh would be
+ * set (MeshToPoints), and nothing else changes.
+ *
+ * \ingroup TubeVotePipeline
+ */
+struct OrientedInput
+{
+  itk::OrientedPointSet3::Pointer  points;           // normals of any sign unless `oriented`
+  bool                             oriented{ false };
+  bool                             givenNormals{ false }; // clouds: normals came with the input
+  std::vector<itk::IdentifierType> faceIds;          // meshes: the face of each point
+  std::vector<double>              weights;          // meshes: face areas, for the normal smoothing
+  std::vector<itk::IdentifierType> patches;          // meshes: winding patch of each point (--orientation winding)
+  std::size_t                      numberOfFaces{ 0 };
+  double                           sampleSpacing{ 0.0 }; // meshes: the face sampling in use
+  double                           gridStep{ 0.0 };      // the default grid step
+  ForegroundMaskImageType::Pointer mask;
+  double                           automaticRadius{ 0.0 }; // volumes without r_max
+  std::vector<std::string>         notes;
+};
+
+/** Face normals (and samples) of a triangle mesh. `budget`: bytes. */
+OrientedInput
+MeshToPoints(const PipelineInput & input, const PipelineParameters & p, double budget, PipelineSteps & steps);
+
+/** A point cloud: its normals (flipped inward unless told), or PCA normals
+ * and the noise-aware default grid step. */
+OrientedInput
+CloudToPoints(const PipelineInput & input, const PipelineParameters & p, PipelineSteps & steps);
+
+/** A volume's foreground box: boundary points with gradient normals, the
+ * foreground mask and, without r_max, its estimate. */
+OrientedInput
+VolumeToPoints(const PipelineInput & input, const PipelineParameters & p, PipelineSteps & steps);
+} // namespace tubevote
+
+#endif
