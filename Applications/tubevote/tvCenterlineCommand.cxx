@@ -1,48 +1,35 @@
 /*=========================================================================
  *  TubeVote command line: `tubevote centerline`.
  *
- *  Wires the library: input file -> oriented points (Sources) -> automatic
- *  orientation and normal smoothing -> accumulation, confidence, graph and
- *  clean-up (OrientedPointsToCenterlineGraphFilter) -> files, written to
+ *  Option parsing, file reading, one call of the library's pipeline
+ *  (tubevote::RunPipeline, Modules/Pipeline: sources, orientation,
+ *  smoothing, vote, graph, measurements), and the files, written to
  *  temporary names and renamed only when all of them are written.
  *=========================================================================*/
 #include "tvCenterlineCommand.h"
 
-#include "itkCenterlineGraphMeasurements.h"
-#include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
-#include "itkLazyZeroImageContainer.h"
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
-#include "itkMath.h"
-#include "itkMeshToOrientedPointsFilter.h"
-#include "itkMultiThreaderBase.h"
-#include "itkNanoflannPointAdaptor.h"
-#include "itkNormalOrientationVoteFilter.h"
-#include "itkOrientedPointSetNormalSmoothingFilter.h"
-#include "itkOrientedPointsToCenterlineGraphFilter.h"
-#include "itkPointCloudNormalEstimationFilter.h"
-#include "itkSegmentationToOrientedPointsFilter.h"
 #include "itkImageAlgorithm.h"
-#include "itkRegionOfInterestImageFilter.h"
-#include "itkSignedMaurerDistanceMapImageFilter.h"
+#include "itkLazyZeroImageContainer.h"
+#include "itkMultiThreaderBase.h"
 #include "tvBranchLabelMap.h"
 #include "tvBranchTableIO.h"
 #include "tvCenterlineGraphIO.h"
+#include "tvForegroundRule.h"
 #include "tvImageIO.h"
 #include "tvInputError.h"
 #include "tvInputKind.h"
 #include "tvInterrupt.h"
 #include "tvLabels.h"
+#include "tvMemoryBudget.h"
 #include "tvMeshIO.h"
 #include "tvNrrdOnGridWriter.h"
 #include "tvOutputTransaction.h"
+#include "tvPipeline.h"
 #include "tvPointCloudIO.h"
 #include "tvProgress.h"
 #include "tvThicknessIO.h"
 #include "tvRender.h"
-
-#include "itksys/SystemInformation.hxx"
 
 #include <algorithm>
 #include <cctype>
@@ -54,22 +41,16 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <sstream>
 #include <unistd.h>
 
 namespace tubevote
 {
 namespace fs = std::filesystem;
-using PointSet = itk::OrientedPointSet3;
 using FloatImage = itk::Image<float, 3>;
-using CountImage = itk::Image<uint32_t, 3>;
-using VoteFilter = itk::OrientedPointsToCenterlineGraphFilter<PointSet>;
 
 namespace
 {
-
-/** "8G", "512M", "300k" or a plain number of bytes. */
 double
 ParseBytes(const std::string & text)
 {
@@ -102,234 +83,50 @@ ParseBytes(const std::string & text)
   return value * scale;
 }
 
-/** Default memory budget: 3/4 of the physical memory. */
-double
-DefaultMemoryBudget()
-{
-  itksys::SystemInformation info;
-  info.RunMemoryCheck();
-  const double mib = static_cast<double>(info.GetTotalPhysicalMemory());
-  return mib > 0 ? 0.75 * mib * 1024.0 * 1024.0 : 8.0 * 1024.0 * 1024.0 * 1024.0;
-}
-
-/** Mean distance of each point to its nearest neighbour (nanoflann). */
-double
-MeanNearestNeighbourDistance(const PointSet * points)
-{
-  std::vector<double> xyz;
-  const auto          n = points->GetNumberOfPoints();
-  xyz.reserve(3 * n);
-  for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      xyz.push_back(it.Value()[k]);
-    }
-  }
-  itk::TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &xyz };
-  itk::TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  tree.buildIndex();
-  double sum = 0.0;
-  std::size_t counted = 0;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    std::size_t ids[2];
-    double      d2[2];
-    if (tree.knnSearch(&xyz[3 * i], 2, ids, d2) == 2 && d2[1] > 0.0)
-    {
-      sum += std::sqrt(d2[1]);
-      ++counted;
-    }
-  }
-  if (counted == 0)
-  {
-    throw InputError("the point cloud has no two distinct points: cannot derive a grid step");
-  }
-  return sum / static_cast<double>(counted);
-}
-
-/** The loaded input as oriented points, plus what the outputs need. */
-struct LoadedInput
-{
-  InputKind                   kind{ InputKind::Mesh };
-  PointSet::Pointer           points;     // normals of any sign when orientation is automatic
-  bool                        oriented{ false };
-  bool                        givenNormals{ false }; // point clouds: normals came from the file
-  TriangleMeshType::Pointer   mesh;       // meshes only
-  std::vector<itk::IdentifierType> faceIds;
-  std::vector<double>         weights;    // face areas for the normal smoothing
-  std::vector<itk::IdentifierType> patches; // meshes: winding patch of each point, for the orientation vote
-  std::size_t                 numberOfFaces{ 0 };
-  double                      sampleSpacing{ 0.0 }; // meshes: the face sampling in use (0: one ray per face)
-  double                      gridStep{ 0.0 };
-  FloatImage::Pointer         grid;       // volumes only: the input's grid (no pixels)
-  FloatImage::Pointer         volume;     // volumes only: the foreground box, as float
-  itk::Image<uint8_t, 3>::Pointer mask;   // volumes only: the foreground (1) on that box plus one voxel
-  double                      automaticRadius{ 0.0 };
-  std::vector<std::string>    notes;
-};
-
-/** Meshes and clouds with normals: whether the normals' signs are voted
- * (auto, winding) rather than given (outward, inward). */
-bool
-VotesOrientation(const CenterlineOptions & o)
-{
-  return o.orientation == "auto" || o.orientation == "winding";
-}
-
+/** Reads a triangle mesh into `in` (notes: what the reader skipped). */
 void
-LoadMesh(const std::string & path, const CenterlineOptions & o, double budget, StepReporter & steps, LoadedInput & in)
+ReadMeshInput(const std::string & path, StepReporter & steps, PipelineInput & in)
 {
   steps.Begin("read mesh");
   MeshReadReport report;
   in.mesh = ReadTriangleMesh(path, &report);
-  in.numberOfFaces = report.numberOfTriangles;
   steps.End();
   if (report.numberOfDegenerateFaces > 0)
   {
     in.notes.push_back("skipped " + std::to_string(report.numberOfDegenerateFaces) + " degenerate faces");
   }
-  using MeshFilter = itk::MeshToOrientedPointsFilter<TriangleMeshType, PointSet>;
-  auto faces = MeshFilter::New();
-  faces->SetInput(in.mesh);
-  faces->SetOrientation(o.orientation == "inward" ? MeshFilter::OrientationEnum::Inward
-                                                  : MeshFilter::OrientationEnum::Outward);
-  faces->SetNormalSmoothingRadius(0.0); // smoothing runs after the orientation
-  faces->SetComputeWindingPatches(o.orientation == "winding");
-  faces->SetMaximumSampleSpacing(o.sampleSpacing >= 0.0 ? o.sampleSpacing : 0.0);
-  // Refuse a sampling whose rays alone would not fit in the memory budget
-  // (each costs about 200 bytes through the pipeline).
-  faces->SetMaximumNumberOfSamples(static_cast<itk::SizeValueType>(std::max(1.0, budget / 200.0)));
-  steps.Watch(faces, "face normals");
-  faces->Update();
-  // Default sampling: one ray per face (the paper) at the default grid, the
-  // mean edge length; rays at most 2 grid steps apart when --grid-step is
-  // finer than the mesh, where one ray per face leaves too few rays per
-  // voxel (Validation.md, case 5). That case runs the faces again.
-  if (o.sampleSpacing < 0.0 && o.gridStep > 0.0 && o.gridStep < faces->GetMeanEdgeLength())
-  {
-    faces->SetMaximumSampleSpacing(2.0 * o.gridStep);
-    faces->Update();
-  }
-  in.points = faces->GetOutput();
-  in.faceIds = faces->GetFaceIds();
-  in.weights = faces->GetFaceAreas();
-  in.oriented = !VotesOrientation(o);
-  in.patches = faces->GetWindingPatchIds(); // empty unless --orientation winding
-  in.gridStep = faces->GetMeanEdgeLength();
-  in.sampleSpacing = faces->GetEffectiveSampleSpacing();
-  if (faces->GetNumberOfSampledFaces() > 0)
-  {
-    in.notes.push_back(std::to_string(faces->GetNumberOfSampledFaces()) + " faces larger than the sample spacing (" +
-                       std::to_string(faces->GetEffectiveSampleSpacing()) + " mm) cast several rays: " +
-                       std::to_string(in.points->GetNumberOfPoints()) + " rays in all");
-  }
 }
 
+/** Reads a point cloud into `in`, with or without normals. */
 void
-LoadPointCloud(const std::string & path, const CenterlineOptions & o, StepReporter & steps, LoadedInput & in)
+ReadPointCloudInput(const std::string & path, StepReporter & steps, PipelineInput & in)
 {
   steps.Begin("read points");
   PointCloudReadReport report;
-  auto                 cloud = ReadPointCloud(path, &report);
+  in.points = ReadPointCloud(path, &report);
+  in.hasNormals = report.hasNormals;
   steps.End();
-  if (cloud->GetNumberOfPoints() < 3)
-  {
-    throw InputError(path, "a point cloud needs at least 3 points, got " + std::to_string(cloud->GetNumberOfPoints()));
-  }
-  in.gridStep = MeanNearestNeighbourDistance(cloud);
-  if (report.hasNormals)
-  {
-    // File normals follow the usual outward convention unless told.
-    if (o.orientation != "inward")
-    {
-      for (auto it = cloud->GetPointData()->Begin(); it != cloud->GetPointData()->End(); ++it)
-      {
-        it.Value() = -it.Value();
-      }
-    }
-    in.points = cloud;
-    in.oriented = !VotesOrientation(o);
-    in.givenNormals = true;
-    if (o.orientation == "winding")
-    {
-      in.notes.push_back("a point cloud has no winding: orientation voted per point (as auto)");
-    }
-  }
-  else
-  {
-    using Estimator = itk::PointCloudNormalEstimationFilter<PointSet, PointSet>;
-    auto pca = Estimator::New();
-    pca->SetInput(cloud);
-    pca->SetUseInputNormals(false);
-    // Default: the filter's k = 16 nearest neighbours (measured best on noisy
-    // clouds; a radius of 2 x the nearest-neighbour spacing leaves too few
-    // points once noise shrinks that spacing: Documentation/Method.md,
-    // "Robust normals"). An explicit --normal-smoothing R uses the radius R.
-    if (o.normalSmoothing > 0.0)
-    {
-      pca->SetNeighborhoodRadius(o.normalSmoothing);
-    }
-    steps.Watch(pca, "PCA normals");
-    pca->Update();
-    in.points = pca->GetOutput();
-    // A grid finer than the surface's noise resolves the noise, not the
-    // tube: the PCA normals of a densely sampled noisy cloud scatter over
-    // several voxels and the confident voxels fragment (a one-sided branching
-    // tube with 0.2 mm noise sampled every 0.15 mm: 17 components at its
-    // 0.12 mm spacing, one at 0.4 mm). So the default step is at least four
-    // median plane residuals (k = 16 neighbours absorb part of the noise:
-    // 0.2 mm of noise gave a residual of 0.115 mm), but no coarser than
-    // r_max / 6: on a sparse cloud the residual measures the tube's
-    // curvature across the neighbourhood, not noise, and a coarser grid lost
-    // accuracy there (F1 0.87 -> 0.79 at 0.4 mm spacing).
-    in.gridStep = std::max(in.gridStep, std::min(4.0 * pca->GetMedianPlaneResidual(), o.rmax / 6.0));
-    in.oriented = false; // the sign of a PCA normal is arbitrary
-    if (o.orientation != "auto")
-    {
-      in.notes.push_back("normals estimated by PCA have no sign: orientation chosen automatically");
-    }
-    if (pca->GetNumberOfSkippedPoints() > 0)
-    {
-      in.notes.push_back("skipped " + std::to_string(pca->GetNumberOfSkippedPoints()) +
-                         " points with too few neighbours for a normal");
-    }
-  }
 }
 
-/** Reads the volume in its own pixel type, keeps its grid as in.grid
- * (information only, no pixels) and, as float, only the foreground's
- * bounding box plus one voxel (clipped to the image) as in.volume, with its
- * own origin. Outside that box every voxel is background, which is also what
- * the boundary filter assumes outside its input, so the boundary points are
- * the same; a 512^3 uint8 mask costs its 128 MB instead of 128 MB plus a
- * 512 MB float copy whose background nobody reads. */
+/** Reads the volume in its own pixel type and keeps its ForegroundBox
+ * (tvForegroundRule.h): the grid without pixels and, as float, only the
+ * foreground's box plus one voxel; the whole image read is freed. */
 template <typename TPixel>
 void
-ReadForegroundBox(const std::string & path, const CenterlineOptions & o, LoadedInput & in)
+ReadForegroundBox(const std::string & path, const ForegroundRule & rule, PipelineInput & in)
 {
   using ImageType = itk::Image<TPixel, 3>;
-  const auto image = ReadImageFile<ImageType>(path);
-  in.grid = FloatImage::New();
-  in.grid->CopyInformation(image);
-  in.grid->SetRegions(image->GetLargestPossibleRegion()); // never allocated
-  auto box = ForegroundBoundingRegion(image.GetPointer(), ForegroundRuleFromOptions(o));
-  if (box.GetNumberOfPixels() == 0)
+  ForegroundBox box;
   {
-    throw InputError(path, "the foreground is empty: no voxel matches the label or threshold");
+    const auto image = ReadImageFile<ImageType>(path);
+    box = CropToForegroundBox(image.GetPointer(), rule, path);
   }
-  box.PadByRadius(1);
-  box.Crop(image->GetLargestPossibleRegion());
-  auto roi = itk::RegionOfInterestImageFilter<ImageType, FloatImage>::New();
-  roi->SetInput(image);
-  roi->SetRegionOfInterest(box);
-  roi->Update();
-  in.volume = roi->GetOutput();
-  in.volume->DisconnectPipeline(); // frees the whole image read
+  in.grid = box.grid;
+  in.volume = box.volume;
 }
 
 void
-LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter & steps, LoadedInput & in)
+ReadVolumeInput(const std::string & path, const CenterlineOptions & o, StepReporter & steps, PipelineInput & in)
 {
   steps.Begin("read volume");
   if (!fs::exists(path))
@@ -366,136 +163,80 @@ LoadVolume(const std::string & path, const CenterlineOptions & o, StepReporter &
   {
     throw UsageError(path + ": a floating-point image needs --threshold X (and --inside below|above)");
   }
+  const ForegroundRule rule = ForegroundRuleFromOptions(o);
   switch (component)
   {
     case itk::IOComponentEnum::UCHAR:
-      ReadForegroundBox<uint8_t>(path, o, in);
+      ReadForegroundBox<uint8_t>(path, rule, in);
       break;
     case itk::IOComponentEnum::CHAR:
-      ReadForegroundBox<int8_t>(path, o, in);
+      ReadForegroundBox<int8_t>(path, rule, in);
       break;
     case itk::IOComponentEnum::USHORT:
-      ReadForegroundBox<uint16_t>(path, o, in);
+      ReadForegroundBox<uint16_t>(path, rule, in);
       break;
     case itk::IOComponentEnum::SHORT:
-      ReadForegroundBox<int16_t>(path, o, in);
+      ReadForegroundBox<int16_t>(path, rule, in);
       break;
     case itk::IOComponentEnum::UINT:
-      ReadForegroundBox<uint32_t>(path, o, in);
+      ReadForegroundBox<uint32_t>(path, rule, in);
       break;
     case itk::IOComponentEnum::INT:
-      ReadForegroundBox<int32_t>(path, o, in);
+      ReadForegroundBox<int32_t>(path, rule, in);
       break;
     default: // float, double and 64-bit integers: as float
-      ReadForegroundBox<float>(path, o, in);
+      ReadForegroundBox<float>(path, rule, in);
       break;
   }
   steps.End();
+  if (o.label == "all")
+  {
+    throw UsageError("--label all is not supported yet: give one label value");
+  }
+}
 
-  using Segmentation = itk::SegmentationToOrientedPointsFilter<FloatImage, PointSet>;
-  auto boundary = Segmentation::New();
-  boundary->SetInput(in.volume);
-  if (!std::isnan(o.threshold))
-  {
-    boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Threshold);
-    boundary->SetThreshold(o.threshold);
-    boundary->SetInsideIsBelow(o.inside == "below");
-  }
-  else if (!o.label.empty())
-  {
-    if (o.label == "all")
-    {
-      throw UsageError("--label all is not supported yet: give one label value");
-    }
-    double value = 0.0;
-    try
-    {
-      value = std::stod(o.label);
-    }
-    catch (const std::exception &)
-    {
-      throw UsageError("--label: expected a number or 'all', got '" + o.label + "'");
-    }
-    boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Label);
-    boundary->SetLabel(static_cast<float>(value));
-  }
-  if (o.sigma > 0.0)
-  {
-    boundary->SetSigma(o.sigma);
-  }
-  steps.Watch(boundary, "boundary normals");
-  boundary->Update();
-  in.points = boundary->GetOutput();
-  in.oriented = true;
+/** The pipeline's parameters from the options (same defaults). The label
+ * and threshold, which apply to volumes only, are SetVolumeParameters'. */
+PipelineParameters
+ToPipelineParameters(const CenterlineOptions & o, const itk::Vector<double, 3> & referenceAxis, double budget)
+{
+  PipelineParameters p;
+  p.rmax = o.rmax;
+  p.gridStep = o.gridStep;
+  p.confidenceThreshold = o.confidenceThreshold;
+  p.minimumAccumulation = o.minimumAccumulation;
+  p.orientation = o.orientation == "winding"   ? NormalOrientation::Winding
+                  : o.orientation == "outward" ? NormalOrientation::Outward
+                  : o.orientation == "inward"  ? NormalOrientation::Inward
+                                               : NormalOrientation::Auto;
+  p.normalSmoothing = o.normalSmoothing;
+  p.sampleSpacing = o.sampleSpacing;
+  p.dilation = o.dilation;
+  p.geodesicInterval = o.geodesicInterval;
+  p.startRule = o.startRule == "radius" ? GraphStartRule::MaximumRadius : GraphStartRule::MaximumAccumulation;
+  p.cleanup = !o.noCleanup;
+  p.refinement = !o.noRefine;
+  p.spurFactor = o.spurFactor;
+  p.gapFactor = o.gapFactor;
+  p.gapAngle = o.gapAngle;
+  p.minLength = o.minLength;
+  p.referenceAxis = referenceAxis;
+  p.sigma = o.sigma;
+  p.threads = o.threads;
+  p.memoryBudget = budget;
+  p.keepMaps = false; // the map writer holds the maps it writes (PipelineMapsEvent)
+  return p;
+}
 
-  // The foreground as a mask on the foreground's bounding box plus one voxel
-  // of background (tvBranchLabelMap.h): a 512^3 volume with a small object
-  // stays small. The graph joins its components along it, and the automatic
-  // r_max measures it.
-  using Mask = itk::Image<uint8_t, 3>;
-  {
-    const ForegroundRule rule = ForegroundRuleFromOptions(o);
-    auto                 box = ForegroundBoundingRegion(in.volume.GetPointer(), rule);
-    if (box.GetNumberOfPixels() == 0)
-    {
-      throw InputError(path, "the foreground is empty: no voxel matches the label or threshold");
-    }
-    box.PadByRadius(1);
-    in.mask = Mask::New();
-    in.mask->CopyInformation(in.volume);
-    in.mask->SetRegions(box);
-    in.mask->Allocate(true);
-    // The padding outside the volume stays 0; inside, one parallel pass.
-    auto inside = box;
-    inside.Crop(in.volume->GetBufferedRegion());
-    itk::MultiThreaderBase::New()->ParallelizeImageRegion<3>(
-      inside,
-      [&](const itk::ImageRegion<3> & part) {
-        itk::ImageRegionConstIterator<FloatImage> vit(in.volume, part);
-        itk::ImageRegionIterator<Mask>            mit(in.mask, part);
-        for (; !vit.IsAtEnd(); ++vit, ++mit)
-        {
-          mit.Set(rule.Inside(vit.Get()) ? 1 : 0);
-        }
-      },
-      nullptr);
-  }
-
-  // Automatic r_max: the largest inscribed ball of the foreground, x 1.2.
-  if (!(o.rmax > 0.0))
-  {
-    steps.Begin("estimate r_max");
-    const auto box = in.mask->GetBufferedRegion();
-    const auto mask = in.mask;
-    auto distance = itk::SignedMaurerDistanceMapImageFilter<Mask, FloatImage>::New();
-    distance->SetInput(mask);
-    distance->SetUseImageSpacing(true);
-    distance->SetInsideIsPositive(true);
-    distance->SetSquaredDistance(true); // one square root, of the maximum
-    distance->Update();
-    float      largestSquared = 0.0f;
-    std::mutex merge;
-    itk::MultiThreaderBase::New()->ParallelizeImageRegion<3>(
-      box,
-      [&](const itk::ImageRegion<3> & part) {
-        float partLargest = 0.0f;
-        for (itk::ImageRegionConstIterator<FloatImage> dit(distance->GetOutput(), part); !dit.IsAtEnd(); ++dit)
-        {
-          partLargest = std::max(partLargest, dit.Get());
-        }
-        std::lock_guard<std::mutex> lock(merge);
-        largestSquared = std::max(largestSquared, partLargest);
-      },
-      nullptr);
-    const double largest = std::sqrt(static_cast<double>(largestSquared));
-    // The distance is to the centres of the boundary voxels, on average half
-    // a voxel inside the surface, and the deepest voxel centre is up to half
-    // a voxel off the axis: add one voxel (the largest spacing), else r_max
-    // falls a voxel short and, on coarse grids, the rays stop before the axis.
-    const auto & spacing = in.volume->GetSpacing();
-    in.automaticRadius = 1.2 * (largest + std::max({ spacing[0], spacing[1], spacing[2] }));
-    steps.End();
-  }
+/** Volumes: the foreground rule of --threshold / --inside / --label (a
+ * number: ForegroundRuleFromOptions checked it when reading). */
+void
+SetVolumeParameters(const CenterlineOptions & o, PipelineParameters & p)
+{
+  p.threshold = o.threshold;
+  p.insideBelow = o.inside == "below";
+  if (std::isnan(o.threshold) && !o.label.empty())
+    p.label = std::stod(o.label);
 }
 
 /** Copies a cropped map into a zero image of the full input grid. */
@@ -512,103 +253,6 @@ PasteIntoGrid(const TImage * crop, const FloatImage * grid)
   typename TImage::RegionType target(start, crop->GetLargestPossibleRegion().GetSize());
   itk::ImageAlgorithm::Copy(crop, full.GetPointer(), crop->GetLargestPossibleRegion(), target);
   return full;
-}
-
-/** Resident memory of this process now and its peak so far, bytes (Linux
- * /proc/self/status VmRSS and VmHWM; 0 where unavailable). */
-void
-ResidentBytes(double & current, double & peak)
-{
-  current = peak = 0.0;
-  std::ifstream status("/proc/self/status");
-  std::string   line;
-  while (std::getline(status, line))
-  {
-    double kib = 0.0;
-    if (line.rfind("VmRSS:", 0) == 0 && std::istringstream(line.substr(6)) >> kib)
-      current = 1024.0 * kib;
-    else if (line.rfind("VmHWM:", 0) == 0 && std::istringstream(line.substr(6)) >> kib)
-      peak = 1024.0 * kib;
-  }
-  // Released image buffers kept for reuse are resident but free.
-  current = std::max(0.0, current - static_cast<double>(itk::TubeVoteDetail::LazyZeroCache::Instance().GetCachedBytes()));
-}
-
-/** Voxels of the graph's dilation ball, as ConfidenceToCenterlineGraphFilter
- * paints them (GetDilationOffsets); for a ball over 64 voxels in radius
- * along an axis, its volume in voxels instead of a count over 129^3
- * offsets or more. */
-double
-BallVoxels(const double spacing[3], double distance)
-{
-  VoteFilter::GraphFilterType::SpacingType s;
-  for (int k = 0; k < 3; ++k)
-  {
-    if (!(std::floor(distance / spacing[k]) <= 64.0))
-      return 4.0 / 3.0 * itk::Math::pi * distance * distance * distance / (spacing[0] * spacing[1] * spacing[2]);
-    s[k] = spacing[k];
-  }
-  return std::max(1.0, static_cast<double>(VoteFilter::GraphFilterType::GetDilationOffsets(s, distance).size()));
-}
-
-/** Peak-memory estimate of the rest of the run, checked against the budget
- * before the vote (issue 6). What is still to come:
- * - the four maps of the full grid (accumulation, votes, confidence, radius:
- *   4 B each), 16 B per grid voxel, alive until the end. The last three are
- *   resident only where rays have their maxima (small lazy pages), mostly a
- *   small part, but all of it for a dense input: counted in full, so that
- *   the estimate stays an upper bound;
- * - the graph's lists over its dilated set (offsets, components, centre
- *   flags, the fast marching's neighbours, times, labels and heap, levels and
- *   regions): about 64 B per voxel of the set. No image of the crop is
- *   allocated (SparseFaceComponents, SparseFastMarching). The set is the
- *   balls of the dilation around the centerline voxels, which line the
- *   axes: a tube of radius r has about 2 pi r / h surface points per grid
- *   step of its axis, so with r = r_max / 2 and an axis 4 voxels thick
- *   there are about 4 h points / (pi r_max) centerline voxels; at most one
- *   per point (each ray has one maximum), and the set at most the crop (the
- *   centerline box plus the dilation);
- * - per point: two copies of its ray maximum (16 B each), its thickness and
- *   the thickness model: ~96 B;
- * - extraBytes (volumes: one map pasted into the full input grid at a time,
- *   for the maps asked for in formats other than NRRD).
- * Added to the resident size now; the peak so far is a lower bound. Throws
- * UsageError naming the bytes needed and the budget. Returns the estimate. */
-double
-CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels, double rmax,
-                  std::size_t numberOfPoints, double extraBytes, double budget, double step)
-{
-  constexpr double MapBytesPerVoxel = 16.0;
-  constexpr double GraphBytesPerSetVoxel = 64.0;
-  constexpr double BytesPerPoint = 96.0;
-  const double     voxels = grid[0] * grid[1] * grid[2];
-  const double     cropVoxels = std::min(voxels, crop[0] * crop[1] * crop[2]);
-  const double     points = static_cast<double>(numberOfPoints);
-  const double     centreVoxels = std::min(points, 4.0 * points * step / (itk::Math::pi * rmax));
-  const double     setVoxels = std::min(cropVoxels, ballVoxels * centreVoxels);
-  double           current = 0.0, peakSoFar = 0.0;
-  ResidentBytes(current, peakSoFar);
-  const double needed = std::max(peakSoFar, current + MapBytesPerVoxel * voxels + GraphBytesPerSetVoxel * setVoxels +
-                                              BytesPerPoint * static_cast<double>(numberOfPoints) + extraBytes);
-  if (!(needed <= budget))
-  {
-    auto bytes = [](double b) {
-      std::ostringstream t;
-      if (b < 1e18)
-        t << std::fixed << std::setprecision(0) << b;
-      else
-        t << std::setprecision(3) << b;
-      return t.str();
-    };
-    std::ostringstream s;
-    s << std::setprecision(4) << "not enough memory: the run needs an estimated " << bytes(needed) << " bytes ("
-      << needed / (1024.0 * 1024.0 * 1024.0) << " GiB; grid " << grid[0] << " x " << grid[1] << " x " << grid[2]
-      << " voxels at " << step << " mm), over the memory budget of " << bytes(budget) << " bytes ("
-      << budget / (1024.0 * 1024.0 * 1024.0)
-      << " GiB, --max-memory): use a coarser --grid-step, a smaller --rmax or a larger --max-memory";
-    throw UsageError(s.str());
-  }
-  return needed;
 }
 
 /** Output files, grouped per folder, each folder one OutputTransaction. */
@@ -773,19 +417,8 @@ RunCenterline(const CenterlineOptions & o)
   {
     throw InputError(input, "is a folder, not a file");
   }
-  if (o.rmax < 0.0 || !std::isfinite(o.rmax))
-  {
-    throw UsageError("--rmax must be a positive radius in mm, got " + std::to_string(o.rmax));
-  }
-  if (o.gridStep < 0.0 || !std::isfinite(o.gridStep))
-  {
-    throw UsageError("--grid-step must be positive, got " + std::to_string(o.gridStep));
-  }
-  if (!std::isfinite(o.sampleSpacing))
-  {
-    throw UsageError("--sample-spacing must be a distance in mm (0: one ray per face), got " +
-                     std::to_string(o.sampleSpacing));
-  }
+  // The ranges of --rmax, --grid-step, --sample-spacing (the pipeline's own check).
+  VerifyPipelineParameters(ToPipelineParameters(o, referenceAxis, 1.0));
   RenderOptions picture;
   if (!o.png.empty())
   {
@@ -841,158 +474,22 @@ RunCenterline(const CenterlineOptions & o)
   }
 
   const ProgressStyle style = ChooseStyle(o);
-  // Steps shown: reading and normals, orientation, smoothing, the vote, writing.
-  std::size_t numberOfSteps = (o.noCleanup ? 3 : 4) + (o.noRefine ? 0 : 1) + 1 + 2;
-  if (kind == InputKind::Volume)
-    numberOfSteps += o.rmax > 0.0 ? 0 : 1;
-  else
-    numberOfSteps += (VotesOrientation(o) || kind == InputKind::PointCloud ? 2 : 0) + 1;
-  StepReporter steps(style, numberOfSteps);
-  LoadedInput         in;
+  // Steps shown: reading, the pipeline's steps, writing.
+  PipelineParameters parameters = ToPipelineParameters(o, referenceAxis, budget);
+  StepReporter       steps(style, PipelineStepCount(kind, parameters) + 2);
+  PipelineInput in;
   in.kind = kind;
+  in.name = input;
   if (kind == InputKind::Mesh)
-    LoadMesh(input, o, budget, steps, in);
+    ReadMeshInput(input, steps, in);
   else if (kind == InputKind::PointCloud)
-    LoadPointCloud(input, o, steps, in);
+    ReadPointCloudInput(input, steps, in);
   else
-    LoadVolume(input, o, steps, in);
+    ReadVolumeInput(input, o, steps, in);
 
-  const double rmax = o.rmax > 0.0 ? o.rmax : in.automaticRadius;
-  if (!(rmax > 0.0))
-  {
-    throw InputError(input, "cannot estimate r_max: the foreground has no interior");
-  }
-  const double h = kind == InputKind::Volume
-                     ? std::max({ in.volume->GetSpacing()[0], in.volume->GetSpacing()[1], in.volume->GetSpacing()[2] })
-                     : (o.gridStep > 0.0 ? o.gridStep : in.gridStep);
-  if (!(h > 0.0) || !std::isfinite(h))
-  {
-    throw InputError(input, "cannot derive a grid step (all points coincide?)");
-  }
-  if (rmax > 1e4 * h)
-  {
-    throw UsageError("--rmax " + std::to_string(rmax) + " mm is absurd for a grid step of " + std::to_string(h) +
-                     " mm (over 10000 voxels): check the units");
-  }
-
-  // Memory budget, meshes and clouds: the accumulation grid of the points'
-  // box (as NormalAccumulationImageFilter derives it) and the graph crop.
-  const double dilationDistance = o.dilation > 0.0 ? o.dilation : 2.0 * h;
-  double       estimatedPeak = 0.0;
-  if (kind != InputKind::Volume)
-  {
-    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-    for (auto it = in.points->GetPoints()->Begin(); it != in.points->GetPoints()->End(); ++it)
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], static_cast<double>(it.Value()[k]));
-        hi[k] = std::max(hi[k], static_cast<double>(it.Value()[k]));
-      }
-    }
-    double grid[3], crop[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      grid[k] = std::ceil((hi[k] - lo[k] + 2.0 * (1.2 * rmax + h)) / h) + 1.0;
-      crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilationDistance + h)) / h) + 1.0;
-    }
-    const double spacing[3] = { h, h, h };
-    estimatedPeak = CheckMemoryBudget(grid, crop, BallVoxels(spacing, dilationDistance), rmax,
-                                      in.points->GetNumberOfPoints(), 0.0, budget, h);
-  }
-
-  // Automatic orientation: bidirectional accumulation, then the vote.
-  PointSet::Pointer points = in.points;
-  if (!in.oriented)
-  {
-    using Accumulation = itk::NormalAccumulationImageFilter<PointSet>;
-    auto both = Accumulation::New();
-    both->SetInput(points);
-    both->SetMaximumRadius(rmax);
-    Accumulation::SpacingType spacing;
-    spacing.Fill(h);
-    both->SetSpacing(spacing);
-    both->SetBidirectional(true);
-    both->SetMaximumNumberOfBytes(budget / 4.0);
-    steps.Watch(both, "orientation rays");
-    auto vote = itk::NormalOrientationVoteFilter<PointSet>::New();
-    vote->SetInput(points);
-    vote->SetAccumulationImage(both->GetOutput());
-    vote->SetMaximumRadius(rmax);
-    vote->SetPatchIds(in.patches); // empty unless --orientation winding: every point decides alone
-    steps.Watch(vote, "orientation vote");
-    vote->Update();
-    points = vote->GetOutput();
-    points->DisconnectPipeline();
-  }
-  // Normal smoothing (meshes and clouds with given normals).
-  // Default radius: 2 grid steps, but at least r_max / 10. On a fine mesh of
-  // a noisy scan (sectionS0.1: 0.21 mm edges, r_max 8 mm) 2 edges are too
-  // few, and the rays from the bumps converge into short sub-surface pieces
-  // that break the axis; a tenth of the largest radius smooths the bumps
-  // without rounding off the tube (Validation.md, case 3).
-  const double smoothing = o.normalSmoothing >= 0.0 ? o.normalSmoothing : std::max(2.0 * h, 0.1 * rmax);
-  if (smoothing > 0.0 && (kind == InputKind::Mesh || (kind == InputKind::PointCloud && in.givenNormals)))
-  {
-    auto smooth = itk::OrientedPointSetNormalSmoothingFilter<PointSet>::New();
-    smooth->SetInput(points);
-    smooth->SetNormalSmoothingRadius(smoothing);
-    smooth->SetWeights(in.weights);
-    steps.Watch(smooth, "normal smoothing");
-    smooth->Update();
-    points = smooth->GetOutput();
-    points->DisconnectPipeline();
-  }
-
-  // The vote.
-  auto vote = VoteFilter::New();
-  vote->SetInput(points);
-  vote->SetMaximumRadius(rmax);
-  auto * accumulation = vote->GetAccumulationFilter();
-  accumulation->SetMaximumNumberOfBytes(budget / 4.0);
   if (kind == InputKind::Volume)
   {
-    // The image's own grid, cropped to the points plus the ray length.
-    const double dacc = accumulation->GetEffectiveAccumulationDistance();
-    const auto   region = in.grid->GetLargestPossibleRegion();
-    itk::Index<3> lo, hi;
-    lo.Fill(itk::NumericTraits<itk::IndexValueType>::max());
-    hi.Fill(itk::NumericTraits<itk::IndexValueType>::NonpositiveMin());
-    for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
-    {
-      itk::Point<double, 3> p;
-      for (int k = 0; k < 3; ++k)
-        p[k] = it.Value()[k];
-      itk::Index<3> idx;
-      in.grid->TransformPhysicalPointToIndex(p, idx);
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], idx[k]);
-        hi[k] = std::max(hi[k], idx[k]);
-      }
-    }
-    itk::ImageRegion<3> crop;
-    for (int k = 0; k < 3; ++k)
-    {
-      const auto margin = static_cast<itk::IndexValueType>(std::ceil(dacc / in.grid->GetSpacing()[k])) + 1;
-      const auto first = std::max(lo[k] - margin, region.GetIndex()[k]);
-      const auto last = std::min(hi[k] + margin, region.GetIndex()[k] + static_cast<itk::IndexValueType>(region.GetSize()[k]) - 1);
-      crop.SetIndex(k, first);
-      crop.SetSize(k, static_cast<itk::SizeValueType>(std::max<itk::IndexValueType>(last - first + 1, 1)));
-    }
-    itk::Point<double, 3> origin;
-    in.grid->TransformIndexToPhysicalPoint(crop.GetIndex(), origin);
-    accumulation->SetSpacing(in.grid->GetSpacing());
-    accumulation->SetDirection(in.grid->GetDirection());
-    accumulation->SetOrigin(origin);
-    accumulation->SetSize(crop.GetSize());
-    double grid[3], graphCrop[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      grid[k] = static_cast<double>(crop.GetSize()[k]);
-      graphCrop[k] = std::min(grid[k], static_cast<double>(hi[k] - lo[k] + 1) +
-                                         2.0 * (std::ceil(dilationDistance / in.grid->GetSpacing()[k]) + 1.0));
-    }
+    SetVolumeParameters(o, parameters);
     // A map asked for in a format other than NRRD is pasted into a zero
     // image of the whole input grid first (WriteNrrdOnGrid needs none).
     bool pasted = false;
@@ -1000,43 +497,8 @@ RunCenterline(const CenterlineOptions & o)
     {
       pasted = pasted || (!path->empty() && !tubevote::IsNrrdPath(*path));
     }
-    const double spacing[3] = { in.grid->GetSpacing()[0], in.grid->GetSpacing()[1], in.grid->GetSpacing()[2] };
-    estimatedPeak = CheckMemoryBudget(grid, graphCrop, BallVoxels(spacing, dilationDistance), rmax,
-                                      points->GetNumberOfPoints(),
-                      pasted ? 4.0 * static_cast<double>(region.GetNumberOfPixels()) : 0.0, budget, h);
+    parameters.extraPeakBytes = pasted ? 4.0 * static_cast<double>(in.grid->GetLargestPossibleRegion().GetNumberOfPixels()) : 0.0;
   }
-  else
-  {
-    VoteFilter::AccumulationFilterType::SpacingType spacing;
-    spacing.Fill(h);
-    accumulation->SetSpacing(spacing);
-  }
-  vote->GetConfidenceFilter()->SetMinimumAccumulation(o.minimumAccumulation);
-  auto * graph = vote->GetGraphFilter();
-  graph->SetConfidenceThreshold(o.confidenceThreshold);
-  graph->SetDilationDistance(o.dilation);
-  graph->SetGeodesicInterval(o.geodesicInterval);
-  graph->SetStartRule(o.startRule == "radius" ? VoteFilter::GraphFilterType::StartRuleEnum::MaximumRadius
-                                              : VoteFilter::GraphFilterType::StartRuleEnum::MaximumAccumulation);
-  vote->SetCleanup(!o.noCleanup);
-  if (kind == InputKind::Volume && !o.noCleanup)
-  {
-    // Components that the segmentation connects are joined inside it.
-    vote->SetForegroundMask(in.mask);
-  }
-  auto * cleanup = vote->GetCleanupFilter();
-  cleanup->SetSpurLengthFactor(o.spurFactor);
-  cleanup->SetMaximumGapFactor(o.gapFactor);
-  cleanup->SetMaximumGapAngle(o.gapAngle);
-  cleanup->SetMinimumComponentLength(o.minLength);
-  steps.Watch(accumulation, "accumulation");
-  steps.Watch(vote->GetConfidenceFilter(), "confidence");
-  steps.Watch(graph, "geodesic graph");
-  steps.Watch(cleanup, "clean-up");
-  vote->SetRefinement(!o.noRefine);
-  auto * refinement = vote->GetRefinementFilter();
-  if (!o.noRefine)
-    steps.Watch(refinement, "refinement");
 
   Outputs out(outputDir);
   // Maps of a volume lie on the input grid, so that they overlay it. They
@@ -1068,17 +530,24 @@ RunCenterline(const CenterlineOptions & o)
     }
     tubevote::WriteImageFile(full.GetPointer(), path);
   };
-  // The three maps are final once the confidence filter has run, and only
-  // read after it: they are written on their own thread while the graph is
-  // extracted, cleaned and refined, so the run takes the longer of the two
-  // and not their sum (Performance.md). The paths are taken here, on the
-  // main thread; the task only writes. Were the graph to fail, the future's
-  // destructor waits for the task before `out` removes the temporary files.
+  // The pipeline reports its steps to the progress display, and the maps
+  // once they are final (PipelineMapsEvent): they are written on their own
+  // thread while the graph is extracted, cleaned and refined, so the run
+  // takes the longer of the two and not their sum (Performance.md). The
+  // paths are taken here, on the main thread; the task only writes, and
+  // holds the maps. Were the graph to fail, the future's destructor waits
+  // for the task before `out` removes the temporary files.
+  auto              monitor = PipelineMonitor::New();
   std::future<void> mapsTask;
-  vote->GetConfidenceFilter()->AddObserver(itk::EndEvent(), [&](const itk::EventObject &) {
-    const auto * accumulationMap = vote->GetAccumulationFilter()->GetOutput();
-    const auto * confidenceMap = vote->GetConfidenceFilter()->GetConfidenceOutput();
-    const auto * radiusMap = vote->GetConfidenceFilter()->GetRadiusOutput();
+  monitor->AddObserver(PipelineStepEvent(), [&](const itk::EventObject &) {
+    if (monitor->GetStepFilter())
+      steps.Watch(monitor->GetStepFilter(), monitor->GetStepName());
+    else
+      steps.Begin(monitor->GetStepName());
+  });
+  monitor->AddObserver(PipelineStepEndEvent(), [&](const itk::EventObject &) { steps.End(); });
+  monitor->AddObserver(PipelineMapsEvent(), [&](const itk::EventObject &) {
+    const PipelineMaps maps = monitor->GetMaps();
     // Each map in the output folder (unless --no-maps), and again where
     // --output-<map> asks.
     auto pathsOf = [&](const char * name, const std::string & explicitPath) {
@@ -1094,42 +563,37 @@ RunCenterline(const CenterlineOptions & o)
     const auto radiusPaths = pathsOf("radius.nrrd", o.outputRadius);
     // The confidence and radius are zero outside the voted region: only it
     // is read (their other lazily mapped pages are never faulted in).
-    const itk::ImageRegion<3> voted = vote->GetConfidenceFilter()->GetVotedRegion();
     mapsTask = std::async(std::launch::async, [=, &writeMap]() {
       auto writeAll = [&writeMap](auto * image, const std::vector<std::string> & paths,
                                   const itk::ImageRegion<3> * nonzero) {
         for (const auto & path : paths)
           writeMap(image, path, nonzero);
       };
-      writeAll(accumulationMap, accumulationPaths, nullptr);
-      writeAll(confidenceMap, confidencePaths, &voted);
-      writeAll(radiusMap, radiusPaths, &voted);
+      writeAll(maps.accumulation.GetPointer(), accumulationPaths, nullptr);
+      writeAll(maps.confidence.GetPointer(), confidencePaths, &maps.votedRegion);
+      writeAll(maps.radius.GetPointer(), radiusPaths, &maps.votedRegion);
     });
   });
-  vote->Update();
+  const PipelineResult run = RunPipeline(in, parameters, monitor);
+  const PipelineSummary & summary = run.summary;
+  const double            rmax = summary.rmax;
+  const double            h = summary.gridStep;
 
   // Outputs.
   steps.Begin("write outputs");
-  const itk::CenterlineGraph * result = vote->GetOutput();
-  // --label L: every vertex carries L (the Label of the outputs; issue 8).
-  itk::CenterlineGraph::Pointer tagged;
-  if (kind == InputKind::Volume && !o.label.empty() && std::isnan(o.threshold))
-  {
-    tagged = TagGraphLabel(*result, static_cast<int>(std::lround(std::stod(o.label))));
-    result = tagged;
-  }
+  const itk::CenterlineGraph * result = run.graph;
   GraphFileMetadata            meta;
   meta.units = "mm";
   meta.coordinateSystem = "LPS";
   meta.numericParameters = { { "rmax", rmax },
-                             { "accumulationDistance", accumulation->GetEffectiveAccumulationDistance() },
+                             { "accumulationDistance", summary.accumulationDistance },
                              { "gridStep", h },
                              { "confidenceThreshold", o.confidenceThreshold },
                              { "minimumAccumulation", static_cast<double>(o.minimumAccumulation) },
-                             { "normalSmoothing", (kind == InputKind::Mesh || in.givenNormals) ? smoothing : 0.0 },
-                             { "sampleSpacing", in.sampleSpacing },
-                             { "dilation", graph->GetEffectiveDilationDistance() },
-                             { "geodesicInterval", graph->GetEffectiveGeodesicInterval() } };
+                             { "normalSmoothing", summary.normalSmoothing },
+                             { "sampleSpacing", summary.sampleSpacing },
+                             { "dilation", summary.dilation },
+                             { "geodesicInterval", summary.geodesicInterval } };
   meta.textParameters = { { "input", fs::path(input).filename().string() },
                           { "orientation", o.orientation },
                           { "startRule", o.startRule },
@@ -1138,15 +602,15 @@ RunCenterline(const CenterlineOptions & o)
   for (unsigned int k = 0; k < 3; ++k)
     meta.referenceAxis[k] = referenceAxis[k];
   meta.extraction = {
-    { "centerlineVoxels", static_cast<double>(graph->GetNumberOfCenterlineVoxels()) },
-    { "minimumComponentSize", static_cast<double>(graph->GetMinimumComponentSize()) },
-    { "maximumNumberOfComponents", static_cast<double>(graph->GetMaximumNumberOfComponents()) },
-    { "componentsExtracted", static_cast<double>(graph->GetNumberOfComponents()) },
-    { "componentsDroppedBySize", static_cast<double>(graph->GetNumberOfDroppedComponents()) },
+    { "centerlineVoxels", static_cast<double>(summary.centerlineVoxels) },
+    { "minimumComponentSize", static_cast<double>(summary.minimumComponentSize) },
+    { "maximumNumberOfComponents", static_cast<double>(summary.maximumNumberOfComponents) },
+    { "componentsExtracted", static_cast<double>(summary.componentsExtracted) },
+    { "componentsDroppedBySize", static_cast<double>(summary.componentsDroppedBySize) },
     { "minimumComponentLength", o.noCleanup ? 0.0 : o.minLength },
-    { "componentsDroppedByLength", o.noCleanup ? 0.0 : static_cast<double>(cleanup->GetNumberOfDroppedComponents()) },
-    { "gapsBridged", o.noCleanup ? 0.0 : static_cast<double>(cleanup->GetNumberOfBridges()) },
-    { "foregroundBridges", vote->GetForegroundMask() ? static_cast<double>(vote->GetForegroundBridgingFilter()->GetNumberOfBridges()) : 0.0 },
+    { "componentsDroppedByLength", static_cast<double>(summary.componentsDroppedByLength) },
+    { "gapsBridged", static_cast<double>(summary.gapsBridged) },
+    { "foregroundBridges", static_cast<double>(summary.foregroundBridges) },
     { "outputComponents", static_cast<double>(result->GetNumberOfComponents()) }
   };
   // The VTK files (thickness.vtp, then the graph's VTP) are written on
@@ -1155,52 +619,23 @@ RunCenterline(const CenterlineOptions & o)
   // text files are written here: the step takes the longest of the three,
   // not their sum. The task only reads the run's results; the paths are
   // taken here, on the main thread.
-  const auto &      maxima = vote->GetRayMaxima();
-  const std::string thicknessPath = out.Path("thickness.vtp");
+  const std::string        thicknessPath = out.Path("thickness.vtp");
   std::vector<std::string> graphVTPPaths{ out.Path("centerline.vtp") };
   if (!o.outputModel.empty())
     graphVTPPaths.push_back(out.Path("", o.outputModel));
-  auto              vtkTask = std::async(std::launch::async, [&]() {
-      if (kind == InputKind::Mesh)
-      {
-        // A face's thickness: the area-weighted mean over its rays that found a
-        // maximum (one ray, unless the face was subdivided).
-        std::vector<double> sum(in.numberOfFaces, 0.0);
-        std::vector<double> weight(in.numberOfFaces, 0.0);
-        for (std::size_t i = 0; i < maxima.size() && i < in.faceIds.size(); ++i)
-        {
-          if (maxima[i].Offset >= 0 && in.faceIds[i] < sum.size())
-          {
-            sum[in.faceIds[i]] += in.weights[i] * maxima[i].Distance;
-            weight[in.faceIds[i]] += in.weights[i];
-          }
-        }
-        std::vector<float> thickness(in.numberOfFaces, std::numeric_limits<float>::quiet_NaN());
-        for (std::size_t f = 0; f < thickness.size(); ++f)
-        {
-          if (weight[f] > 0.0)
-            thickness[f] = static_cast<float>(sum[f] / weight[f]);
-        }
-        WriteThicknessVTP(*in.mesh, thickness, thicknessPath);
-      }
-      else
-      {
-        std::vector<float> thickness(maxima.size(), std::numeric_limits<float>::quiet_NaN());
-        for (std::size_t i = 0; i < maxima.size(); ++i)
-        {
-          if (maxima[i].Offset >= 0)
-            thickness[i] = maxima[i].Distance;
-        }
-        WriteThicknessVTP(*points, thickness, thicknessPath);
-      }
-      for (const auto & path : graphVTPPaths)
-        WriteCenterlineGraphVTP(*result, path);
+  auto vtkTask = std::async(std::launch::async, [&]() {
+    if (kind == InputKind::Mesh)
+      WriteThicknessVTP(*in.mesh, run.thickness, thicknessPath);
+    else
+      WriteThicknessVTP(*run.points, run.thickness, thicknessPath);
+    for (const auto & path : graphVTPPaths)
+      WriteCenterlineGraphVTP(*result, path);
   });
   WriteCenterlineGraphJSON(*result, out.Path("centerline.json"), meta);
   WriteCenterlineGraphMarkups(*result, out.Path("centerline.mrk.json"), "LPS");
   WriteCenterlineGraphSWC(*result, out.Path("centerline.swc"));
-  WriteBranchTableCSV(itk::MeasureBranches(result, referenceAxis), out.Path("branches.csv"));
-  WriteComponentTableCSV(itk::SummarizeComponents(result), out.Path("components.csv"));
+  WriteBranchTableCSV(run.branches, out.Path("branches.csv"));
+  WriteComponentTableCSV(run.components, out.Path("components.csv"));
   if (!o.outputCurve.empty())
     WriteCenterlineGraphMarkups(*result, out.Path("", o.outputCurve), "LPS");
 
@@ -1216,9 +651,9 @@ RunCenterline(const CenterlineOptions & o)
   mapsTask.get();
 
   // Summary numbers.
-  const auto   branches = itk::MeasureBranches(result);
-  const double totalLength = result->GetTotalLength();
-  double       rmin = std::numeric_limits<double>::infinity(), rlargest = 0.0;
+  const std::size_t numberOfBranches = run.branches.size();
+  const double      totalLength = result->GetTotalLength();
+  double            rmin = std::numeric_limits<double>::infinity(), rlargest = 0.0;
   for (const auto & v : result->GetVertices())
   {
     rmin = std::min(rmin, v.Radius);
@@ -1230,7 +665,7 @@ RunCenterline(const CenterlineOptions & o)
   {
     std::ofstream ret(out.Path("", o.returnParameterFile));
     ret << "vertexCount = " << result->GetNumberOfVertices() << "\n";
-    ret << "branchCount = " << branches.size() << "\n";
+    ret << "branchCount = " << numberOfBranches << "\n";
     ret << "totalLength = " << totalLength << "\n";
     ret << "rmaxUsed = " << rmax << "\n";
     if (!ret)
@@ -1239,13 +674,13 @@ RunCenterline(const CenterlineOptions & o)
   if (!o.png.empty())
   {
     std::ostringstream title;
-    title << fs::path(input).filename().string() << ": " << branches.size() << " branches, "
+    title << fs::path(input).filename().string() << ": " << numberOfBranches << " branches, "
           << result->GetJunctions().size() << " junctions, " << std::fixed << std::setprecision(0) << totalLength
           << " mm";
     picture.title = title.str();
     RenderRunPicture(in.mesh.GetPointer(), in.volume.GetPointer(),
                      VolumeSurfaceOptions{ o.label, o.threshold, o.inside == "below" },
-                     kind == InputKind::PointCloud ? points.GetPointer() : nullptr, *result, picture,
+                     kind == InputKind::PointCloud ? run.points.GetPointer() : nullptr, *result, picture,
                      out.Path("", o.png));
   }
   PauseForTesting("commit");
@@ -1257,51 +692,49 @@ RunCenterline(const CenterlineOptions & o)
     std::ostringstream s;
     s << std::fixed << std::setprecision(3);
     s << "TubeVote centerline of " << input << "\n";
-    for (const auto & note : in.notes)
+    for (const auto & note : summary.notes)
       s << "  note: " << note << "\n";
-    s << "  points:      " << points->GetNumberOfPoints() << " (grid step " << h << " mm, r_max " << rmax
-      << " mm" << (o.rmax > 0.0 ? "" : ", estimated") << ")\n";
-    const auto size = vote->GetAccumulationOutput()->GetLargestPossibleRegion().GetSize();
+    s << "  points:      " << summary.numberOfPoints << " (grid step " << h << " mm, r_max " << rmax << " mm"
+      << (summary.rmaxEstimated ? ", estimated" : "") << ")\n";
+    const auto & size = summary.gridSize;
     s << "  grid:        " << size[0] << " x " << size[1] << " x " << size[2] << " voxels, "
-      << graph->GetNumberOfCenterlineVoxels() << " centerline voxels\n";
+      << summary.centerlineVoxels << " centerline voxels\n";
     s << "  graph:       " << result->GetNumberOfVertices() << " vertices, " << result->GetNumberOfEdges()
-      << " edges, " << branches.size() << " branches, " << result->GetJunctions().size() << " junctions, "
+      << " edges, " << numberOfBranches << " branches, " << result->GetJunctions().size() << " junctions, "
       << result->GetEndpoints().size() << " endpoints, " << result->GetNumberOfComponents() << " components, "
       << result->GetNumberOfCycles() << " cycles\n";
     s << "  length:      " << totalLength << " mm\n";
-    s << "  memory:      estimated peak " << std::setprecision(0) << estimatedPeak << " bytes, budget " << budget
-      << " bytes\n"
+    s << "  memory:      estimated peak " << std::setprecision(0) << summary.estimatedPeakBytes << " bytes, budget "
+      << summary.memoryBudget << " bytes\n"
       << std::setprecision(3);
     s << "  radius:      " << rmin << " .. " << rlargest << " mm\n";
     if (!o.noCleanup)
     {
-      s << "  clean-up:    " << cleanup->GetNumberOfPrunedBranches() << " spurs pruned, "
-        << cleanup->GetNumberOfMergedJunctions() << " junctions merged, " << cleanup->GetNumberOfBridges()
-        << " gaps bridged, " << cleanup->GetNumberOfDroppedComponents() << " short components dropped\n";
-      if (vote->GetForegroundMask())
+      s << "  clean-up:    " << summary.spursPruned << " spurs pruned, " << summary.junctionsMerged
+        << " junctions merged, " << summary.gapsBridged << " gaps bridged, " << summary.componentsDroppedByLength
+        << " short components dropped\n";
+      if (summary.foregroundMask)
       {
-        s << "  foreground:  " << vote->GetForegroundBridgingFilter()->GetNumberOfBridges()
-          << " components joined along the mask\n";
+        s << "  foreground:  " << summary.foregroundBridges << " components joined along the mask\n";
       }
     }
     if (!o.noRefine)
     {
-      s << "  refinement:  " << refinement->GetNumberOfMovedVertices() << " vertices moved across their branch, median "
-        << refinement->GetMedianDisplacement() << " mm\n";
+      s << "  refinement:  " << summary.verticesMoved << " vertices moved across their branch, median "
+        << summary.medianDisplacement << " mm\n";
     }
-    if (graph->GetNumberOfDroppedComponents() > 0)
+    if (summary.componentsDroppedBySize > 0)
     {
-      s << "  dropped:     " << graph->GetNumberOfDroppedComponents()
+      s << "  dropped:     " << summary.componentsDroppedBySize
         << " tiny clusters of centerline voxels (below the minimum component size)\n";
     }
-    s << "  components:  " << result->GetNumberOfComponents() << " out; extracted " << graph->GetNumberOfComponents()
-      << ", dropped " << graph->GetNumberOfDroppedComponents() << " below " << graph->GetMinimumComponentSize()
+    s << "  components:  " << result->GetNumberOfComponents() << " out; extracted " << summary.componentsExtracted
+      << ", dropped " << summary.componentsDroppedBySize << " below " << summary.minimumComponentSize
       << " centerline voxels"
-      << (graph->GetMaximumNumberOfComponents() > 0
-            ? " or beyond the " + std::to_string(graph->GetMaximumNumberOfComponents()) + " largest"
+      << (summary.maximumNumberOfComponents > 0
+            ? " or beyond the " + std::to_string(summary.maximumNumberOfComponents) + " largest"
             : std::string())
-      << ", " << (o.noCleanup ? 0 : cleanup->GetNumberOfDroppedComponents()) << " shorter than " << o.minLength
-      << " mm (--min-length)\n";
+      << ", " << summary.componentsDroppedByLength << " shorter than " << o.minLength << " mm (--min-length)\n";
     s << "  time:       ";
     double total = 0.0;
     for (const auto & t : steps.GetTimes())

@@ -4,6 +4,8 @@
 #ifndef tvCenterlineCommand_h
 #define tvCenterlineCommand_h
 
+#include "tvUsageError.h"
+
 #include <CLI/CLI.hpp>
 
 #include <limits>
@@ -12,12 +14,7 @@
 
 namespace tubevote
 {
-/** Bad command-line usage (exit code 2). */
-class UsageError : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
-};
+// UsageError (bad usage, exit code 2): tvUsageError.h (Modules/Pipeline).
 
 /** Every option of `tubevote centerline`, with its default. Lengths in mm. */
 struct CenterlineOptions

@@ -4,6 +4,7 @@
 #ifndef tvInputKind_h
 #define tvInputKind_h
 
+#include "tvPipelineInputKind.h"
 #include "tvPointCloudIO.h"
 
 #include <algorithm>
@@ -26,12 +27,8 @@ EndsWith(const std::string & s, const std::string & suffix)
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class InputKind
-{
-  Mesh,
-  PointCloud,
-  Volume
-};
+/** The pipeline's input kinds (tvPipelineInputKind.h). */
+using InputKind = PipelineInputKind;
 
 /** The input kind from the extension (case-insensitive): the ITK image
  * formats are volumes; .xyz/.txt/.pts/.asc, and .ply files without faces,

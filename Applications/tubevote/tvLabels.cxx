@@ -86,20 +86,6 @@ FindLabels(const itk::Image<float, 3> * image)
   return labels;
 }
 
-itk::CenterlineGraph::Pointer
-TagGraphLabel(const itk::CenterlineGraph & graph, int label)
-{
-  auto tagged = itk::CenterlineGraph::New();
-  tagged->DeepCopy(&graph);
-  for (std::size_t v = 0; v < tagged->GetNumberOfVertices(); ++v)
-  {
-    auto vertex = tagged->GetVertex(v);
-    vertex.Label = label;
-    tagged->SetVertex(v, vertex);
-  }
-  return tagged;
-}
-
 void
 AppendGraph(itk::CenterlineGraph & target, const itk::CenterlineGraph & source)
 {

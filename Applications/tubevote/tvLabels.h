@@ -24,10 +24,6 @@ ParseReferenceAxis(const std::string & text);
 std::vector<int>
 FindLabels(const itk::Image<float, 3> * image);
 
-/** A copy of `graph` with every vertex Label set to `label`. */
-itk::CenterlineGraph::Pointer
-TagGraphLabel(const itk::CenterlineGraph & graph, int label);
-
 /** Appends the vertices and edges of `source` to `target` (ids shifted by the
  * number of vertices already in target; Labels kept). */
 void

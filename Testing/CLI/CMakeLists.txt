@@ -35,3 +35,18 @@ gtest_discover_tests(tvForegroundBoxTest
   TEST_PREFIX "CLI."
   DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 120 LABELS "cli")
+
+# Issue 21: the command line's graph equals RunPipeline's on the same input.
+add_executable(tvPipelineCLITest tvPipelineCLITest.cxx)
+target_link_libraries(tvPipelineCLITest PRIVATE TubeVotePipeline TubeVoteIO TubeVoteTesting ${ITK_LIBRARIES}
+  GTest::gtest GTest::gtest_main)
+target_compile_definitions(tvPipelineCLITest PRIVATE
+  TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"
+  TVMAKEPHANTOM_EXECUTABLE="$<TARGET_FILE:tvMakePhantom>"
+  TUBEVOTE_SAMPLE_MESH="${PROJECT_SOURCE_DIR}/Examples/Data/partial-scan-tree.off"
+  TUBEVOTE_PIPELINE_CLI_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/pipeline-work")
+add_dependencies(tvPipelineCLITest tubevote tvMakePhantom)
+gtest_discover_tests(tvPipelineCLITest
+  TEST_PREFIX "CLI."
+  DISCOVERY_TIMEOUT 120
+  PROPERTIES TIMEOUT 300 LABELS "cli")
