@@ -6,7 +6,7 @@ endif()
 
 foreach(example tvExampleMeshPipeline tvExampleLabelImagePipeline tvExampleMaps tvExampleBranchLengths)
   add_executable(${example} ${example}.cxx)
-  target_link_libraries(${example} PRIVATE TubeVoteIO TubeVoteGraph TubeVoteSources TubeVoteCore ${ITK_LIBRARIES})
+  target_link_libraries(${example} PRIVATE TubeVotePipeline TubeVoteIO TubeVoteGraph TubeVoteSources TubeVoteCore ${ITK_LIBRARIES})
 endforeach()
 
 if(NOT TubeVote_BUILD_TESTING)

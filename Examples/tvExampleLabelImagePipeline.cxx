@@ -1,12 +1,14 @@
-// The full TubeVote pipeline on a label image, with the one-call filter.
+// The full TubeVote run on a label image: one call of the library's
+// pipeline, as `tubevote centerline` makes it.
 //   tvExampleLabelImagePipeline LABELS RMAX OUTPUT.json [LABEL]
-// LABELS: .nrrd .nii.gz .mha segmentation; RMAX: largest tube radius, mm;
-// LABEL: the label value of the tubes (default: every non-zero voxel).
+// LABELS: .nrrd .nii.gz .mha segmentation; RMAX: largest tube radius, mm
+// (0: estimated from the largest inscribed ball); LABEL: the label value of
+// the tubes (default: every non-zero voxel).
 #include "itkImageFileReader.h"
-#include "itkOrientedPointsToCenterlineGraphFilter.h"
-#include "itkSegmentationToOrientedPointsFilter.h"
 #include "tvCenterlineGraphIO.h"
+#include "tvPipeline.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 
@@ -19,32 +21,31 @@ main(int argc, char * argv[])
     return EXIT_FAILURE;
   }
   using LabelImage = itk::Image<unsigned short, 3>;
-  using PointSet = itk::OrientedPointSet3;
   try
   {
-    // 1. Read the segmentation (spacing, origin and direction are kept: mm, LPS).
-    LabelImage::Pointer labels = itk::ReadImage<LabelImage>(argv[1]);
-    // 2. Boundary voxels with the smoothed mask gradient as inward normal.
-    using Boundary = itk::SegmentationToOrientedPointsFilter<LabelImage, PointSet>;
-    auto boundary = Boundary::New();
-    boundary->SetInput(labels);
+    tubevote::PipelineParameters parameters;
+    parameters.rmax = std::atof(argv[2]);
     if (argc == 5)
-    {
-      boundary->SetForegroundMode(Boundary::ForegroundModeEnum::Label);
-      boundary->SetLabel(static_cast<unsigned short>(std::atoi(argv[4])));
-    }
-    // 3. Accumulation, confidence, geodesic graph and clean-up in one filter,
-    //    the maps on the image's own grid so that they overlay it.
-    auto vote = itk::OrientedPointsToCenterlineGraphFilter<PointSet>::New();
-    vote->SetInput(boundary->GetOutput());
-    vote->SetMaximumRadius(std::atof(argv[2]));
-    vote->GetAccumulationFilter()->SetOutputParametersFromImage(labels);
-    vote->Update();
-    // 4. Write the graph.
-    const itk::CenterlineGraph * graph = vote->GetOutput();
+      parameters.label = std::atoi(argv[4]);
+    // 1. Read the segmentation (spacing, origin and direction are kept: mm,
+    //    LPS) and keep the box around the foreground; the maps and the graph
+    //    stay on the image's own grid.
+    LabelImage::Pointer labels = itk::ReadImage<LabelImage>(argv[1]);
+    const auto          box = tubevote::CropToForegroundBox(labels.GetPointer(), tubevote::MakeForegroundRule(parameters), argv[1]);
+    labels = nullptr;
+    tubevote::PipelineInput input;
+    input.kind = tubevote::PipelineInputKind::Volume;
+    input.name = argv[1];
+    input.grid = box.grid;
+    input.volume = box.volume;
+    // 2. The run: boundary voxels with gradient normals, accumulation,
+    //    confidence, geodesic graph, clean-up along the mask, refinement.
+    const tubevote::PipelineResult run = tubevote::RunPipeline(input, parameters);
+    // 3. Write the graph.
+    const itk::CenterlineGraph * graph = run.graph;
     tubevote::WriteCenterlineGraphJSON(*graph, argv[3]);
 
-    std::cout << "boundary points: " << boundary->GetOutput()->GetNumberOfPoints() << "\n"
+    std::cout << "boundary points: " << run.summary.numberOfPoints << "\n"
               << "vertices: " << graph->GetNumberOfVertices() << "\n"
               << "branches: " << graph->GetBranches().size() << "\n"
               << "junctions: " << graph->GetJunctions().size() << "\n"

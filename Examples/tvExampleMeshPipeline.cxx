@@ -1,16 +1,12 @@
-// The full TubeVote pipeline on a surface mesh, wired by hand from the filters.
+// The full TubeVote run on a surface mesh: one call of the library's
+// pipeline, as `tubevote centerline` makes it.
 //   tvExampleMeshPipeline MESH RMAX OUTPUT.json
 // MESH: .off .ply .stl .obj .vtk .vtp of unknown winding; RMAX: largest tube radius, mm.
-#include "itkAccumulationConfidenceImageFilter.h"
-#include "itkCenterlineGraphCleanupFilter.h"
-#include "itkCenterlineGraphRayRefinementFilter.h"
-#include "itkConfidenceToCenterlineGraphFilter.h"
-#include "itkMeshToOrientedPointsFilter.h"
-#include "itkNormalAccumulationImageFilter.h"
-#include "itkNormalOrientationVoteFilter.h"
-#include "itkOrientedPointSetNormalSmoothingFilter.h"
+// The filters it runs (tvPipeline.h) can also be wired by hand: see
+// tvExampleMaps.cxx for the accumulation and confidence maps.
 #include "tvCenterlineGraphIO.h"
 #include "tvMeshIO.h"
+#include "tvPipeline.h"
 
 #include <cstdlib>
 #include <iostream>
@@ -23,66 +19,24 @@ main(int argc, char * argv[])
     std::cerr << "usage: " << argv[0] << " MESH RMAX OUTPUT.json" << std::endl;
     return EXIT_FAILURE;
   }
-  using PointSet = itk::OrientedPointSet3;
-  const double rmax = std::atof(argv[2]);
   try
   {
     // 1. Read the mesh as triangles (mm).
-    tubevote::TriangleMeshType::Pointer mesh = tubevote::ReadTriangleMesh(argv[1]);
-    // 2. One point per face with its raw normal (sign unknown, no smoothing yet).
-    auto faces = itk::MeshToOrientedPointsFilter<tubevote::TriangleMeshType, PointSet>::New();
-    faces->SetInput(mesh);
-    faces->SetNormalSmoothingRadius(0.0);
-    faces->Update();
-    const double h = faces->GetMeanEdgeLength(); // grid step: the mean edge length, mm
-    itk::NormalAccumulationImageFilter<PointSet>::SpacingType spacing;
-    spacing.Fill(h);
-    // 3. Rays along +n and -n, then each normal is flipped to the side that votes more.
-    auto both = itk::NormalAccumulationImageFilter<PointSet>::New();
-    both->SetInput(faces->GetOutput());
-    both->SetMaximumRadius(rmax);
-    both->SetSpacing(spacing);
-    both->SetBidirectional(true);
-    auto orient = itk::NormalOrientationVoteFilter<PointSet>::New();
-    orient->SetInput(faces->GetOutput());
-    orient->SetAccumulationImage(both->GetOutput());
-    orient->SetMaximumRadius(rmax);
-    // 4. Smooth the now inward normals over 2 grid steps, weighted by face area.
-    auto smooth = itk::OrientedPointSetNormalSmoothingFilter<PointSet>::New();
-    smooth->SetInput(orient->GetOutput());
-    smooth->SetNormalSmoothingRadius(2.0 * h);
-    smooth->SetWeights(faces->GetFaceAreas());
-    // 5. Accumulation: how many inward rays cross each voxel.
-    auto accumulation = itk::NormalAccumulationImageFilter<PointSet>::New();
-    accumulation->SetInput(smooth->GetOutput());
-    accumulation->SetMaximumRadius(rmax);
-    accumulation->SetSpacing(spacing);
-    // 6. Confidence (votes / accumulation) and radius maps.
-    auto confidence = itk::AccumulationConfidenceImageFilter<PointSet>::New();
-    confidence->SetAccumulationImage(accumulation->GetOutput());
-    confidence->SetPointSet(smooth->GetOutput());
-    confidence->SetMaximumRadius(rmax);
-    // 7. Geodesic graph through the confident voxels.
-    auto graph = itk::ConfidenceToCenterlineGraphFilter<>::New();
-    graph->SetConfidenceImage(confidence->GetConfidenceOutput());
-    graph->SetAccumulationImage(accumulation->GetOutput());
-    graph->SetRadiusImage(confidence->GetRadiusOutput());
-    // 8. Clean-up: prune spurs, merge junctions, bridge gaps, smooth.
-    auto cleanup = itk::CenterlineGraphCleanupFilter::New();
-    cleanup->SetInput(graph->GetOutput());
-    // 9. Refinement: each vertex moves across its branch to the least-squares
-    // centre of the rays that voted near it (finer than the grid).
-    auto refine = itk::CenterlineGraphRayRefinementFilter<PointSet>::New();
-    refine->SetInput(cleanup->GetOutput());
-    refine->SetPointSet(smooth->GetOutput());
-    refine->SetRayMaxima(confidence->GetRayMaximaOutput());
-    refine->SetGridStep(spacing[0]);
-    refine->Update();
-    // 10. Write the graph as centerline.json (vertices, edges, branches, summary).
-    const itk::CenterlineGraph * result = refine->GetOutput();
+    tubevote::PipelineInput input;
+    input.kind = tubevote::PipelineInputKind::Mesh;
+    input.name = argv[1];
+    input.mesh = tubevote::ReadTriangleMesh(argv[1]);
+    // 2. The run: face normals, their orientation vote and smoothing, the
+    //    accumulation, confidence, geodesic graph, clean-up and refinement,
+    //    with the command line's defaults (grid step: the mean edge length).
+    tubevote::PipelineParameters parameters;
+    parameters.rmax = std::atof(argv[2]);
+    const tubevote::PipelineResult run = tubevote::RunPipeline(input, parameters);
+    // 3. Write the graph as centerline.json (vertices, edges, branches, summary).
+    const itk::CenterlineGraph * result = run.graph;
     tubevote::WriteCenterlineGraphJSON(*result, argv[3]);
 
-    std::cout << "points: " << smooth->GetOutput()->GetNumberOfPoints() << "\n"
+    std::cout << "points: " << run.summary.numberOfPoints << "\n"
               << "vertices: " << result->GetNumberOfVertices() << "\n"
               << "branches: " << result->GetBranches().size() << "\n"
               << "junctions: " << result->GetJunctions().size() << "\n"
