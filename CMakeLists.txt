@@ -20,11 +20,13 @@ if(ITK_SOURCE_DIR)
   set(TubeVote_INCLUDE_DIRS
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Core/include
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Sources/include
-    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/include)
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Pipeline/include)
   set(TubeVote_LIBRARIES TubeVote)
   itk_module_impl()
-  # The non-template code (the graph and its clean-up) as the module library.
-  file(GLOB TubeVote_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/src/*.cxx)
+  # The non-template code (the graph and its clean-up, the pipeline) as the module library.
+  file(GLOB TubeVote_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/src/*.cxx
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Pipeline/src/*.cxx)
   itk_module_add_library(TubeVote ${TubeVote_SRCS})
   return()
 endif()

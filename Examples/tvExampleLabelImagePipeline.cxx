@@ -30,14 +30,8 @@ main(int argc, char * argv[])
     // 1. Read the segmentation (spacing, origin and direction are kept: mm,
     //    LPS) and keep the box around the foreground; the maps and the graph
     //    stay on the image's own grid.
-    LabelImage::Pointer labels = itk::ReadImage<LabelImage>(argv[1]);
-    const auto          box = tubevote::CropToForegroundBox(labels.GetPointer(), tubevote::MakeForegroundRule(parameters), argv[1]);
-    labels = nullptr;
-    tubevote::PipelineInput input;
-    input.kind = tubevote::PipelineInputKind::Volume;
-    input.name = argv[1];
-    input.grid = box.grid;
-    input.volume = box.volume;
+    const tubevote::PipelineInput input =
+      tubevote::MakeVolumeInput(itk::ReadImage<LabelImage>(argv[1]).GetPointer(), parameters, argv[1]);
     // 2. The run: boundary voxels with gradient normals, accumulation,
     //    confidence, geodesic graph, clean-up along the mask, refinement.
     const tubevote::PipelineResult run = tubevote::RunPipeline(input, parameters);

@@ -22,10 +22,8 @@ main(int argc, char * argv[])
   try
   {
     // 1. Read the mesh as triangles (mm).
-    tubevote::PipelineInput input;
-    input.kind = tubevote::PipelineInputKind::Mesh;
-    input.name = argv[1];
-    input.mesh = tubevote::ReadTriangleMesh(argv[1]);
+    const auto                    mesh = tubevote::ReadTriangleMesh(argv[1]);
+    const tubevote::PipelineInput input = tubevote::MakeMeshInput(mesh, argv[1]);
     // 2. The run: face normals, their orientation vote and smoothing, the
     //    accumulation, confidence, geodesic graph, clean-up and refinement,
     //    with the command line's defaults (grid step: the mean edge length).

@@ -73,27 +73,14 @@ WriteMask(const Mask * mask, const fs::path & path)
   writer->Update();
 }
 
-tubevote::PipelineInput
-VolumeInput(const Mask * mask, const tubevote::PipelineParameters & p, const std::string & name)
-{
-  const auto              box = tubevote::CropToForegroundBox(mask, tubevote::MakeForegroundRule(p), name);
-  tubevote::PipelineInput input;
-  input.kind = tubevote::PipelineInputKind::Volume;
-  input.name = name;
-  input.grid = box.grid;
-  input.volume = box.volume;
-  return input;
-}
 } // namespace
 
 TEST(PipelineCLI, SampleMeshGraphEqualsRunPipeline)
 {
   const fs::path          dir = Work("mesh");
   const std::string       sample = TUBEVOTE_SAMPLE_MESH;
-  tubevote::PipelineInput input;
-  input.kind = tubevote::PipelineInputKind::Mesh;
-  input.name = sample;
-  input.mesh = tubevote::ReadTriangleMesh(sample);
+  const auto mesh = tubevote::ReadTriangleMesh(sample);
+  const auto input = tubevote::MakeMeshInput(mesh, sample);
   tubevote::PipelineParameters p;
   p.rmax = 4.8;
   ExpectSameGraph(*RunCLI(sample, "--rmax 4.8", dir), *tubevote::RunPipeline(input, p).graph);
@@ -106,11 +93,8 @@ TEST(PipelineCLI, PointCloudGraphEqualsRunPipeline)
   const std::string make = std::string("\"") + TVMAKEPHANTOM_EXECUTABLE + "\" ybranch \"" + cloud.string() + "\" > /dev/null";
   ASSERT_EQ(std::system(make.c_str()), 0);
   tubevote::PointCloudReadReport report;
-  tubevote::PipelineInput        input;
-  input.kind = tubevote::PipelineInputKind::PointCloud;
-  input.name = cloud.string();
-  input.points = tubevote::ReadPointCloud(cloud.string(), &report);
-  input.hasNormals = report.hasNormals;
+  const auto                     points = tubevote::ReadPointCloud(cloud.string(), &report);
+  const auto                     input = tubevote::MakePointCloudInput(points, report.hasNormals, cloud.string());
   ASSERT_TRUE(input.hasNormals);
   tubevote::PipelineParameters p;
   p.rmax = 3.0;
@@ -126,7 +110,7 @@ TEST(PipelineCLI, MaskAndLabelGraphsEqualRunPipeline)
   WriteMask(mask, dir / "ybranch.nrrd");
   tubevote::PipelineParameters p; // r_max estimated, as the CLI without --rmax
   ExpectSameGraph(*RunCLI((dir / "ybranch.nrrd").string(), "", dir),
-                  *tubevote::RunPipeline(VolumeInput(mask, p, "ybranch.nrrd"), p).graph);
+                  *tubevote::RunPipeline(tubevote::MakeVolumeInput(mask.GetPointer(), p, "ybranch.nrrd"), p).graph);
 
   // Label 4 of a label map: the same voxels, tagged.
   auto labels = Mask::New();
@@ -140,6 +124,6 @@ TEST(PipelineCLI, MaskAndLabelGraphsEqualRunPipeline)
   const fs::path labelDir = Work("label");
   p.label = 4.0;
   const auto cli = RunCLI((dir / "labels.nrrd").string(), "--label 4", labelDir);
-  ExpectSameGraph(*cli, *tubevote::RunPipeline(VolumeInput(labels, p, "labels.nrrd"), p).graph);
+  ExpectSameGraph(*cli, *tubevote::RunPipeline(tubevote::MakeVolumeInput(labels.GetPointer(), p, "labels.nrrd"), p).graph);
   EXPECT_EQ(cli->GetVertex(0).Label, 4);
 }

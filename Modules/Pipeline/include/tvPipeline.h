@@ -88,7 +88,7 @@ struct PipelineParameters
   double threshold{ std::numeric_limits<double>::quiet_NaN() }; ///< --threshold (volumes); NaN: none
   bool   insideBelow{ true };  ///< --inside below|above, with a threshold
   double sigma{ 0.0 };         ///< --sigma (volumes): gradient sigma; 0: one voxel diagonal
-  unsigned threads{ 0 };       ///< --threads; 0: ITK's global default
+  unsigned threads{ 0 };       ///< --threads; 0: ITK's global default. > 0: ITK's global thread counts for the run, restored after it
   double memoryBudget{ 0.0 };  ///< --max-memory, bytes; 0: DefaultMemoryBudget()
   double extraPeakBytes{ 0.0 }; ///< bytes the caller adds at the peak (the CLI: a map pasted into the full grid)
   bool   keepMaps{ true };     ///< keep the maps in the result (else only PipelineMapsEvent shows them)
@@ -108,6 +108,29 @@ struct PipelineParameters
  * non-zero voxel). */
 ForegroundRule
 MakeForegroundRule(const PipelineParameters & parameters);
+
+/** Inputs from in-memory data. `name` names the input in error messages. */
+PipelineInput
+MakeMeshInput(const PipelineInput::MeshType * mesh, const std::string & name);
+PipelineInput
+MakePointCloudInput(const PipelineInput::PointSetType * points, bool hasNormals, const std::string & name);
+
+/** A volume input from a mask, label map or level set of any scalar pixel
+ * type: its ForegroundBox under the parameters' foreground rule (the
+ * image itself is not kept). Throws InputError when the foreground is
+ * empty. */
+template <typename TImage>
+PipelineInput
+MakeVolumeInput(const TImage * image, const PipelineParameters & parameters, const std::string & name)
+{
+  const ForegroundBox box = CropToForegroundBox(image, MakeForegroundRule(parameters), name);
+  PipelineInput       input;
+  input.kind = PipelineInputKind::Volume;
+  input.name = name;
+  input.grid = box.grid;
+  input.volume = box.volume;
+  return input;
+}
 
 /** \brief What the run did: the command line's summary lines and the run
  * section of centerline.json (parameters in use, extraction counts). */

@@ -235,6 +235,27 @@ MakeForegroundRule(const PipelineParameters & p)
   return rule;
 }
 
+PipelineInput
+MakeMeshInput(const PipelineInput::MeshType * mesh, const std::string & name)
+{
+  PipelineInput input;
+  input.kind = PipelineInputKind::Mesh;
+  input.name = name;
+  input.mesh = const_cast<PipelineInput::MeshType *>(mesh); // read only
+  return input;
+}
+
+PipelineInput
+MakePointCloudInput(const PipelineInput::PointSetType * points, bool hasNormals, const std::string & name)
+{
+  PipelineInput input;
+  input.kind = PipelineInputKind::PointCloud;
+  input.name = name;
+  input.points = const_cast<PipelineInput::PointSetType *>(points); // read only (given normals are copied)
+  input.hasNormals = hasNormals;
+  return input;
+}
+
 void
 VerifyPipelineParameters(const PipelineParameters & p)
 {

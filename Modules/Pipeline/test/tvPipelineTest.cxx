@@ -40,11 +40,7 @@ MeshInput(const TubeTree & tree, double edge = 0.5)
 {
   MeshOptions options;
   options.EdgeLength = edge;
-  PipelineInput input;
-  input.kind = PipelineInputKind::Mesh;
-  input.name = "phantom.off";
-  input.mesh = ToITKMesh(MakeTubeMesh(tree, options));
-  return input;
+  return MakeMeshInput(ToITKMesh(MakeTubeMesh(tree, options)), "phantom.off");
 }
 
 PipelineInput
@@ -52,14 +48,7 @@ VolumeInput(const TubeTree & tree, double spacing)
 {
   itk::Vector<double, 3> s;
   s.Fill(spacing);
-  const auto    mask = Voxelize(tree, s);
-  const auto    box = CropToForegroundBox(mask.GetPointer(), ForegroundRule(), "phantom.nrrd");
-  PipelineInput input;
-  input.kind = PipelineInputKind::Volume;
-  input.name = "phantom.nrrd";
-  input.grid = box.grid;
-  input.volume = box.volume;
-  return input;
+  return MakeVolumeInput(Voxelize(tree, s).GetPointer(), PipelineParameters(), "phantom.nrrd");
 }
 
 /** Every vertex within `tolerance` mm of the truth axis. */
