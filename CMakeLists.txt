@@ -11,7 +11,7 @@ cmake_minimum_required(VERSION 3.16)
 # ITK's HDF5 configuration needs the C language enabled.
 project(TubeVote VERSION 0.1.0 LANGUAGES C CXX)
 
-set(TubeVote_MODULE_DIRS Core Sources Graph IO)
+set(TubeVote_MODULE_DIRS Core Sources Graph Pipeline IO)
 
 if(ITK_SOURCE_DIR)
   # Inside an ITK source tree: the ITK-only template modules form one ITK
@@ -20,11 +20,13 @@ if(ITK_SOURCE_DIR)
   set(TubeVote_INCLUDE_DIRS
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Core/include
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Sources/include
-    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/include)
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Pipeline/include)
   set(TubeVote_LIBRARIES TubeVote)
   itk_module_impl()
-  # The non-template code (the graph and its clean-up) as the module library.
-  file(GLOB TubeVote_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/src/*.cxx)
+  # The non-template code (the graph and its clean-up, the pipeline) as the module library.
+  file(GLOB TubeVote_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/src/*.cxx
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Pipeline/src/*.cxx)
   itk_module_add_library(TubeVote ${TubeVote_SRCS})
   return()
 endif()
@@ -85,6 +87,7 @@ endif()
 add_subdirectory(Modules/Core)
 add_subdirectory(Modules/Sources)
 add_subdirectory(Modules/Graph)
+add_subdirectory(Modules/Pipeline)
 add_subdirectory(Testing)
 
 if(TubeVote_BUILD_APPLICATIONS)
