@@ -39,6 +39,12 @@
 #include "itkOrientedPointSetNormalSmoothingFilter.h"
 #include "itkNormalRayGeometry.h"
 #include "itkOrientedPointSet.h"
+#include "itkTriangleMeshToBinaryImageFilter.h"
+#include "itkTriangleMeshToInsideMaskImageFilter.h"
+#include "tvMaskTools.h"
+#include "tvMurrayTree.h"
+#include "tvTriangleMesh.h"
+#include "tvVoxelize.h"
 #include "tvSurfaceSampler.h"
 #include "tvTubeTree.h"
 
@@ -603,6 +609,62 @@ BM_OrientationVote(benchmark::State & state)
   state.counters["flipped"] = static_cast<double>(last->GetNumberOfFlippedNormals());
 }
 
+/** The marching-cubes surface of the default Murray tree (seed 1, 229
+ * branches, 0.5 mm voxels: 173 k faces), made once. */
+const tubevote::testing::ITKMeshType *
+MurraySurface()
+{
+  static const auto mesh = [] {
+    tubevote::testing::MurrayTreeParameters p;
+    p.Seed = 1;
+    const auto mask = tubevote::testing::Voxelize(tubevote::testing::MakeMurrayTree(p), itk::Vector<double, 3>(0.5));
+    return tubevote::testing::ToITKMesh(tubevote::testing::MakeMarchingCubesMesh(mask));
+  }();
+  return mesh;
+}
+
+// The inside of a closed surface at the mesh path's grid step (its mean
+// edge, 0.40 mm here): TriangleMeshToInsideMaskImageFilter (argument 0, with
+// the closedness test it runs first) against ITK's
+// TriangleMeshToBinaryImageFilter on the same grid (argument 1).
+void
+BM_InsideMask(benchmark::State & state)
+{
+  const auto * mesh = MurraySurface();
+  const double h = 0.404;
+  using MaskType = itk::Image<unsigned char, 3>;
+  using Ours = itk::TriangleMeshToInsideMaskImageFilter<tubevote::testing::ITKMeshType, MaskType>;
+  auto         ours = Ours::New();
+  ours->SetInput(mesh);
+  ours->SetSpacing(h);
+  const auto size = ours->ComputeOutputSize();
+  for (auto _ : state)
+  {
+    if (state.range(0) == 0)
+    {
+      benchmark::DoNotOptimize(Ours::IsClosed(mesh));
+      ours->Modified();
+      ours->Update();
+    }
+    else
+    {
+      using ITKFilter = itk::TriangleMeshToBinaryImageFilter<tubevote::testing::ITKMeshType, MaskType>;
+      auto itkFilter = ITKFilter::New();
+      itkFilter->SetInput(const_cast<tubevote::testing::ITKMeshType *>(mesh)); // ITK 5.2 takes a non-const mesh
+      ITKFilter::SpacingType spacing;
+      spacing.Fill(h);
+      itkFilter->SetSpacing(spacing);
+      itkFilter->SetOrigin(ours->GetOutput()->GetOrigin());
+      itkFilter->SetSize(size);
+      itkFilter->SetInsideValue(1);
+      itkFilter->SetOutsideValue(0);
+      itkFilter->Update();
+    }
+  }
+  state.counters["faces"] = static_cast<double>(mesh->GetNumberOfCells());
+  state.counters["voxels"] = static_cast<double>(size[0] * size[1] * size[2]);
+}
+
 void
 PipelineArguments(benchmark::internal::Benchmark * b)
 {
@@ -624,6 +686,7 @@ BENCHMARK(BM_AccumulationConfidence)->Apply(PipelineArguments);
 BENCHMARK(BM_GraphExtraction)->Apply(PipelineArguments);
 BENCHMARK(BM_NormalSmoothing)->Apply(PipelineArguments);
 BENCHMARK(BM_OrientationVote)->Apply(PipelineArguments);
+BENCHMARK(BM_InsideMask)->ArgName("itk")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_RayTraversal)
   ->ArgNames({ "points", "visitor" })
   ->ArgsProduct({ { 1000000 }, { 0, 1, 2, 3 } })
