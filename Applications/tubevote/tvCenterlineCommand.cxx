@@ -611,6 +611,8 @@ RunCenterline(const CenterlineOptions & o)
     { "componentsDroppedByLength", static_cast<double>(summary.componentsDroppedByLength) },
     { "gapsBridged", static_cast<double>(summary.gapsBridged) },
     { "foregroundBridges", static_cast<double>(summary.foregroundBridges) },
+    { "recoveredBranches", static_cast<double>(summary.recoveredBranches) },
+    { "meshInsideMask", summary.meshInsideMask ? 1.0 : 0.0 },
     { "outputComponents", static_cast<double>(result->GetNumberOfComponents()) }
   };
   // The VTK files (thickness.vtp, then the graph's VTP) are written on
@@ -715,7 +717,9 @@ RunCenterline(const CenterlineOptions & o)
         << " short components dropped\n";
       if (summary.foregroundMask)
       {
-        s << "  foreground:  " << summary.foregroundBridges << " components joined along the mask\n";
+        s << "  foreground:  " << summary.foregroundBridges << " components joined along the "
+          << (summary.meshInsideMask ? "surface's inside" : "mask") << ", " << summary.recoveredBranches
+          << " missed branches traced from the uncovered surface\n";
       }
     }
     if (!o.noRefine)

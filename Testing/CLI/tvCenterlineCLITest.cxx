@@ -1000,6 +1000,8 @@ RunVesselTree(const TubeTree & tree, double noise, const fs::path & dir, const s
   GoodRun        g = RunGood(input.string(), out, { "--quiet", "--threads", threads });
   if (graph != nullptr)
     *graph = g.graph;
+  const auto json = nlohmann::json::parse(ReadBytes(out / "centerline.json"));
+  EXPECT_EQ(json["extraction"]["meshInsideMask"], 0.0); // a volume: its own mask
   tvt::TreeMetricOptions options;
   options.VoxelSize = 0.5;
   return g.graph ? tvt::EvaluateTree(*g.graph, tree, options, mask.GetPointer()) : tvt::TreeMetrics();
@@ -1066,6 +1068,8 @@ TEST_P(VesselTreeCLI, MurrayTreeMeshIsOneAccurateTree)
   writer->Update();
   const GoodRun g = RunGood(input.string(), dir / "out", { "--rmax", "2", "--quiet" });
   ASSERT_TRUE(g.graph);
+  const auto json = nlohmann::json::parse(ReadBytes(dir / "out" / "centerline.json"));
+  EXPECT_EQ(json["extraction"]["meshInsideMask"], 1.0); // a closed surface: its inside is the mask
   tvt::TreeMetricOptions options;
   options.VoxelSize = 0.5;
   const auto m = tvt::EvaluateTree(*g.graph, tree, options, mask.GetPointer());

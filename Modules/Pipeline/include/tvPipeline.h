@@ -158,6 +158,8 @@ struct PipelineSummary
   std::size_t       junctionsMerged{ 0 };
   bool              foregroundMask{ false };        ///< the graph was joined along the input's foreground
   std::size_t       foregroundBridges{ 0 };
+  std::size_t       recoveredBranches{ 0 };         ///< branches traced from the uncovered surface (with the mask)
+  bool              meshInsideMask{ false };        ///< the mask is the inside of a closed mesh
   std::size_t       verticesMoved{ 0 };             ///< refinement
   double            medianDisplacement{ 0.0 };      ///< refinement, mm
   double            estimatedPeakBytes{ 0.0 };

@@ -483,6 +483,8 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   s.junctionsMerged = cleanup->GetNumberOfMergedJunctions();
   s.foregroundMask = vote->GetForegroundMask() != nullptr;
   s.foregroundBridges = s.foregroundMask ? vote->GetForegroundBridgingFilter()->GetNumberOfBridges() : 0;
+  s.recoveredBranches = s.foregroundMask ? vote->GetBranchRecoveryFilter()->GetNumberOfRecoveredBranches() : 0;
+  s.meshInsideMask = s.foregroundMask && kind == PipelineInputKind::Mesh;
   s.verticesMoved = refinement->GetNumberOfMovedVertices();
   s.medianDisplacement = refinement->GetMedianDisplacement();
   s.estimatedPeakBytes = estimatedPeak;
