@@ -5,7 +5,7 @@
 #ifndef itkCenterlineGraphBranchRecoveryFilter_h
 #define itkCenterlineGraphBranchRecoveryFilter_h
 
-#include "itkCenterlineGraphToCenterlineGraphFilter.h"
+#include "itkCenterlineGraphMaskFilter.h"
 #include "itkImage.h"
 #include "itkOrientedPointSet.h"
 
@@ -60,34 +60,22 @@ namespace itk
  * \ingroup TubeVoteGraph
  */
 template <typename TMaskImage = Image<unsigned char, 3>, typename TPointSet = OrientedPointSet3>
-class ITK_TEMPLATE_EXPORT CenterlineGraphBranchRecoveryFilter : public CenterlineGraphToCenterlineGraphFilter
+class ITK_TEMPLATE_EXPORT CenterlineGraphBranchRecoveryFilter : public CenterlineGraphMaskFilter<TMaskImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(CenterlineGraphBranchRecoveryFilter);
 
   using Self = CenterlineGraphBranchRecoveryFilter;
-  using Superclass = CenterlineGraphToCenterlineGraphFilter;
+  using Superclass = CenterlineGraphMaskFilter<TMaskImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(CenterlineGraphBranchRecoveryFilter, CenterlineGraphToCenterlineGraphFilter);
+  itkTypeMacro(CenterlineGraphBranchRecoveryFilter, CenterlineGraphMaskFilter);
 
   using MaskImageType = TMaskImage;
   using PointSetType = TPointSet;
-  static_assert(MaskImageType::ImageDimension == 3, "The mask is three-dimensional");
 
-  /** The foreground (nonzero voxels). Required. */
-  void
-  SetMaskImage(const MaskImageType * mask)
-  {
-    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
-  }
-  const MaskImageType *
-  GetMaskImage() const
-  {
-    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
-  }
 
   /** The surface points (only their positions are used). Required. */
   void

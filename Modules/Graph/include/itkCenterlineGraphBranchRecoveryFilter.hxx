@@ -31,10 +31,6 @@ void
 CenterlineGraphBranchRecoveryFilter<TMaskImage, TPointSet>::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
-  if (this->GetMaskImage() == nullptr)
-  {
-    itkExceptionMacro("the foreground mask is not set");
-  }
   if (this->GetSurfacePoints() == nullptr)
   {
     itkExceptionMacro("the surface points are not set");

@@ -5,7 +5,7 @@
 #ifndef itkCenterlineGraphEndpointExtensionFilter_h
 #define itkCenterlineGraphEndpointExtensionFilter_h
 
-#include "itkCenterlineGraphToCenterlineGraphFilter.h"
+#include "itkCenterlineGraphMaskFilter.h"
 #include "itkImage.h"
 
 namespace itk
@@ -52,33 +52,21 @@ namespace itk
  * \ingroup TubeVoteGraph
  */
 template <typename TMaskImage = Image<unsigned char, 3>>
-class ITK_TEMPLATE_EXPORT CenterlineGraphEndpointExtensionFilter : public CenterlineGraphToCenterlineGraphFilter
+class ITK_TEMPLATE_EXPORT CenterlineGraphEndpointExtensionFilter : public CenterlineGraphMaskFilter<TMaskImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(CenterlineGraphEndpointExtensionFilter);
 
   using Self = CenterlineGraphEndpointExtensionFilter;
-  using Superclass = CenterlineGraphToCenterlineGraphFilter;
+  using Superclass = CenterlineGraphMaskFilter<TMaskImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(CenterlineGraphEndpointExtensionFilter, CenterlineGraphToCenterlineGraphFilter);
+  itkTypeMacro(CenterlineGraphEndpointExtensionFilter, CenterlineGraphMaskFilter);
 
   using MaskImageType = TMaskImage;
-  static_assert(MaskImageType::ImageDimension == 3, "The mask is three-dimensional");
 
-  /** The foreground (nonzero voxels). Required. */
-  void
-  SetMaskImage(const MaskImageType * mask)
-  {
-    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
-  }
-  const MaskImageType *
-  GetMaskImage() const
-  {
-    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
-  }
 
   /** Longest search, in end radii (> 0; plus two voxels). Default 4. */
   itkSetMacro(MaximumExtensionFactor, double);

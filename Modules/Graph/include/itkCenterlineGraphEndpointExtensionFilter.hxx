@@ -21,7 +21,6 @@ namespace itk
 template <typename TMaskImage>
 CenterlineGraphEndpointExtensionFilter<TMaskImage>::CenterlineGraphEndpointExtensionFilter()
 {
-  this->SetNumberOfRequiredInputs(2);
 }
 
 template <typename TMaskImage>
@@ -29,10 +28,6 @@ void
 CenterlineGraphEndpointExtensionFilter<TMaskImage>::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
-  if (this->GetMaskImage() == nullptr)
-  {
-    itkExceptionMacro("the foreground mask is not set");
-  }
   if (!(m_MaximumExtensionFactor > 0.0) || !std::isfinite(m_MaximumExtensionFactor))
   {
     itkExceptionMacro("MaximumExtensionFactor must be finite and > 0 (got " << m_MaximumExtensionFactor << ")");

@@ -5,7 +5,7 @@
 #ifndef itkCenterlineGraphForegroundBridgingFilter_h
 #define itkCenterlineGraphForegroundBridgingFilter_h
 
-#include "itkCenterlineGraphToCenterlineGraphFilter.h"
+#include "itkCenterlineGraphMaskFilter.h"
 #include "itkImage.h"
 
 namespace itk
@@ -61,33 +61,21 @@ namespace itk
  * \ingroup TubeVoteGraph
  */
 template <typename TMaskImage = Image<unsigned char, 3>>
-class ITK_TEMPLATE_EXPORT CenterlineGraphForegroundBridgingFilter : public CenterlineGraphToCenterlineGraphFilter
+class ITK_TEMPLATE_EXPORT CenterlineGraphForegroundBridgingFilter : public CenterlineGraphMaskFilter<TMaskImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(CenterlineGraphForegroundBridgingFilter);
 
   using Self = CenterlineGraphForegroundBridgingFilter;
-  using Superclass = CenterlineGraphToCenterlineGraphFilter;
+  using Superclass = CenterlineGraphMaskFilter<TMaskImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(CenterlineGraphForegroundBridgingFilter, CenterlineGraphToCenterlineGraphFilter);
+  itkTypeMacro(CenterlineGraphForegroundBridgingFilter, CenterlineGraphMaskFilter);
 
   using MaskImageType = TMaskImage;
-  static_assert(MaskImageType::ImageDimension == 3, "The mask is three-dimensional");
 
-  /** The foreground (nonzero voxels) that may connect components. Required. */
-  void
-  SetMaskImage(const MaskImageType * mask)
-  {
-    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
-  }
-  const MaskImageType *
-  GetMaskImage() const
-  {
-    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
-  }
 
   /** Longest geodesic gap bridged, mm (>= 0). Default 0: 20 times the
    * largest spacing of the mask. */

@@ -43,7 +43,6 @@ struct Bridge
 template <typename TMaskImage>
 CenterlineGraphForegroundBridgingFilter<TMaskImage>::CenterlineGraphForegroundBridgingFilter()
 {
-  this->SetNumberOfRequiredInputs(2);
 }
 
 template <typename TMaskImage>
@@ -68,10 +67,6 @@ void
 CenterlineGraphForegroundBridgingFilter<TMaskImage>::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
-  if (this->GetMaskImage() == nullptr)
-  {
-    itkExceptionMacro("the foreground mask is not set");
-  }
   if (!(m_MaximumGapLength >= 0.0) || !std::isfinite(m_MaximumGapLength))
   {
     itkExceptionMacro("MaximumGapLength must be finite and >= 0 (got " << m_MaximumGapLength << ")");

@@ -5,7 +5,7 @@
 #ifndef itkCenterlineGraphForegroundCenteringFilter_h
 #define itkCenterlineGraphForegroundCenteringFilter_h
 
-#include "itkCenterlineGraphToCenterlineGraphFilter.h"
+#include "itkCenterlineGraphMaskFilter.h"
 #include "itkImage.h"
 
 namespace itk
@@ -44,33 +44,21 @@ namespace itk
  * \ingroup TubeVoteGraph
  */
 template <typename TMaskImage = Image<unsigned char, 3>>
-class ITK_TEMPLATE_EXPORT CenterlineGraphForegroundCenteringFilter : public CenterlineGraphToCenterlineGraphFilter
+class ITK_TEMPLATE_EXPORT CenterlineGraphForegroundCenteringFilter : public CenterlineGraphMaskFilter<TMaskImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(CenterlineGraphForegroundCenteringFilter);
 
   using Self = CenterlineGraphForegroundCenteringFilter;
-  using Superclass = CenterlineGraphToCenterlineGraphFilter;
+  using Superclass = CenterlineGraphMaskFilter<TMaskImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(CenterlineGraphForegroundCenteringFilter, CenterlineGraphToCenterlineGraphFilter);
+  itkTypeMacro(CenterlineGraphForegroundCenteringFilter, CenterlineGraphMaskFilter);
 
   using MaskImageType = TMaskImage;
-  static_assert(MaskImageType::ImageDimension == 3, "The mask is three-dimensional");
 
-  /** The foreground (nonzero voxels). Required. */
-  void
-  SetMaskImage(const MaskImageType * mask)
-  {
-    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
-  }
-  const MaskImageType *
-  GetMaskImage() const
-  {
-    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
-  }
 
   /** Vertices up to this radius (in voxels of the largest spacing, > 0)
    * are centred. Default 5. */

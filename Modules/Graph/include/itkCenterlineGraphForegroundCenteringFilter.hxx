@@ -18,7 +18,6 @@ namespace itk
 template <typename TMaskImage>
 CenterlineGraphForegroundCenteringFilter<TMaskImage>::CenterlineGraphForegroundCenteringFilter()
 {
-  this->SetNumberOfRequiredInputs(2);
 }
 
 template <typename TMaskImage>
@@ -26,10 +25,6 @@ void
 CenterlineGraphForegroundCenteringFilter<TMaskImage>::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
-  if (this->GetMaskImage() == nullptr)
-  {
-    itkExceptionMacro("the foreground mask is not set");
-  }
   if (!(m_MaximumRadius > 0.0) || !std::isfinite(m_MaximumRadius))
   {
     itkExceptionMacro("MaximumRadius must be finite and > 0 (got " << m_MaximumRadius << ")");

@@ -46,6 +46,18 @@ EdgeSide(const double a[2], const double b[2], double pu, double pv)
   return b[0] == a[0] ? 0 : (b[0] > a[0] ? 1 : -1);
 }
 
+/** Triangles, quadrilaterals and polygons of at least three vertices: the
+ * cells that bound the inside. */
+template <typename TCell>
+bool
+IsSurfaceCell(const TCell & cell)
+{
+  const auto type = cell.GetType();
+  return (type == CellGeometryEnum::TRIANGLE_CELL || type == CellGeometryEnum::QUADRILATERAL_CELL ||
+          type == CellGeometryEnum::POLYGON_CELL) &&
+         cell.GetNumberOfPoints() >= 3;
+}
+
 /** A crossing of a row of voxel centres with a face. */
 struct InsideMaskCrossing
 {
@@ -88,11 +100,8 @@ TriangleMeshToInsideMaskImageFilter<TInputMesh, TOutputImage>::IsClosed(const In
   for (auto it = cells->Begin(); it != cells->End(); ++it)
   {
     const auto * cell = it.Value();
-    const auto   type = cell->GetType();
     const auto   n = cell->GetNumberOfPoints();
-    if ((type != CellGeometryEnum::TRIANGLE_CELL && type != CellGeometryEnum::QUADRILATERAL_CELL &&
-         type != CellGeometryEnum::POLYGON_CELL) ||
-        n < 3)
+    if (!TubeVoteDetail::IsSurfaceCell(*cell))
     {
       continue;
     }
@@ -237,11 +246,8 @@ TriangleMeshToInsideMaskImageFilter<TInputMesh, TOutputImage>::GenerateData()
   for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
   {
     const auto * cell = it.Value();
-    const auto   type = cell->GetType();
     const auto   n = cell->GetNumberOfPoints();
-    if ((type != CellGeometryEnum::TRIANGLE_CELL && type != CellGeometryEnum::QUADRILATERAL_CELL &&
-         type != CellGeometryEnum::POLYGON_CELL) ||
-        n < 3)
+    if (!TubeVoteDetail::IsSurfaceCell(*cell))
     {
       continue;
     }
