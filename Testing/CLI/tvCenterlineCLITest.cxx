@@ -1086,6 +1086,30 @@ TEST_P(VesselTreeCLI, MurrayTreeMeshIsOneAccurateTree)
   EXPECT_GE(m.TipWithin2, 0.8);
 }
 
+// The mesh path with the inside mask and the branch recovery: the same
+// centerline.json for 1 and 2 threads.
+TEST(VesselTreeCLI, MurrayTreeMeshDoesNotDependOnTheThreads)
+{
+  namespace tvt = tubevote::testing;
+  const auto     mask = tvt::AddBoundaryNoise(tvt::Voxelize(SmallMurrayTree(12), itk::Vector<double, 3>(0.5)), 0.3, 7);
+  const fs::path dir = FreshDir("mesh");
+  const fs::path input = dir / "tree.off";
+  auto           writer = itk::MeshFileWriter<tvt::ITKMeshType>::New();
+  writer->SetInput(tvt::ToITKMesh(tvt::MakeMarchingCubesMesh(mask)));
+  writer->SetFileName(input.string());
+  writer->Update();
+  std::vector<std::string> json;
+  for (const char * threads : { "1", "2" })
+  {
+    const fs::path out = dir / (std::string("out") + threads);
+    RunGood(input.string(), out, { "--rmax", "2", "--threads", threads, "--quiet" });
+    json.push_back(ReadBytes(out / "centerline.json"));
+  }
+  ASSERT_FALSE(json[0].empty());
+  EXPECT_TRUE(json[0] == json[1]) << "--threads 1 and --threads 2 differ";
+  EXPECT_EQ(nlohmann::json::parse(json[0])["extraction"]["meshInsideMask"], 1.0);
+}
+
 TEST(VesselTreeCLI, MurrayTreeDoesNotDependOnTheThreads)
 {
   const TubeTree                tree = SmallMurrayTree(11);
