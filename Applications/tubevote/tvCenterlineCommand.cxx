@@ -28,6 +28,7 @@
 #include "tvPipeline.h"
 #include "tvPointCloudIO.h"
 #include "tvProgress.h"
+#include "tvRunOutputs.h"
 #include "tvThicknessIO.h"
 #include "tvRender.h"
 
@@ -582,62 +583,22 @@ RunCenterline(const CenterlineOptions & o)
   // Outputs.
   steps.Begin("write outputs");
   const itk::CenterlineGraph * result = run.graph;
-  GraphFileMetadata            meta;
-  meta.units = "mm";
-  meta.coordinateSystem = "LPS";
-  meta.numericParameters = { { "rmax", rmax },
-                             { "accumulationDistance", summary.accumulationDistance },
-                             { "gridStep", h },
-                             { "confidenceThreshold", o.confidenceThreshold },
-                             { "minimumAccumulation", static_cast<double>(o.minimumAccumulation) },
-                             { "normalSmoothing", summary.normalSmoothing },
-                             { "sampleSpacing", summary.sampleSpacing },
-                             { "dilation", summary.dilation },
-                             { "geodesicInterval", summary.geodesicInterval } };
-  meta.textParameters = { { "input", fs::path(input).filename().string() },
-                          { "orientation", o.orientation },
-                          { "startRule", o.startRule },
-                          { "cleanup", o.noCleanup ? "off" : "on" },
-                          { "refinement", o.noRefine ? "off" : "on" } };
-  for (unsigned int k = 0; k < 3; ++k)
-    meta.referenceAxis[k] = referenceAxis[k];
-  meta.extraction = {
-    { "centerlineVoxels", static_cast<double>(summary.centerlineVoxels) },
-    { "minimumComponentSize", static_cast<double>(summary.minimumComponentSize) },
-    { "maximumNumberOfComponents", static_cast<double>(summary.maximumNumberOfComponents) },
-    { "componentsExtracted", static_cast<double>(summary.componentsExtracted) },
-    { "componentsDroppedBySize", static_cast<double>(summary.componentsDroppedBySize) },
-    { "minimumComponentLength", o.noCleanup ? 0.0 : o.minLength },
-    { "componentsDroppedByLength", static_cast<double>(summary.componentsDroppedByLength) },
-    { "gapsBridged", static_cast<double>(summary.gapsBridged) },
-    { "foregroundBridges", static_cast<double>(summary.foregroundBridges) },
-    { "outputComponents", static_cast<double>(result->GetNumberOfComponents()) }
-  };
-  // The VTK files (thickness.vtp, then the graph's VTP) are written on
-  // their own thread (VTK's compressors are serial, and all VTK calls stay
-  // on that one thread) while the maps are compressed on ITK's pool and the
-  // text files are written here: the step takes the longest of the three,
-  // not their sum. The task only reads the run's results; the paths are
-  // taken here, on the main thread.
-  const std::string        thicknessPath = out.Path("thickness.vtp");
-  std::vector<std::string> graphVTPPaths{ out.Path("centerline.vtp") };
+  // The folder's files (tvRunOutputs.h, shared with the Python binding):
+  // the paths are taken here, on the main thread, in this order.
+  const GraphFileMetadata meta = MakeRunMetadata(run, parameters, fs::path(input).filename().string());
+  RunOutputPaths          paths;
+  paths.thickness = out.Path("thickness.vtp");
+  paths.graphVTP.push_back(out.Path("centerline.vtp"));
   if (!o.outputModel.empty())
-    graphVTPPaths.push_back(out.Path("", o.outputModel));
-  auto vtkTask = std::async(std::launch::async, [&]() {
-    if (kind == InputKind::Mesh)
-      WriteThicknessVTP(*in.mesh, run.thickness, thicknessPath);
-    else
-      WriteThicknessVTP(*run.points, run.thickness, thicknessPath);
-    for (const auto & path : graphVTPPaths)
-      WriteCenterlineGraphVTP(*result, path);
-  });
-  WriteCenterlineGraphJSON(*result, out.Path("centerline.json"), meta);
-  WriteCenterlineGraphMarkups(*result, out.Path("centerline.mrk.json"), "LPS");
-  WriteCenterlineGraphSWC(*result, out.Path("centerline.swc"));
-  WriteBranchTableCSV(run.branches, out.Path("branches.csv"));
-  WriteComponentTableCSV(run.components, out.Path("components.csv"));
+    paths.graphVTP.push_back(out.Path("", o.outputModel));
+  paths.json = out.Path("centerline.json");
+  paths.markups.push_back(out.Path("centerline.mrk.json"));
+  paths.swc = out.Path("centerline.swc");
+  paths.branches = out.Path("branches.csv");
+  paths.components = out.Path("components.csv");
   if (!o.outputCurve.empty())
-    WriteCenterlineGraphMarkups(*result, out.Path("", o.outputCurve), "LPS");
+    paths.markups.push_back(out.Path("", o.outputCurve));
+  WriteRunFiles(in, run, meta, paths);
 
   if (!o.labelmapOut.empty()) // volumes only (checked with the options)
   {
@@ -645,7 +606,6 @@ RunCenterline(const CenterlineOptions & o)
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
     writeMap(labels.GetPointer(), out.Path("", o.labelmapOut));
   }
-  vtkTask.get(); // rethrow the tasks' errors, if any
   if (!mapsTask.valid())
     throw std::logic_error("the maps were not written: the confidence filter did not run");
   mapsTask.get();

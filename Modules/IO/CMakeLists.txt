@@ -8,7 +8,7 @@ add_library(TubeVote::IO ALIAS TubeVoteIO)
 target_include_directories(TubeVoteIO PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include/TubeVote>)
-target_link_libraries(TubeVoteIO PUBLIC TubeVoteGraph TubeVoteSources ${ITK_LIBRARIES}
+target_link_libraries(TubeVoteIO PUBLIC TubeVotePipeline TubeVoteGraph TubeVoteSources ${ITK_LIBRARIES}
   PRIVATE ${TubeVote_VTK_IO_LIBRARIES} nlohmann_json::nlohmann_json ZLIB::ZLIB)
 vtk_module_autoinit(TARGETS TubeVoteIO MODULES ${TubeVote_VTK_IO_LIBRARIES})
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test)

@@ -7,8 +7,10 @@
 
 #include "itkOrientedPointSet.h"
 
+#include <array>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace tubevote
 {
@@ -41,6 +43,15 @@ struct PointCloudReadReport
  * normal, no points, or is a PLY with faces (read it as a mesh). */
 itk::OrientedPointSet3::Pointer
 ReadPointCloud(const std::string & path, PointCloudReadReport * report = nullptr);
+
+/** Builds the point cloud from plain arrays, with the same checks as
+ * ReadPointCloud() (used by it; the Python binding's arrays).
+ * - points: the coordinates, mm; normals: one per point, or none (any
+ *   length: normalised; zero or non-finite throws);
+ * - path: the name used in error messages. */
+itk::OrientedPointSet3::Pointer
+BuildPointCloud(const std::vector<std::array<double, 3>> & points,
+                const std::vector<std::array<double, 3>> & normals, const std::string & path);
 
 /** True for text point clouds (.xyz .txt .pts .asc) and for PLY files whose
  * header declares no faces; false for other files (meshes). Throws

@@ -205,6 +205,75 @@ IsPointCloudFile(const std::string & path)
 }
 
 itk::OrientedPointSet3::Pointer
+BuildPointCloud(const std::vector<std::array<double, 3>> & pointCoordinates,
+                const std::vector<std::array<double, 3>> & pointNormals, const std::string & path)
+{
+  if (pointCoordinates.empty())
+  {
+    throw InputError(path, "the point cloud has no points");
+  }
+  const bool hasNormals = !pointNormals.empty();
+  if (hasNormals && pointNormals.size() != pointCoordinates.size())
+  {
+    throw InputError(path, std::to_string(pointNormals.size()) + " normals for " +
+                             std::to_string(pointCoordinates.size()) + " points");
+  }
+
+  using PointSetType = itk::OrientedPointSet3;
+  auto cloud = PointSetType::New();
+  auto points = PointSetType::PointsContainer::New();
+  auto normals = PointSetType::PointDataContainer::New();
+  points->Reserve(pointCoordinates.size());
+  normals->Reserve(pointCoordinates.size());
+  for (std::size_t i = 0; i < pointCoordinates.size(); ++i)
+  {
+    PointSetType::PointType     p;
+    PointSetType::PixelType     n;
+    double                      largest = 0.0;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      if (!std::isfinite(pointCoordinates[i][d]))
+      {
+        throw InputError(path, "point " + std::to_string(i) + " has a non-finite coordinate");
+      }
+      p[d] = static_cast<float>(pointCoordinates[i][d]);
+      if (!std::isfinite(p[d])) // found by fuzzing: 1e80 is a finite double but not a float
+      {
+        throw InputError(path, "point " + std::to_string(i) + " has a coordinate out of the float range");
+      }
+      const double nd = hasNormals ? pointNormals[i][d] : 0.0;
+      if (!std::isfinite(nd))
+      {
+        throw InputError(path, "point " + std::to_string(i) + " has a non-finite normal");
+      }
+      largest = std::max(largest, std::abs(nd));
+    }
+    if (hasNormals && largest == 0.0)
+    {
+      throw InputError(path, "point " + std::to_string(i) + " has a zero-length normal");
+    }
+    // Scale by the largest component first: squaring 1e200 (or 1e-200)
+    // would overflow (or underflow) the length.
+    double length2 = 0.0;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const double nd = hasNormals ? pointNormals[i][d] / largest : 0.0;
+      length2 += nd * nd;
+    }
+    const double length = std::sqrt(length2); // in [1, sqrt(3)] when there are normals
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      n[d] = static_cast<float>(hasNormals ? pointNormals[i][d] / largest / length : 0.0);
+    }
+    points->SetElement(i, p);
+    normals->SetElement(i, n);
+  }
+  cloud->SetPoints(points);
+  cloud->SetPointData(normals);
+  return cloud;
+}
+
+itk::OrientedPointSet3::Pointer
 ReadPointCloud(const std::string & path, PointCloudReadReport * report)
 {
   detail::CheckReadableFile(path);
@@ -225,63 +294,8 @@ ReadPointCloud(const std::string & path, PointCloudReadReport * report)
   {
     throw InputError(path, "unsupported point-cloud extension '" + ext + "' (supported: .ply .xyz .txt .pts .asc)");
   }
-  if (data.Points.empty())
-  {
-    throw InputError(path, "the point cloud has no points");
-  }
   const bool hasNormals = !data.Normals.empty();
-
-  using PointSetType = itk::OrientedPointSet3;
-  auto cloud = PointSetType::New();
-  auto points = PointSetType::PointsContainer::New();
-  auto normals = PointSetType::PointDataContainer::New();
-  points->Reserve(data.Points.size());
-  normals->Reserve(data.Points.size());
-  for (std::size_t i = 0; i < data.Points.size(); ++i)
-  {
-    PointSetType::PointType     p;
-    PointSetType::PixelType     n;
-    double                      largest = 0.0;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      if (!std::isfinite(data.Points[i][d]))
-      {
-        throw InputError(path, "point " + std::to_string(i) + " has a non-finite coordinate");
-      }
-      p[d] = static_cast<float>(data.Points[i][d]);
-      if (!std::isfinite(p[d])) // found by fuzzing: 1e80 is a finite double but not a float
-      {
-        throw InputError(path, "point " + std::to_string(i) + " has a coordinate out of the float range");
-      }
-      const double nd = hasNormals ? data.Normals[i][d] : 0.0;
-      if (!std::isfinite(nd))
-      {
-        throw InputError(path, "point " + std::to_string(i) + " has a non-finite normal");
-      }
-      largest = std::max(largest, std::abs(nd));
-    }
-    if (hasNormals && largest == 0.0)
-    {
-      throw InputError(path, "point " + std::to_string(i) + " has a zero-length normal");
-    }
-    // Scale by the largest component first: squaring 1e200 (or 1e-200)
-    // would overflow (or underflow) the length.
-    double length2 = 0.0;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      const double nd = hasNormals ? data.Normals[i][d] / largest : 0.0;
-      length2 += nd * nd;
-    }
-    const double length = std::sqrt(length2); // in [1, sqrt(3)] when there are normals
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      n[d] = static_cast<float>(hasNormals ? data.Normals[i][d] / largest / length : 0.0);
-    }
-    points->SetElement(i, p);
-    normals->SetElement(i, n);
-  }
-  cloud->SetPoints(points);
-  cloud->SetPointData(normals);
+  auto       cloud = BuildPointCloud(data.Points, data.Normals, path);
   if (report != nullptr)
   {
     report->numberOfPoints = data.Points.size();
