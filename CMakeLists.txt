@@ -108,6 +108,35 @@ if(TubeVote_BUILD_APPLICATIONS)
   endif()
 endif()
 
+# The Python package (Python/): a pybind11 extension over RunPipeline and
+# the IO module, so it needs the applications' VTK. Not in sanitizer or
+# fuzzer builds: an instrumented extension needs libasan preloaded into
+# the interpreter.
+set(_tv_python_found OFF)
+if(TubeVote_BUILD_APPLICATIONS AND NOT TubeVote_USE_SANITIZERS AND NOT TubeVote_BUILD_FUZZERS)
+  # Debian's interpreter (its python3-numpy and python3-pytest) before any
+  # other python3 on the PATH, unless one is given.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the tubevote package")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(_tv_python_found ON)
+  endif()
+endif()
+option(TubeVote_BUILD_PYTHON "Build the tubevote Python package (needs pybind11 and the Python 3 headers)"
+  ${_tv_python_found})
+if(TubeVote_BUILD_PYTHON)
+  if(NOT _tv_python_found)
+    message(FATAL_ERROR "TubeVote_BUILD_PYTHON needs the applications (VTK), Python 3 development files and "
+      "pybind11 (pybind11-dev), and no sanitizer or fuzzer build")
+  endif()
+  add_subdirectory(Python)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Examples/CMakeLists.txt)
   add_subdirectory(Examples)
 endif()

@@ -10,6 +10,8 @@ TUBEVOTE_PACKAGES=(
   # a display tubevote starts its own Xvfb with Mesa's software OpenGL.
   xvfb libgl1-mesa-dri
   snakemake
+  # The Python package (Python/): pybind11, Debian's numpy, and pytest for its tests.
+  pybind11-dev python3-dev python3-pybind11 python3-numpy python3-pytest
 )
 
 tubevote_missing_packages() {
