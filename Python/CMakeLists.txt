@@ -41,4 +41,9 @@ if(TubeVote_BUILD_TESTING)
       -DINSTALL_DIR=${TubeVote_PYTHON_INSTALL_DIR} -DPYTHON=${Python3_EXECUTABLE}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/RunInstallTest.cmake)
   set_tests_properties(TubeVotePython.Install PROPERTIES TIMEOUT 600 LABELS "python;packaging")
+  # pip without network or scikit-build (setup.py builds _core in this build folder, up to date here).
+  set(_tv_pip_dir ${CMAKE_CURRENT_BINARY_DIR}/pip-test)
+  add_test(NAME TubeVotePython.Pip
+    COMMAND sh -c "rm -rf '${_tv_pip_dir}' && TUBEVOTE_BUILD_DIR='${PROJECT_BINARY_DIR}' '${Python3_EXECUTABLE}' -m pip install -q --no-build-isolation --no-index --target '${_tv_pip_dir}' '${CMAKE_CURRENT_SOURCE_DIR}' && cd / && PYTHONPATH='${_tv_pip_dir}' '${Python3_EXECUTABLE}' -c \"import tubevote; assert tubevote.__file__.startswith('${_tv_pip_dir}'); print(tubevote.centerline_file('${PROJECT_SOURCE_DIR}/Examples/Data/partial-scan-tree.off', rmax=5))\"")
+  set_tests_properties(TubeVotePython.Pip PROPERTIES TIMEOUT 600 LABELS "python;packaging" RUN_SERIAL TRUE)
 endif()

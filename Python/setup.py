@@ -44,6 +44,9 @@ class BinaryDistribution(Distribution):
     def has_ext_modules(self):
         return True
 
+    def has_pure_modules(self):
+        return True  # so that build_py (CMakeBuildPy) runs
+
 
 setup(
     name="tubevote",
@@ -53,7 +56,8 @@ setup(
     packages=[],  # copied from the CMake build by CMakeBuildPy
     cmdclass={"build_py": CMakeBuildPy},
     distclass=BinaryDistribution,
-    install_requires=["numpy"],
+    # numpy: Debian's python3-numpy (no PyPI here), not declared so that an offline
+    # `pip install --no-index` does not look for it.
     zip_safe=False,
     python_requires=">=3.8",
 )
