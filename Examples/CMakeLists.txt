@@ -51,6 +51,26 @@ set_tests_properties(Examples.BranchLengths PROPERTIES
   PASS_REGULAR_EXPRESSION "branch 6: [0-9]+ vertices, length [0-9.]+ mm[^\n]*\n7 branches, total length [1-9][0-9.]* mm"
   FAIL_REGULAR_EXPRESSION "error:")
 
+# The Python example (Examples/Python): the radius along the longest branch of
+# the Y-branch mask (trunk 2 mm, daughters 1.5 mm), plotted with matplotlib
+# (Debian's python3-matplotlib, which Utilities/packages.sh installs).
+if(TARGET _core)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import matplotlib"
+    RESULT_VARIABLE _tv_matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(TARGET _core AND _tv_matplotlib_missing EQUAL 0)
+  add_test(NAME Examples.PythonRadiusAlongLongestBranch
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/radius_along_longest_branch.py
+      ${work}/ybranch.nrrd ${work}/radius-along-longest-branch.png --expect-radius 1.1 2.2)
+  set_tests_properties(Examples.PythonRadiusAlongLongestBranch PROPERTIES
+    FIXTURES_REQUIRED ExamplesInputs LABELS "python"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg"
+    PASS_REGULAR_EXPRESSION "longest branch [0-9]+: [0-9]+ vertices, 1[4-9][.][0-9]+ mm, median radius"
+    FAIL_REGULAR_EXPRESSION "error:")
+elseif(TARGET _core)
+  message(STATUS "Examples/Python: matplotlib not found (python3-matplotlib), its test is left out")
+endif()
+
 # A cohort of three phantoms through the Snakemake workflow (skipped without snakemake).
 if(TARGET tubevote)
   find_program(TubeVote_SNAKEMAKE snakemake)

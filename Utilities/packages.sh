@@ -12,6 +12,8 @@ TUBEVOTE_PACKAGES=(
   snakemake
   # The Python package (Python/): pybind11, Debian's numpy, and pytest for its tests.
   pybind11-dev python3-dev python3-pybind11 python3-numpy python3-pytest
+  # Examples/Python plots with matplotlib.
+  python3-matplotlib
 )
 
 tubevote_missing_packages() {
