@@ -40,10 +40,10 @@ def test_sigint_raises_keyboard_interrupt_promptly():
     assert r.returncode == 0, r.stderr
     lines = dict(line.split(" ", 1) for line in r.stdout.split("\n") if line)
     assert "INTERRUPTED" in lines, r.stdout
-    # The watcher polls every 0.1 s; the rest is the step running: its filter stops at its next
-    # work unit (ITK's ParallelizeArray checks the abort flag between them), here the
-    # orientation rays of 2.5 s over two work units.
-    assert float(lines["INTERRUPTED"]) < 2.5
+    # The watcher polls every 0.1 s; the abort reaches the running filter at once, and the long
+    # steps (accumulation, normal smoothing) poll it between blocks of a few ms (measured: 0.08-0.2 s
+    # whichever step is running).
+    assert float(lines["INTERRUPTED"]) < 1.0
     assert int(lines["AFTER"]) > 0
 
 

@@ -224,6 +224,10 @@ NormalAccumulationImageFilter<TInputPointSet, TOutputImage>::GenerateData()
     0,
     chunks,
     [&](SizeValueType chunk) {
+      if (this->GetAbortGenerateData())
+      {
+        return; // seen within one chunk of rays; thrown below
+      }
       SizeValueType                                             count = 0;
       typename DigitalRayTraversal<ImageDimension>::ContinuousIndexType a;
       typename DigitalRayTraversal<ImageDimension>::ContinuousIndexType b;
@@ -260,6 +264,12 @@ NormalAccumulationImageFilter<TInputPointSet, TOutputImage>::GenerateData()
     },
     this);
 
+  if (this->GetAbortGenerateData())
+  {
+    ProcessAborted e(__FILE__, __LINE__);
+    e.SetDescription("accumulation aborted");
+    throw e;
+  }
   m_NumberOfVisits = 0;
   for (const auto v : visits)
   {

@@ -12,6 +12,7 @@
 #include "itkProcessObject.h"
 
 #include <atomic>
+#include <mutex>
 #include <cstdint>
 #include <string>
 
@@ -50,8 +51,10 @@ struct PipelineMaps
  * worker thread). A front end draws its progress from these; the pipeline
  * itself never prints.
  *
- * AbortPipeline() sets the running filter's AbortGenerateData flag at its
- * next progress report, and RunPipeline throws itk::ProcessAborted before
+ * AbortPipeline() sets the AbortGenerateData flag of the filter that runs
+ * at that moment (and of any that starts later); the filters poll it
+ * between blocks of work (the accumulation, the normal smoothing), or at
+ * their progress reports, and RunPipeline throws itk::ProcessAborted before
  * the next step at the latest.
  *
  * \sa RunPipeline
@@ -97,10 +100,7 @@ public:
 
   /** Ask the run to stop (thread-safe). */
   void
-  AbortPipeline()
-  {
-    m_Abort = true;
-  }
+  AbortPipeline();
   bool
   GetAbortPipeline() const
   {
@@ -116,6 +116,13 @@ public:
   SetProgress(double progress);
   void
   SetMaps(const PipelineMaps & maps);
+  /** The filter that runs now (between its StartEvent and its EndEvent,
+   * AbortEvent or DeleteEvent), or nullptr; an abort reaches it at once. */
+  void
+  SetRunningFilter(itk::ProcessObject * filter);
+  /** Clears the running filter if it is `filter`. */
+  void
+  ClearRunningFilter(const itk::ProcessObject * filter);
 
 protected:
   PipelineMonitor() = default;
@@ -128,6 +135,8 @@ private:
   itk::ProcessObject * m_StepFilter{ nullptr };
   std::atomic<double>  m_Progress{ 0.0 };
   std::atomic<bool>    m_Abort{ false };
+  std::mutex           m_RunningMutex;
+  itk::ProcessObject * m_RunningFilter{ nullptr };
   PipelineMaps         m_Maps;
 };
 } // namespace tubevote

@@ -20,6 +20,38 @@ PipelineMonitor::BeginStep(const std::string & name, itk::ProcessObject * filter
 }
 
 void
+PipelineMonitor::AbortPipeline()
+{
+  m_Abort = true;
+  const std::lock_guard<std::mutex> lock(m_RunningMutex);
+  if (m_RunningFilter != nullptr)
+  {
+    m_RunningFilter->AbortGenerateDataOn();
+  }
+}
+
+void
+PipelineMonitor::SetRunningFilter(itk::ProcessObject * filter)
+{
+  const std::lock_guard<std::mutex> lock(m_RunningMutex);
+  m_RunningFilter = filter;
+  if (filter != nullptr && m_Abort.load())
+  {
+    filter->AbortGenerateDataOn();
+  }
+}
+
+void
+PipelineMonitor::ClearRunningFilter(const itk::ProcessObject * filter)
+{
+  const std::lock_guard<std::mutex> lock(m_RunningMutex);
+  if (m_RunningFilter == filter)
+  {
+    m_RunningFilter = nullptr;
+  }
+}
+
+void
 PipelineMonitor::EndStep(double progress)
 {
   m_Progress = progress;

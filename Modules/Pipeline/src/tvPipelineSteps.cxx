@@ -38,10 +38,19 @@ PipelineSteps::Watch(itk::ProcessObject * filter, const std::string & name)
   // Announced now, so that an observer can watch the filter before it runs.
   if (m_Monitor)
     m_Monitor->BeginStep(name, filter, Fraction(0.0));
-  filter->AddObserver(itk::StartEvent(), [this](const itk::EventObject &) {
+  filter->AddObserver(itk::StartEvent(), [this, filter](const itk::EventObject &) {
     this->ThrowIfAborted();
     m_Start = Clock::now();
+    if (m_Monitor)
+      m_Monitor->SetRunningFilter(filter);
   });
+  // The filter no longer runs once it was aborted, or failed and is gone.
+  const auto stopped = [this, filter](const itk::EventObject &) {
+    if (m_Monitor)
+      m_Monitor->ClearRunningFilter(filter);
+  };
+  filter->AddObserver(itk::AbortEvent(), stopped);
+  filter->AddObserver(itk::DeleteEvent(), stopped);
   filter->AddObserver(itk::ProgressEvent(), [this, filter](const itk::EventObject &) {
     if (!m_Monitor)
       return;
@@ -49,7 +58,9 @@ PipelineSteps::Watch(itk::ProcessObject * filter, const std::string & name)
       filter->AbortGenerateDataOn();
     m_Monitor->SetProgress(Fraction(filter->GetProgress()));
   });
-  filter->AddObserver(itk::EndEvent(), [this, name](const itk::EventObject &) {
+  filter->AddObserver(itk::EndEvent(), [this, name, filter](const itk::EventObject &) {
+    if (m_Monitor)
+      m_Monitor->ClearRunningFilter(filter);
     m_Times.emplace_back(name, std::chrono::duration<double>(Clock::now() - m_Start).count());
     ++m_Done;
     if (m_Monitor)

@@ -346,7 +346,8 @@ MeshToOrientedPointsFilter<TInputMesh, TOutputPointSet>::GenerateData()
   {
     m_EffectiveNormalSmoothingRadius = radius;
     std::vector<double> smoothed;
-    TubeVoteDetail::SmoothNormalsWithinRadius(centroids, normals, m_FaceAreas, radius, this->GetMultiThreader(), smoothed);
+    TubeVoteDetail::SmoothNormalsWithinRadius(centroids, normals, m_FaceAreas, radius, this->GetMultiThreader(), smoothed,
+                                              this);
     normals.swap(smoothed);
   }
   this->UpdateProgress(0.9f);

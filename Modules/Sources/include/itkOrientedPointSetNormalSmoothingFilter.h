@@ -28,14 +28,16 @@ namespace TubeVoteDetail
  * of the time when a ball holds hundreds of points: a 1M-face mesh 4.5 times
  * finer than the grid, 12.0 s -> 4.3 s.) Where the sum cancels (norm <= 1e-12 x own weight,
  * e.g. both sides of a thin sheet) the input normal is kept. threader may be
- * null (serial). */
+ * null (serial). With a filter, its AbortGenerateData is polled between
+ * blocks of points, and the function throws ProcessAborted once it is set. */
 inline void
 SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
                           const std::vector<double> & normals,
                           const std::vector<double> & weights,
                           double                      radius,
                           MultiThreaderBase *         threader,
-                          std::vector<double> &       smoothed);
+                          std::vector<double> &       smoothed,
+                          const ProcessObject *       filter = nullptr);
 } // namespace TubeVoteDetail
 
 /** \class OrientedPointSetNormalSmoothingFilter

@@ -24,7 +24,8 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
                           const std::vector<double> & weights,
                           double                      radius,
                           MultiThreaderBase *         threader,
-                          std::vector<double> &       smoothed)
+                          std::vector<double> &       smoothed,
+                          const ProcessObject *       filter)
 {
   const std::size_t n = coordinates.size() / 3;
   smoothed = normals;
@@ -76,21 +77,32 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
     }
   };
 
+  // Blocks of ranks, so that an abort is seen within one block (a few ms).
+  constexpr std::size_t block = 8192;
+  const std::size_t     blocks = (n + block - 1) / block;
+  auto                  smoothBlock = [&](SizeValueType b) {
+    if (filter == nullptr || !filter->GetAbortGenerateData())
+    {
+      smoothRange(b * block, std::min(n, (b + 1) * block));
+    }
+  };
   if (threader == nullptr)
   {
-    smoothRange(0, n);
-    return;
+    for (std::size_t b = 0; b < blocks; ++b)
+    {
+      smoothBlock(b);
+    }
   }
-  ImageRegion<1> region;
-  region.SetIndex(0, 0);
-  region.SetSize(0, n);
-  threader->template ParallelizeImageRegion<1>(
-    region,
-    [&](const ImageRegion<1> & chunk) {
-      const auto first = static_cast<std::size_t>(chunk.GetIndex(0));
-      smoothRange(first, first + chunk.GetSize(0));
-    },
-    nullptr);
+  else
+  {
+    threader->ParallelizeArray(0, blocks, smoothBlock, nullptr);
+  }
+  if (filter != nullptr && filter->GetAbortGenerateData())
+  {
+    ProcessAborted e(__FILE__, __LINE__);
+    e.SetDescription("normal smoothing aborted");
+    throw e;
+  }
 }
 } // namespace TubeVoteDetail
 
@@ -186,7 +198,7 @@ OrientedPointSetNormalSmoothingFilter<TPointSet>::GenerateData()
     this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
     std::vector<double> smoothed;
     TubeVoteDetail::SmoothNormalsWithinRadius(
-      coordinates, unit, m_Weights, m_NormalSmoothingRadius, this->GetMultiThreader(), smoothed);
+      coordinates, unit, m_Weights, m_NormalSmoothingRadius, this->GetMultiThreader(), smoothed, this);
     for (SizeValueType i = 0; i < n; ++i)
     {
       const double * u = &unit[3 * i];
