@@ -28,6 +28,10 @@ if(ITK_SOURCE_DIR)
   file(GLOB TubeVote_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Graph/src/*.cxx
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/Pipeline/src/*.cxx)
   itk_module_add_library(TubeVote ${TubeVote_SRCS})
+  # Core and Graph search neighbours with nanoflann (header-only, Debian's
+  # libnanoflann-dev); itk_module() declares ITK modules only.
+  find_package(nanoflann REQUIRED)
+  target_link_libraries(TubeVote PUBLIC nanoflann::nanoflann)
   return()
 endif()
 

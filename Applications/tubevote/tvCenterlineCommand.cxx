@@ -190,10 +190,6 @@ ReadVolumeInput(const std::string & path, const CenterlineOptions & o, StepRepor
       break;
   }
   steps.End();
-  if (o.label == "all")
-  {
-    throw UsageError("--label all is not supported yet: give one label value");
-  }
 }
 
 /** The pipeline's parameters from the options (same defaults). The label

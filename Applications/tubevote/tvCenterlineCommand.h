@@ -28,7 +28,7 @@ struct CenterlineOptions
   double      confidenceThreshold{ 0.5 };
   unsigned    minimumAccumulation{ 3 };
   std::string orientation{ "auto" };
-  double      normalSmoothing{ -1.0 }; // < 0: 2 x grid step
+  double      normalSmoothing{ -1.0 }; // < 0: max(2 x grid step, r_max / 10); 0: off
   double      sampleSpacing{ -1.0 };   // meshes, mm; < 0: 2 x grid step if finer than the mesh, else 0; 0: one ray per face
   double      dilation{ 0.0 };
   double      geodesicInterval{ 0.0 };

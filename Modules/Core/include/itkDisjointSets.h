@@ -18,9 +18,11 @@ namespace TubeVoteDetail
  * of its set, so that the sets and their representatives depend only on the
  * unions made, not on their order.
  *
- * Hand-written: ITK has no union-find for arbitrary ids (its connected
- * components work on images), and Boost's disjoint_sets would be the only
- * Boost dependency. Path halving keeps Find() near constant.
+ * Hand-written: ITK's connected components work on images, and its
+ * EquivalencyTable (label equivalences in a hash map) must be flattened
+ * before lookups, while the graph filters interleave unions and finds over
+ * dense ids, where a vector with path halving keeps Find() near constant;
+ * Boost's disjoint_sets would be the only Boost dependency.
  * \ingroup TubeVoteCore */
 template <typename TId>
 class DisjointSets
