@@ -732,6 +732,7 @@ Summary(const Run & run)
   d["spurs_pruned"] = s.spursPruned;
   d["junctions_merged"] = s.junctionsMerged;
   d["foreground_mask"] = s.foregroundMask;
+  d["sheet_vertices_removed"] = s.sheetVerticesRemoved;
   d["foreground_bridges"] = s.foregroundBridges;
   d["recovered_branches"] = s.recoveredBranches;
   d["mesh_inside_mask"] = s.meshInsideMask;

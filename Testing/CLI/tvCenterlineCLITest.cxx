@@ -1139,6 +1139,29 @@ TEST(VesselTreeCLI, ArteryBesideVeinStayTwoTrees)
   }
 }
 
+TEST(VesselTreeCLI, TouchingArteryAndVeinAreBothFoundAndJoinedOnce)
+{
+  // The walls overlap by half a voxel: one mask component with a
+  // figure-eight cross-section. Before the sheet pruning the graph ran
+  // along the waist and looped through both axes (precision 0.73, recall
+  // 0.88, one cycle).
+  tubevote::testing::ArteryVeinParameters p;
+  p.Gap = -0.5;
+  itk::CenterlineGraph::Pointer graph;
+  const auto m = RunVesselTree(tubevote::testing::MakeArteryVeinPair(p), 0.0, FreshDir("touch"), "2", &graph);
+  SCOPED_TRACE(tubevote::testing::FormatTreeMetrics(m));
+  ASSERT_TRUE(graph);
+  EXPECT_EQ(m.MaskComponents, 1u);
+  EXPECT_EQ(m.Components, 1u);
+  EXPECT_GE(m.Recall, 0.94);
+  EXPECT_GE(m.Precision, 0.90);
+  EXPECT_EQ(m.MatchedJunctions, m.TruthJunctions);
+  EXPECT_EQ(m.MatchedEndpoints, m.TruthEndpoints);
+  EXPECT_EQ(graph->GetNumberOfCycles(), 0u);
+  // Two trees joined by one bridge: at most one junction more than theirs.
+  EXPECT_LE(m.Junctions, m.TruthJunctions + 1);
+}
+
 TEST(VesselTreeCLI, WoodKnotsAreFollowedToThePithAndTheCap)
 {
   // Twelve knots, cones from 1 mm at the pith to 5-15 mm, in a 1 mm mask

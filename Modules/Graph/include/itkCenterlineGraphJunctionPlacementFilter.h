@@ -6,6 +6,7 @@
 #define itkCenterlineGraphJunctionPlacementFilter_h
 
 #include "itkCenterlineGraphToCenterlineGraphFilter.h"
+#include "itkImage.h"
 
 namespace itk
 {
@@ -44,7 +45,12 @@ namespace itk
  * and 2, clean and noisy masks) F1 rises from 0.92-0.93 at 1 radius to
  * 0.95-0.97 (small junctions sit up to two radii downstream of the node).
  * Vertices shared by two junctions' windows take the move of the nearer
- * junction. Every junction is computed from the input positions, so the
+ * junction. With a foreground mask (SetForegroundMask, optional), a move
+ * whose target lies more than one voxel outside the foreground (no
+ * foreground voxel among the target's voxel and its 26 neighbours) is not
+ * made: nearly parallel
+ * axes (two touching tubes joined at their ends) meet far from anything the
+ * segmentation holds. Every junction is computed from the input positions, so the
  * order of the junctions does not matter.
  *
  * \sa CenterlineGraphJunctionMergingFilter, CenterlineGraphCleanupFilter
@@ -70,6 +76,20 @@ public:
   /** Largest move of a junction, in its radii (>= 0). Default 0.5. */
   itkSetMacro(MaximumDisplacementFactor, double);
   itkGetConstMacro(MaximumDisplacementFactor, double);
+
+  using MaskImageType = Image<unsigned char, 3>;
+  /** Optional: the segmentation; no vertex is moved more than one voxel
+   * out of its non-zero voxels (physical space). */
+  void
+  SetForegroundMask(const MaskImageType * mask)
+  {
+    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
+  }
+  const MaskImageType *
+  GetForegroundMask() const
+  {
+    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
+  }
 
   /** After Update(): junctions moved, and their median move (mm). */
   itkGetConstMacro(NumberOfMovedJunctions, std::size_t);

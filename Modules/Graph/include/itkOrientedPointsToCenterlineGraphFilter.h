@@ -13,6 +13,7 @@
 #include "itkCenterlineGraphForegroundCenteringFilter.h"
 #include "itkCenterlineGraphJunctionPlacementFilter.h"
 #include "itkCenterlineGraphRayRefinementFilter.h"
+#include "itkCenterlineGraphSheetPruningFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkNormalAccumulationImageFilter.h"
 #include "itkProcessObject.h"
@@ -26,7 +27,8 @@ namespace itk
  * A mini-pipeline, in the spirit of CGAL's one-call skeletonization:
  * NormalAccumulationImageFilter -> AccumulationConfidenceImageFilter ->
  * ConfidenceToCenterlineGraphFilter -> then, when Cleanup is on (the
- * default): [CenterlineGraphForegroundBridgingFilter] ->
+ * default): CenterlineGraphSheetPruningFilter (the waist where two tubes
+ * touch) -> [CenterlineGraphForegroundBridgingFilter] ->
  * CenterlineGraphCleanupFilter -> [CenterlineGraphEndpointExtensionFilter ->
  * CenterlineGraphBranchRecoveryFilter];
  * CenterlineGraphRayRefinementFilter (when Refinement is on, the default;
@@ -82,6 +84,7 @@ public:
   using JunctionPlacementFilterType = CenterlineGraphJunctionPlacementFilter;
   using CleanupFilterType = CenterlineGraphCleanupFilter;
   using RefinementFilterType = CenterlineGraphRayRefinementFilter<TPointSet>;
+  using SheetPruningFilterType = CenterlineGraphSheetPruningFilter<TPointSet>;
   using GraphType = CenterlineGraph;
   using RayMaximumObjectType = typename ConfidenceFilterType::RayMaximumObjectType;
 
@@ -174,6 +177,11 @@ public:
   {
     return m_JunctionPlacementFilter;
   }
+  SheetPruningFilterType *
+  GetSheetPruningFilter()
+  {
+    return m_SheetPruningFilter;
+  }
   CleanupFilterType *
   GetCleanupFilter()
   {
@@ -236,6 +244,7 @@ private:
   typename AccumulationFilterType::Pointer m_AccumulationFilter{ AccumulationFilterType::New() };
   typename ConfidenceFilterType::Pointer   m_ConfidenceFilter{ ConfidenceFilterType::New() };
   typename GraphFilterType::Pointer        m_GraphFilter{ GraphFilterType::New() };
+  typename SheetPruningFilterType::Pointer m_SheetPruningFilter{ SheetPruningFilterType::New() };
   typename ForegroundBridgingFilterType::Pointer m_ForegroundBridgingFilter{ ForegroundBridgingFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
   typename EndpointExtensionFilterType::Pointer m_EndpointExtensionFilter{ EndpointExtensionFilterType::New() };

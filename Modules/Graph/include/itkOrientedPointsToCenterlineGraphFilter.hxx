@@ -74,6 +74,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_AccumulationFilter->GetMTime());
   t = std::max(t, m_ConfidenceFilter->GetMTime());
   t = std::max(t, m_GraphFilter->GetMTime());
+  t = std::max(t, m_SheetPruningFilter->GetMTime());
   t = std::max(t, m_ForegroundBridgingFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
   t = std::max(t, m_EndpointExtensionFilter->GetMTime());
@@ -123,6 +124,17 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
   m_GraphFilter->Update();
 
   const GraphType * extracted = m_GraphFilter->GetOutput();
+  if (m_Cleanup)
+  {
+    const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
+    m_SheetPruningFilter->SetGridStep(*std::max_element(spacing.Begin(), spacing.End()));
+    m_SheetPruningFilter->SetInput(extracted);
+    m_SheetPruningFilter->SetPointSet(points);
+    m_SheetPruningFilter->SetRayMaxima(m_ConfidenceFilter->GetRayMaximaOutput());
+    m_SheetPruningFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    m_SheetPruningFilter->Update();
+    extracted = m_SheetPruningFilter->GetOutput();
+  }
   if (const MaskImageType * mask = m_Cleanup ? this->GetForegroundMask() : nullptr)
   {
     m_ForegroundBridgingFilter->SetInput(extracted);
@@ -181,6 +193,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     // Branches centred on a mask give reliable axes (the filter's comment).
     m_JunctionPlacementFilter->SetMaximumDisplacementFactor(this->GetForegroundMask() ? 4.0 : 0.5);
     m_JunctionPlacementFilter->SetAxisWindowStart(this->GetForegroundMask() ? 1.5 : 1.0);
+    m_JunctionPlacementFilter->SetForegroundMask(this->GetForegroundMask());
     m_JunctionPlacementFilter->SetInput(extracted);
     m_JunctionPlacementFilter->Update();
     extracted = m_JunctionPlacementFilter->GetOutput();

@@ -6,6 +6,8 @@
 #include "tvGraphMetrics.h"
 #include "tvTubeTree.h"
 
+#include "itkImageRegionIteratorWithIndex.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,4 +102,48 @@ TEST(CenterlineGraphJunctionPlacementFilter, ShortBranchesGiveNoAxis)
   filter->Update();
   EXPECT_EQ(filter->GetNumberOfMovedJunctions(), 0u);
   EXPECT_EQ(filter->GetOutput()->GetVertex(j).Position, g->GetVertex(j).Position);
+}
+
+TEST(CenterlineGraphJunctionPlacementFilter, NoVertexLeavesTheForegroundMask)
+{
+  // The same shifted Y, with a mask that holds the voxels at z >= 1.5 mm
+  // only: the meeting point (the origin) is more than a voxel outside it, so
+  // the junction stays.
+  const TubeTree tree = TubeTree::MakeYBranch();
+  Id             junction = 0;
+  const auto     g = ShiftedY(tree, 1.0, junction);
+  using MaskType = FilterType::MaskImageType;
+  auto                 mask = MaskType::New();
+  MaskType::RegionType region;
+  MaskType::IndexType  start;
+  start.Fill(-40);
+  MaskType::SizeType size;
+  size.Fill(80);
+  region.SetIndex(start);
+  region.SetSize(size);
+  mask->SetRegions(region);
+  mask->Allocate();
+  mask->FillBuffer(0);
+  for (itk::ImageRegionIteratorWithIndex<MaskType> it(mask, region); !it.IsAtEnd(); ++it)
+  {
+    it.Set(it.GetIndex()[2] >= 2 ? 1 : 0); // unit spacing, origin 0: z >= 1.5 mm
+  }
+  const auto before = g->GetVertex(junction).Position;
+  auto       filter = FilterType::New();
+  filter->SetMaximumDisplacementFactor(1.0);
+  filter->SetForegroundMask(mask);
+  filter->SetInput(g);
+  filter->Update();
+  const GraphType * out = filter->GetOutput();
+  EXPECT_EQ(out->GetVertex(junction).Position, before);
+  for (Id v = 0; v < out->GetNumberOfVertices(); ++v)
+  {
+    MaskType::IndexType index;
+    mask->TransformPhysicalPointToIndex(out->GetVertex(v).Position, index);
+    if (out->GetVertex(v).Position != g->GetVertex(v).Position)
+    {
+      EXPECT_GE(index[2], 1) << out->GetVertex(v).Position; // within a voxel of the mask
+    }
+  }
+  // Without the mask the junction moves to the origin (previous test).
 }

@@ -64,6 +64,7 @@ MakeRunMetadata(const PipelineResult & run, const PipelineParameters & parameter
     { "minimumComponentLength", parameters.cleanup ? parameters.minLength : 0.0 },
     { "componentsDroppedByLength", static_cast<double>(summary.componentsDroppedByLength) },
     { "gapsBridged", static_cast<double>(summary.gapsBridged) },
+    { "sheetVerticesRemoved", static_cast<double>(summary.sheetVerticesRemoved) },
     { "foregroundBridges", static_cast<double>(summary.foregroundBridges) },
     { "recoveredBranches", static_cast<double>(summary.recoveredBranches) },
     { "meshInsideMask", summary.meshInsideMask ? 1.0 : 0.0 },

@@ -157,6 +157,7 @@ struct PipelineSummary
   std::size_t       spursPruned{ 0 };
   std::size_t       junctionsMerged{ 0 };
   bool              foregroundMask{ false };        ///< the graph was joined along the input's foreground
+  std::size_t       sheetVerticesRemoved{ 0 };      ///< vertices on the waist where two tubes touch (clean-up)
   std::size_t       foregroundBridges{ 0 };
   std::size_t       recoveredBranches{ 0 };         ///< branches traced from the uncovered surface (with the mask)
   bool              meshInsideMask{ false };        ///< the mask is the inside of a closed mesh

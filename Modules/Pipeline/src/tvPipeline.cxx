@@ -482,6 +482,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   s.spursPruned = cleanup->GetNumberOfPrunedBranches();
   s.junctionsMerged = cleanup->GetNumberOfMergedJunctions();
   s.foregroundMask = vote->GetForegroundMask() != nullptr;
+  s.sheetVerticesRemoved = p.cleanup ? vote->GetSheetPruningFilter()->GetNumberOfRemovedVertices() : 0;
   s.foregroundBridges = s.foregroundMask ? vote->GetForegroundBridgingFilter()->GetNumberOfBridges() : 0;
   s.recoveredBranches = s.foregroundMask ? vote->GetBranchRecoveryFilter()->GetNumberOfRecoveredBranches() : 0;
   s.meshInsideMask = s.foregroundMask && kind == PipelineInputKind::Mesh;

@@ -1,0 +1,366 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkCenterlineGraphSheetPruningFilter_hxx
+#define itkCenterlineGraphSheetPruningFilter_hxx
+
+#include "itkMatrix.h"
+#include "itkMultiThreaderBase.h"
+#include "itkNanoflannPointAdaptor.h"
+#include "itkSymmetricEigenAnalysis.h"
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+#include <vector>
+
+namespace itk
+{
+template <typename TPointSet>
+CenterlineGraphSheetPruningFilter<TPointSet>::CenterlineGraphSheetPruningFilter()
+{
+  this->SetNumberOfRequiredInputs(3);
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphSheetPruningFilter<TPointSet>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  if (!(m_GridStep > 0.0) || !std::isfinite(m_GridStep))
+  {
+    itkExceptionMacro("GridStep must be a positive length (mm), got " << m_GridStep << ".");
+  }
+  if (!(m_MinimumVoteSpread >= 0.0 && m_MinimumVoteSpread <= 1.0))
+  {
+    itkExceptionMacro("MinimumVoteSpread must be in [0, 1], got " << m_MinimumVoteSpread << ".");
+  }
+  if (m_MinimumNumberOfRays < 2)
+  {
+    itkExceptionMacro("MinimumNumberOfRays must be at least 2, got " << m_MinimumNumberOfRays << ".");
+  }
+  if (!(m_TubeScale > 0.0) || !std::isfinite(m_TubeScale))
+  {
+    itkExceptionMacro("TubeScale must be finite and > 0, got " << m_TubeScale << ".");
+  }
+  if (!(m_MinimumSheetLength >= 0.0) || !std::isfinite(m_MinimumSheetLength))
+  {
+    itkExceptionMacro("MinimumSheetLength must be finite and >= 0, got " << m_MinimumSheetLength << ".");
+  }
+  if (!(m_PathRatio >= 1.0) || !std::isfinite(m_PathRatio))
+  {
+    itkExceptionMacro("PathRatio must be finite and >= 1, got " << m_PathRatio << ".");
+  }
+}
+
+template <typename TPointSet>
+std::vector<double>
+CenterlineGraphSheetPruningFilter<TPointSet>::ComputeVoteSpread(const CenterlineGraph & graph) const
+{
+  const PointSetType * points = this->GetPointSet();
+  const auto &         maxima = this->GetRayMaxima()->Get();
+  const auto &         vertices = graph.GetVertices();
+  const std::size_t    numberOfVertices = vertices.size();
+  const SizeValueType  numberOfRays = points->GetNumberOfPoints();
+
+  std::vector<double> coordinates(3 * numberOfVertices);
+  for (std::size_t v = 0; v < numberOfVertices; ++v)
+  {
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      coordinates[3 * v + k] = vertices[v].Position[k];
+    }
+  }
+  TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &coordinates };
+  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+
+  // The vertex nearest to each ray's maximum, if within 1.5 grid steps (each
+  // ray writes its own slot).
+  constexpr std::size_t    none = std::numeric_limits<std::size_t>::max();
+  const double             capture = 1.5 * m_GridStep;
+  std::vector<std::size_t> owner(numberOfRays, none);
+  const auto *             coords = points->GetPoints();
+  const auto *             normals = points->GetPointData();
+  MultiThreaderBase *      threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  threader->ParallelizeArray(
+    0,
+    numberOfRays,
+    [&](SizeValueType i) {
+      const RayMaximum & m = maxima[i];
+      const auto &       nv = normals->ElementAt(i);
+      const double       norm = nv.GetNorm();
+      if (m.Offset < 0 || !(m.Distance >= 0.0f) || !(norm > 0.0) || !std::isfinite(norm))
+      {
+        return;
+      }
+      const auto & p = coords->ElementAt(i);
+      double       query[3];
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        query[k] = static_cast<double>(p[k]) + static_cast<double>(m.Distance) * nv[k] / norm;
+      }
+      std::size_t nearest = 0;
+      double      d2 = 0.0;
+      if (tree.knnSearch(query, 1, &nearest, &d2) == 1 && d2 <= capture * capture)
+      {
+        owner[i] = nearest;
+      }
+    },
+    nullptr);
+
+  // Sum n n^T per vertex in ray order (serial: the sums do not depend on the
+  // threads), then lambda_2 / lambda_1.
+  using MatrixType = Matrix<double, 3, 3>;
+  using EigenValuesType = FixedArray<double, 3>;
+  std::vector<MatrixType>   tensor(numberOfVertices);
+  for (auto & t : tensor)
+  {
+    t.Fill(0.0);
+  }
+  std::vector<unsigned int> count(numberOfVertices, 0);
+  for (SizeValueType i = 0; i < numberOfRays; ++i)
+  {
+    const std::size_t v = owner[i];
+    if (v == none)
+    {
+      continue;
+    }
+    const auto & nv = normals->ElementAt(i);
+    const double norm = nv.GetNorm();
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        tensor[v](r, c) += nv[r] * nv[c] / (norm * norm);
+      }
+    }
+    ++count[v];
+  }
+  std::vector<double>                                             spread(numberOfVertices, -1.0);
+  SymmetricEigenAnalysis<MatrixType, EigenValuesType, MatrixType> eigen(3);
+  eigen.SetOrderEigenValues(true);
+  for (std::size_t v = 0; v < numberOfVertices; ++v)
+  {
+    if (count[v] < m_MinimumNumberOfRays)
+    {
+      continue;
+    }
+    EigenValuesType lambda;
+    eigen.ComputeEigenValues(tensor[v], lambda);
+    spread[v] = lambda[2] > 0.0 ? std::max(0.0, lambda[1]) / lambda[2] : 0.0;
+  }
+  return spread;
+}
+
+template <typename TPointSet>
+bool
+CenterlineGraphSheetPruningFilter<TPointSet>::IsFartherAlongGraph(
+  const CenterlineGraph &                           graph,
+  const std::vector<CenterlineGraph::VertexIdList> & adjacency,
+  CenterlineGraph::VertexIdType                     v,
+  CenterlineGraph::VertexIdType                     u,
+  double                                            limit)
+{
+  using Entry = std::pair<double, CenterlineGraph::VertexIdType>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  std::unordered_map<CenterlineGraph::VertexIdType, double>           distance;
+  distance[v] = 0.0;
+  queue.push({ 0.0, v });
+  while (!queue.empty())
+  {
+    const auto [d, x] = queue.top();
+    queue.pop();
+    if (x == u)
+    {
+      return false;
+    }
+    if (d > distance[x])
+    {
+      continue;
+    }
+    for (const auto w : adjacency[x])
+    {
+      const double next = d + graph.GetVertex(x).Position.EuclideanDistanceTo(graph.GetVertex(w).Position);
+      if (next > limit)
+      {
+        continue;
+      }
+      const auto found = distance.find(w);
+      if (found == distance.end() || next < found->second)
+      {
+        distance[w] = next;
+        queue.push({ next, w });
+      }
+    }
+  }
+  return true;
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphSheetPruningFilter<TPointSet>::GenerateData()
+{
+  const PointSetType * points = this->GetPointSet();
+  // The inputs' contents are known only once the upstream filters have run
+  // (VerifyPreconditions comes before), so they are checked here.
+  if (points->GetPoints() == nullptr)
+  {
+    itkExceptionMacro("The oriented point set has no points container.");
+  }
+  const SizeValueType n = points->GetNumberOfPoints();
+  if (n > 0 && (points->GetPointData() == nullptr || points->GetPointData()->Size() != n))
+  {
+    itkExceptionMacro("The point set has " << n << " points but "
+                                           << (points->GetPointData() ? points->GetPointData()->Size() : 0)
+                                           << " normals.");
+  }
+  if (this->GetRayMaxima()->Get().size() != n)
+  {
+    itkExceptionMacro("The ray maxima must hold one entry per point (" << n << "), got "
+                                                                       << this->GetRayMaxima()->Get().size() << ".");
+  }
+  this->CopyInputToOutput();
+  GraphType *       output = this->GetOutput();
+  const std::size_t numberOfVertices = output->GetNumberOfVertices();
+  m_NumberOfRemovedVertices = 0;
+  if (numberOfVertices == 0 || n == 0 || m_MinimumVoteSpread <= 0.0)
+  {
+    this->UpdateProgress(1.0f);
+    return;
+  }
+
+  const std::vector<double> spread = this->ComputeVoteSpread(*output);
+  this->UpdateProgress(0.5f);
+
+  const auto & vertices = output->GetVertices();
+  double       largestRadius = 0.0;
+  for (const auto & vertex : vertices)
+  {
+    largestRadius = std::max(largestRadius, vertex.Radius);
+  }
+  std::vector<double> coordinates(3 * numberOfVertices);
+  for (std::size_t v = 0; v < numberOfVertices; ++v)
+  {
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      coordinates[3 * v + k] = vertices[v].Position[k];
+    }
+  }
+  TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &coordinates };
+  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+  const auto adjacency = output->GetAdjacency();
+
+  // Each vertex decides from the input graph alone (one slot each).
+  std::vector<unsigned char> remove(numberOfVertices, 0);
+  std::vector<double>        tubeRadius(numberOfVertices, 0.0); // r_u of the tube v lies in
+  const double               searchRadius = m_TubeScale * largestRadius + m_GridStep;
+  MultiThreaderBase *        threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  threader->ParallelizeArray(
+    0,
+    numberOfVertices,
+    [&](SizeValueType v) {
+      if (!(spread[v] >= 0.0) || spread[v] >= m_MinimumVoteSpread)
+      {
+        return;
+      }
+      std::vector<std::pair<std::size_t, double>> matches;
+      const nanoflann::SearchParams               params(32, 0.0F, false);
+      tree.radiusSearch(&coordinates[3 * v], searchRadius * searchRadius, matches, params);
+      TubeVoteDetail::SortByIndex(matches);
+      for (const auto & m : matches)
+      {
+        const std::size_t u = m.first;
+        const double      d = std::sqrt(m.second);
+        const double      ru = vertices[u].Radius;
+        if (u == v || !(ru > vertices[v].Radius) || !(spread[u] >= m_MinimumVoteSpread) ||
+            d > m_TubeScale * ru + m_GridStep)
+        {
+          continue;
+        }
+        if (IsFartherAlongGraph(*output, adjacency, v, u, m_PathRatio * (d + ru)))
+        {
+          remove[v] = 1;
+          tubeRadius[v] = ru;
+          return;
+        }
+      }
+    },
+    nullptr);
+
+  // A sheet is a stretch, not a point: the candidates go only as connected
+  // runs at least MinimumSheetLength x the largest r_u of the run long (a
+  // lone candidate is a junction's mixed region, and removing it would only
+  // cut its branch).
+  std::vector<bool>        removeFlags(numberOfVertices, false);
+  std::vector<bool>        visited(numberOfVertices, false);
+  std::vector<std::size_t> run;
+  for (std::size_t seed = 0; seed < numberOfVertices; ++seed)
+  {
+    if (!remove[seed] || visited[seed])
+    {
+      continue;
+    }
+    run.assign(1, seed);
+    visited[seed] = true;
+    double length = 0.0;
+    double largestTube = 0.0;
+    for (std::size_t k = 0; k < run.size(); ++k)
+    {
+      const std::size_t v = run[k];
+      largestTube = std::max(largestTube, tubeRadius[v]);
+      for (const auto w : adjacency[v])
+      {
+        if (!remove[w])
+        {
+          continue;
+        }
+        if (w > v)
+        {
+          length += vertices[v].Position.EuclideanDistanceTo(vertices[w].Position);
+        }
+        if (!visited[w])
+        {
+          visited[w] = true;
+          run.push_back(w);
+        }
+      }
+    }
+    if (length >= m_MinimumSheetLength * largestTube)
+    {
+      for (const std::size_t v : run)
+      {
+        removeFlags[v] = true;
+        ++m_NumberOfRemovedVertices;
+      }
+    }
+  }
+  if (m_NumberOfRemovedVertices > 0)
+  {
+    output->RemoveVertices(removeFlags);
+  }
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphSheetPruningFilter<TPointSet>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "GridStep: " << m_GridStep << '\n';
+  os << indent << "MinimumVoteSpread: " << m_MinimumVoteSpread << '\n';
+  os << indent << "MinimumNumberOfRays: " << m_MinimumNumberOfRays << '\n';
+  os << indent << "TubeScale: " << m_TubeScale << '\n';
+  os << indent << "PathRatio: " << m_PathRatio << '\n';
+  os << indent << "MinimumSheetLength: " << m_MinimumSheetLength << '\n';
+  os << indent << "NumberOfRemovedVertices: " << m_NumberOfRemovedVertices << '\n';
+}
+} // namespace itk
+
+#endif
