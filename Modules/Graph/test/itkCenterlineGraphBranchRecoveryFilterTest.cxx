@@ -176,8 +176,9 @@ TEST(CenterlineGraphBranchRecoveryFilter, CoveredTubesAndShortEndsAreLeftAlone)
 // Boundary bumps of one voxel on the trunk are no branches.
 TEST(CenterlineGraphBranchRecoveryFilter, BumpsAreNoBranches)
 {
-  const TubeTree tree = TrunkWithTwigs(false);
-  auto           bumpy = TubeTree();
+  // The trunk alone, without the twig of TrunkWithTwigs: any recovered
+  // branch would come from a bump.
+  TubeTree bumpy;
   bumpy.AddBranch({ P(0, 0, -10), P(0, 0, 10) }, { 2.0, 2.0 });
   auto mask = tubevote::testing::Voxelize(bumpy, itk::Vector<double, 3>(H));
   // One-voxel bumps every 2 mm around the trunk.
