@@ -6,6 +6,13 @@ target_include_directories(TubeVoteTesting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Ph
 target_link_libraries(TubeVoteTesting PUBLIC TubeVoteGraph TubeVoteCore ${ITK_LIBRARIES})
 add_subdirectory(Phantoms/test)
 
+# RunCommand: runs a program (the tubevote executable, tvMakePhantom, the
+# Slicer wrapper) from a test, without a shell, with a timeout; shared by
+# the end-to-end tests (CLI/, CLILabels/, Slicer/, Validation/).
+add_library(TubeVoteCommandRunner STATIC Tools/src/tvCommandRunner.cxx)
+target_include_directories(TubeVoteCommandRunner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Tools/include)
+add_subdirectory(Tools/test)
+
 if(TubeVote_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/CMakeLists.txt)
   add_subdirectory(Benchmarks)
 endif()

@@ -1,7 +1,7 @@
 # End-to-end tests of `tubevote centerline` (issues 4 and 6): they run the
-# real binary (through coreutils `timeout`, so a hang fails instead of
-# blocking) on the bad-input corpus in Testing/Data/bad and on phantoms made
-# by tvMakePhantom.
+# real binary (through RunCommand, Testing/Tools, so a hang is killed at its
+# timeout and fails instead of blocking) on the bad-input corpus in
+# Testing/Data/bad and on phantoms made by tvMakePhantom.
 #
 # Added from Applications/CMakeLists.txt, not from Testing/CMakeLists.txt:
 # the top-level CMakeLists adds Testing before Applications, so the tubevote
@@ -12,8 +12,8 @@ endif()
 find_package(nlohmann_json REQUIRED)
 
 add_executable(tvCenterlineCLITest tvCenterlineCLITest.cxx)
-target_link_libraries(tvCenterlineCLITest PRIVATE TubeVoteIO TubeVoteTesting nlohmann_json::nlohmann_json
-  ${VTK_LIBRARIES} ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
+target_link_libraries(tvCenterlineCLITest PRIVATE TubeVoteIO TubeVoteTesting TubeVoteCommandRunner
+  nlohmann_json::nlohmann_json ${VTK_LIBRARIES} ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
 target_compile_definitions(tvCenterlineCLITest PRIVATE
   TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"
   TVMAKEPHANTOM_EXECUTABLE="$<TARGET_FILE:tvMakePhantom>"
@@ -38,8 +38,8 @@ gtest_discover_tests(tvForegroundBoxTest
 
 # Issue 21: the command line's graph equals RunPipeline's on the same input.
 add_executable(tvPipelineCLITest tvPipelineCLITest.cxx)
-target_link_libraries(tvPipelineCLITest PRIVATE TubeVotePipeline TubeVoteIO TubeVoteTesting ${ITK_LIBRARIES}
-  GTest::gtest GTest::gtest_main)
+target_link_libraries(tvPipelineCLITest PRIVATE TubeVotePipeline TubeVoteIO TubeVoteTesting TubeVoteCommandRunner
+  ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
 target_compile_definitions(tvPipelineCLITest PRIVATE
   TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"
   TVMAKEPHANTOM_EXECUTABLE="$<TARGET_FILE:tvMakePhantom>"

@@ -1,10 +1,9 @@
 /*=========================================================================
  *  End-to-end tests of `tubevote centerline` (issues 4 and 6).
  *
- *  Every test runs the real binary, through coreutils `timeout` (a hang
- *  exits 124 and fails the test; the wrapper also keeps this test process's
- *  own memory out of the child's peak RSS), capturing stdout, stderr, the
- *  exit code or signal, the wall time and the peak RSS (wait4 rusage).
+ *  Every test runs the real binary with RunCommand (tvCommandRunner.h:
+ *  a hang is killed at its timeout and fails the test), capturing stdout,
+ *  stderr, the exit code or signal, the wall time and the peak RSS.
  *
  *  stderr rule (the choice documented here): with --quiet, a failing run
  *  prints exactly one line on stderr, "tubevote: error: <problem>", and
@@ -17,6 +16,7 @@
  *  made once (atomically, by rename) and shared by the tests.
  *=========================================================================*/
 #include "tvCenterlineGraphIO.h"
+#include "tvCommandRunner.h"
 #include "tvGraphMetrics.h"
 #include "tvMaskTools.h"
 #include "tvMurrayTree.h"
@@ -40,167 +40,31 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
-#include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <functional>
 #include <map>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
+using tubevote::testing::CommandOptions;
+using tubevote::testing::CommandResult;
+using tubevote::testing::RunCommand;
 using tubevote::testing::TubeTree;
 
 namespace
 {
 // ---------------------------------------------------------------- running
-struct RunResult
-{
-  int         exitCode{ -1 }; ///< -1 when killed by a signal
-  int         signal{ 0 };    ///< the signal that killed it, 0 if none
-  bool        timedOut{ false };
-  std::string out;
-  std::string err;
-  double      seconds{ 0.0 };
-  double      secondsAfterInterrupt{ -1.0 }; ///< from SIGINT to exit
-  double      peakRSSBytes{ 0.0 };
-};
-
-struct RunOptions
-{
-  double timeout{ 60.0 };         ///< seconds, then `timeout` kills it
-  double interruptAfter{ -1.0 };  ///< seconds; >= 0: send SIGINT then
-  /** If set, interruptAfter counts from the moment stderr first contains
-   * this text (so that the program is really running, past its start-up). */
-  std::string interruptMarker;
-  std::string workingDirectory;   ///< empty: this process's
-  std::function<void()> beforeInterrupt; ///< called just before SIGINT is sent
-};
-
-std::ostream &
-operator<<(std::ostream & os, const RunResult & r)
-{
-  return os << "exit " << r.exitCode << ", signal " << r.signal << (r.timedOut ? ", TIMED OUT" : "") << ", "
-            << r.seconds << " s\n--- stdout:\n"
-            << r.out << "--- stderr:\n"
-            << r.err << "---";
-}
-
-RunResult
-Run(const std::vector<std::string> & arguments, const RunOptions & options = RunOptions())
-{
-  std::vector<std::string> argv = { "timeout", "-k", "5", std::to_string(options.timeout) };
-  argv.insert(argv.end(), arguments.begin(), arguments.end());
-  std::vector<char *> cargv;
-  for (auto & a : argv)
-    cargv.push_back(const_cast<char *>(a.c_str()));
-  cargv.push_back(nullptr);
-
-  int outPipe[2], errPipe[2];
-  if (::pipe(outPipe) != 0 || ::pipe(errPipe) != 0)
-    throw std::runtime_error("pipe failed");
-  const auto  start = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid < 0)
-    throw std::runtime_error("fork failed");
-  if (pid == 0)
-  {
-    ::dup2(outPipe[1], STDOUT_FILENO);
-    ::dup2(errPipe[1], STDERR_FILENO);
-    ::close(outPipe[0]);
-    ::close(errPipe[0]);
-    ::close(outPipe[1]);
-    ::close(errPipe[1]);
-    const int devnull = ::open("/dev/null", O_RDONLY);
-    ::dup2(devnull, STDIN_FILENO);
-    if (!options.workingDirectory.empty() && ::chdir(options.workingDirectory.c_str()) != 0)
-      ::_exit(126);
-    ::execvp("timeout", cargv.data());
-    ::_exit(127);
-  }
-  ::close(outPipe[1]);
-  ::close(errPipe[1]);
-
-  RunResult r;
-  bool      interrupted = false;
-  auto      interruptTime = start;
-  double    markerSeen = options.interruptMarker.empty() ? 0.0 : -1.0;
-  pollfd    fds[2] = { { outPipe[0], POLLIN, 0 }, { errPipe[0], POLLIN, 0 } };
-  int       open = 2;
-  auto      elapsed = [&start] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  while (open > 0)
-  {
-    if (markerSeen < 0.0 && r.err.find(options.interruptMarker) != std::string::npos)
-      markerSeen = elapsed();
-    if (options.interruptAfter >= 0.0 && !interrupted && markerSeen >= 0.0 &&
-        elapsed() >= markerSeen + options.interruptAfter)
-    {
-      if (options.beforeInterrupt)
-        options.beforeInterrupt();
-      ::kill(pid, SIGINT); // `timeout` passes it on to tubevote
-      interrupted = true;
-      interruptTime = std::chrono::steady_clock::now();
-    }
-    if (elapsed() > options.timeout + 15.0) // backstop if `timeout` itself hangs
-      ::kill(pid, SIGKILL);
-    if (::poll(fds, 2, 20) < 0 && errno != EINTR)
-      break;
-    for (int i = 0; i < 2; ++i)
-    {
-      if (fds[i].fd >= 0 && (fds[i].revents & (POLLIN | POLLHUP | POLLERR)))
-      {
-        char          buffer[4096];
-        const ssize_t n = ::read(fds[i].fd, buffer, sizeof(buffer));
-        if (n > 0)
-          (i == 0 ? r.out : r.err).append(buffer, static_cast<std::size_t>(n));
-        else
-        {
-          ::close(fds[i].fd);
-          fds[i].fd = -1;
-          --open;
-        }
-      }
-    }
-  }
-  int    status = 0;
-  rusage usage{};
-  ::wait4(pid, &status, 0, &usage);
-  const auto end = std::chrono::steady_clock::now();
-  r.seconds = std::chrono::duration<double>(end - start).count();
-  if (interrupted)
-    r.secondsAfterInterrupt = std::chrono::duration<double>(end - interruptTime).count();
-  r.peakRSSBytes = 1024.0 * static_cast<double>(usage.ru_maxrss);
-  if (WIFEXITED(status))
-  {
-    r.exitCode = WEXITSTATUS(status);
-    r.timedOut = r.exitCode == 124 || r.exitCode == 137;
-  }
-  else if (WIFSIGNALED(status))
-  {
-    r.signal = WTERMSIG(status);
-    r.timedOut = r.signal == SIGKILL;
-  }
-  return r;
-}
-
-RunResult
-RunTubeVote(std::vector<std::string> arguments, const RunOptions & options = RunOptions())
+CommandResult
+RunTubeVote(std::vector<std::string> arguments, const CommandOptions & options = CommandOptions())
 {
   arguments.insert(arguments.begin(), TUBEVOTE_EXECUTABLE);
-  return Run(arguments, options);
+  return RunCommand(arguments, options);
 }
 
 std::vector<std::string>
@@ -304,7 +168,7 @@ Phantom(const std::string & name, const std::vector<std::string> & arguments)
   a.insert(a.end(), arguments.begin(), arguments.begin() + 1); // shape
   a.push_back(tmp.string());
   a.insert(a.end(), arguments.begin() + 1, arguments.end());
-  const RunResult r = Run(a, RunOptions{ 120.0 });
+  const CommandResult r = RunCommand(a, CommandOptions{ 120.0 });
   if (r.exitCode != 0)
     throw std::runtime_error("tvMakePhantom failed: " + r.err);
   fs::rename(tmp.string() + ".truth.json", path.string() + ".truth.json");
@@ -351,7 +215,7 @@ DefaultOutputs()
 
 struct GoodRun
 {
-  RunResult                     run;
+  CommandResult                 run;
   itk::CenterlineGraph::Pointer graph;
   tubevote::GraphFileMetadata   meta;
 };
@@ -501,7 +365,7 @@ TEST_P(BadInput, ExitsTwoWithOneLine)
   fs::remove(out); // a failed run must not even need it
   std::vector<std::string> a = Expand(c.arguments, out);
   a.push_back("--quiet");
-  const RunResult r = RunTubeVote(a, RunOptions{ 30.0 });
+  const CommandResult r = RunTubeVote(a, CommandOptions{ 30.0 });
   EXPECT_FALSE(r.timedOut) << r;
   EXPECT_EQ(r.signal, 0) << r;
   EXPECT_EQ(r.exitCode, 2) << r;
@@ -540,8 +404,9 @@ TEST(BadInputCorpus, ProgressLinesPrecedeTheError)
 {
   // Without --quiet (stderr is a pipe, not a tty): step lines, then the error
   // as the last line.
-  const fs::path  out = FreshDir("out");
-  const RunResult r = RunTubeVote({ "centerline", Corpus("degenerate.off").string(), "--rmax", "2", "-o", out.string() });
+  const fs::path      out = FreshDir("out");
+  const CommandResult r =
+    RunTubeVote({ "centerline", Corpus("degenerate.off").string(), "--rmax", "2", "-o", out.string() });
   EXPECT_EQ(r.exitCode, 2) << r;
   const auto lines = Lines(r.err);
   ASSERT_FALSE(lines.empty()) << r;
@@ -553,7 +418,7 @@ TEST(BadInputCorpus, ProgressLinesPrecedeTheError)
 
 TEST(BadInputCorpus, NoCommand)
 {
-  const RunResult r = RunTubeVote({});
+  const CommandResult r = RunTubeVote({});
   EXPECT_EQ(r.exitCode, 2) << r;
   const auto lines = Lines(r.err);
   ASSERT_FALSE(lines.empty());
@@ -732,8 +597,8 @@ TEST(GoodRun, NoMapsSkipsTheFolderMapsOnly)
   const fs::path  withMaps = FreshDir("with_maps");
   const fs::path  without = FreshDir("without_maps");
   const fs::path  extra = FreshDir("extra") / "radius.nrrd";
-  const RunResult a = RunTubeVote({ "centerline", TorusMesh(), "--rmax", "3", "-q", "-o", withMaps.string() });
-  const RunResult b = RunTubeVote({ "centerline", TorusMesh(), "--rmax", "3", "-q", "--no-maps", "--output-radius",
+  const CommandResult a = RunTubeVote({ "centerline", TorusMesh(), "--rmax", "3", "-q", "-o", withMaps.string() });
+  const CommandResult b = RunTubeVote({ "centerline", TorusMesh(), "--rmax", "3", "-q", "--no-maps", "--output-radius",
                                     extra.string(), "-o", without.string() });
   ASSERT_EQ(a.exitCode, 0) << a;
   ASSERT_EQ(b.exitCode, 0) << b;
@@ -838,7 +703,7 @@ TEST(GoodRun, MaskVolume)
 
 TEST(GoodRun, HelpNamesEveryOptionWithItsUnit)
 {
-  const RunResult r = RunTubeVote({ "centerline", "--help" });
+  const CommandResult r = RunTubeVote({ "centerline", "--help" });
   EXPECT_EQ(r.exitCode, 0) << r;
   // option -> a unit (or the kind of value) its help line must name.
   const std::vector<std::pair<std::string, std::string>> options = {
@@ -870,7 +735,7 @@ TEST(GoodRun, HelpNamesEveryOptionWithItsUnit)
 
 TEST(GoodRun, Version)
 {
-  const RunResult r = RunTubeVote({ "--version" });
+  const CommandResult r = RunTubeVote({ "--version" });
   EXPECT_EQ(r.exitCode, 0) << r;
   EXPECT_NE(r.out.find(std::string("tubevote ") + TUBEVOTE_VERSION_STRING), std::string::npos) << r;
 }
@@ -935,7 +800,7 @@ TEST(NoPartialOutput, FailingLateWriterLeavesThePreviousRunUntouched)
   ASSERT_GE(before.size(), DefaultOutputs().size()); // other outputs may be added
   const fs::path blocker = FreshDir("blocker") / "a_file";
   std::ofstream(blocker) << "x\n";
-  const RunResult r = RunTubeVote({ "centerline", YBranchMesh(), "--rmax", "3", "--confidence-threshold", "0.7",
+  const CommandResult r = RunTubeVote({ "centerline", YBranchMesh(), "--rmax", "3", "--confidence-threshold", "0.7",
                                     "-o", out.string(), "--output-radius", (blocker / "radius.nrrd").string(),
                                     "--quiet" });
   EXPECT_EQ(r.exitCode, 2) << r;
@@ -953,7 +818,7 @@ TEST(NoPartialOutput, FailingCommitLeavesThePreviousRunUntouched)
   fs::remove(out / "thickness.vtp");
   fs::create_directory(out / "thickness.vtp");
   const auto      before = Snapshot(out);
-  const RunResult r = RunTubeVote(
+  const CommandResult r = RunTubeVote(
     { "centerline", YBranchMesh(), "--rmax", "3", "--confidence-threshold", "0.7", "-o", out.string(), "--quiet" });
   EXPECT_EQ(r.exitCode, 2) << r;
   ASSERT_EQ(Lines(r.err).size(), 1u) << r;
@@ -1191,15 +1056,14 @@ TEST(Interruption, SigintStopsPromptlyWithoutTemporaries)
     SCOPED_TRACE(std::string("SIGINT at ") + point);
     const fs::path out = FreshDir(std::string("out_") + point);
     fs::remove(out);
-    ::setenv("TUBEVOTE_TEST_PAUSE", point, 1);
-    RunOptions ro;
+    CommandOptions ro;
+    ro.environment["TUBEVOTE_TEST_PAUSE"] = point;
     ro.timeout = 120.0;
     ro.interruptAfter = 0.0;
     ro.interruptMarker = std::string("paused at ") + point;
     std::size_t temporariesAtPause = 0;
     ro.beforeInterrupt = [&] { temporariesAtPause = fs::exists(out) ? Temporaries(out).size() : 0; };
-    const RunResult r = RunTubeVote({ "centerline", YBranchMesh(), "--rmax", "3", "-o", out.string() }, ro);
-    ::unsetenv("TUBEVOTE_TEST_PAUSE");
+    const CommandResult r = RunTubeVote({ "centerline", YBranchMesh(), "--rmax", "3", "-o", out.string() }, ro);
     EXPECT_NE(r.err.find(ro.interruptMarker), std::string::npos) << "never reached the pause point\n" << r;
     EXPECT_EQ(r.signal, 0) << r;
     EXPECT_EQ(r.exitCode, 130) << r;
@@ -1219,11 +1083,12 @@ TEST(Interruption, SigintStopsPromptlyWithoutTemporaries)
 TEST(MemoryBudget, EstimateWithinFactorTwoOfMeasuredPeak)
 {
   // A mid-size run (a few hundred MB): the estimate printed in the summary
-  // against the child's peak RSS (wait4 ru_maxrss, through `timeout`, so
-  // this test process's own memory is not counted).
-  const fs::path  out = FreshDir("out");
-  const RunResult r = RunTubeVote(
-    { "centerline", YBranchMesh(), "--rmax", "3", "--grid-step", "0.15", "-o", out.string() }, RunOptions{ 120.0 });
+  // against the child's peak RSS (wait4's ru_maxrss, which also counts the
+  // resident size of this test process at the fork: tens of MB, against
+  // the run's hundreds).
+  const fs::path      out = FreshDir("out");
+  const CommandResult r = RunTubeVote(
+    { "centerline", YBranchMesh(), "--rmax", "3", "--grid-step", "0.15", "-o", out.string() }, CommandOptions{ 120.0 });
   ASSERT_EQ(r.exitCode, 0) << r;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(estimated peak (\d+) bytes)"))) << r;
@@ -1237,8 +1102,8 @@ TEST(MemoryBudget, EstimateWithinFactorTwoOfMeasuredPeak)
 
 TEST(MemoryBudget, SmallBudgetRefuses)
 {
-  const fs::path  out = FreshDir("out");
-  const RunResult r = RunTubeVote(
+  const fs::path      out = FreshDir("out");
+  const CommandResult r = RunTubeVote(
     { "centerline", YBranchMesh(), "--rmax", "3", "--max-memory", "10M", "-o", out.string(), "--quiet" });
   EXPECT_EQ(r.exitCode, 2) << r;
   const auto lines = Lines(r.err);

@@ -6,6 +6,7 @@
  *  point cloud with normals, a binary mask and a label of a label map.
  *=========================================================================*/
 #include "tvCenterlineGraphIO.h"
+#include "tvCommandRunner.h"
 #include "tvMeshIO.h"
 #include "tvPipeline.h"
 #include "tvPointCloudIO.h"
@@ -17,7 +18,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -36,13 +36,15 @@ Work(const std::string & name)
   return dir;
 }
 
-/** Runs `tubevote centerline INPUT ARGS -o DIR --quiet`; returns its graph. */
+/** Runs `tubevote centerline INPUT ARGS -o DIR/out --quiet`; returns its graph. */
 itk::CenterlineGraph::Pointer
-RunCLI(const std::string & input, const std::string & args, const fs::path & dir)
+RunCLI(const std::string & input, const std::vector<std::string> & args, const fs::path & dir)
 {
-  const std::string command = std::string("\"") + TUBEVOTE_EXECUTABLE + "\" centerline \"" + input + "\" " + args +
-                              " -o \"" + (dir / "out").string() + "\" --quiet";
-  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  std::vector<std::string> command = { TUBEVOTE_EXECUTABLE, "centerline", input };
+  command.insert(command.end(), args.begin(), args.end());
+  command.insert(command.end(), { "-o", (dir / "out").string(), "--quiet" });
+  const auto r = tubevote::testing::RunCommand(command, tubevote::testing::CommandOptions{ 240.0 });
+  EXPECT_EQ(r.exitCode, 0) << r;
   return tubevote::ReadCenterlineGraphJSON((dir / "out" / "centerline.json").string());
 }
 
@@ -83,22 +85,22 @@ TEST(PipelineCLI, SampleMeshGraphEqualsRunPipeline)
   const auto input = tubevote::MakeMeshInput(mesh, sample);
   tubevote::PipelineParameters p;
   p.rmax = 4.8;
-  ExpectSameGraph(*RunCLI(sample, "--rmax 4.8", dir), *tubevote::RunPipeline(input, p).graph);
+  ExpectSameGraph(*RunCLI(sample, { "--rmax", "4.8" }, dir), *tubevote::RunPipeline(input, p).graph);
 }
 
 TEST(PipelineCLI, PointCloudGraphEqualsRunPipeline)
 {
   const fs::path dir = Work("cloud");
   const fs::path cloud = dir / "ybranch.xyz";
-  const std::string make = std::string("\"") + TVMAKEPHANTOM_EXECUTABLE + "\" ybranch \"" + cloud.string() + "\" > /dev/null";
-  ASSERT_EQ(std::system(make.c_str()), 0);
+  const auto     make = tubevote::testing::RunCommand({ TVMAKEPHANTOM_EXECUTABLE, "ybranch", cloud.string() });
+  ASSERT_EQ(make.exitCode, 0) << make;
   tubevote::PointCloudReadReport report;
   const auto                     points = tubevote::ReadPointCloud(cloud.string(), &report);
   const auto                     input = tubevote::MakePointCloudInput(points, report.hasNormals, cloud.string());
   ASSERT_TRUE(input.hasNormals);
   tubevote::PipelineParameters p;
   p.rmax = 3.0;
-  ExpectSameGraph(*RunCLI(cloud.string(), "--rmax 3", dir), *tubevote::RunPipeline(input, p).graph);
+  ExpectSameGraph(*RunCLI(cloud.string(), { "--rmax", "3" }, dir), *tubevote::RunPipeline(input, p).graph);
 }
 
 TEST(PipelineCLI, MaskAndLabelGraphsEqualRunPipeline)
@@ -109,7 +111,7 @@ TEST(PipelineCLI, MaskAndLabelGraphsEqualRunPipeline)
   const auto mask = tubevote::testing::Voxelize(TubeTree::MakeYBranch(), spacing);
   WriteMask(mask, dir / "ybranch.nrrd");
   tubevote::PipelineParameters p; // r_max estimated, as the CLI without --rmax
-  ExpectSameGraph(*RunCLI((dir / "ybranch.nrrd").string(), "", dir),
+  ExpectSameGraph(*RunCLI((dir / "ybranch.nrrd").string(), {}, dir),
                   *tubevote::RunPipeline(tubevote::MakeVolumeInput(mask.GetPointer(), p, "ybranch.nrrd"), p).graph);
 
   // Label 4 of a label map: the same voxels, tagged.
@@ -123,7 +125,7 @@ TEST(PipelineCLI, MaskAndLabelGraphsEqualRunPipeline)
   WriteMask(labels, dir / "labels.nrrd");
   const fs::path labelDir = Work("label");
   p.label = 4.0;
-  const auto cli = RunCLI((dir / "labels.nrrd").string(), "--label 4", labelDir);
+  const auto cli = RunCLI((dir / "labels.nrrd").string(), { "--label", "4" }, labelDir);
   ExpectSameGraph(*cli, *tubevote::RunPipeline(tubevote::MakeVolumeInput(labels.GetPointer(), p, "labels.nrrd"), p).graph);
   EXPECT_EQ(cli->GetVertex(0).Label, 4);
 }

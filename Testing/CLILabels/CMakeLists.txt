@@ -7,7 +7,7 @@ if(NOT TubeVote_BUILD_TESTING OR NOT TARGET tubevote)
 endif()
 find_package(nlohmann_json REQUIRED)
 add_executable(tvLabelsCLITest tvLabelsCLITest.cxx)
-target_link_libraries(tvLabelsCLITest PRIVATE TubeVoteIO TubeVoteTesting nlohmann_json::nlohmann_json
+target_link_libraries(tvLabelsCLITest PRIVATE TubeVoteIO TubeVoteTesting TubeVoteCommandRunner nlohmann_json::nlohmann_json
   ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
 target_compile_definitions(tvLabelsCLITest PRIVATE
   TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"

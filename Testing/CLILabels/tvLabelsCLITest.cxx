@@ -8,6 +8,7 @@
 #include "itkImageFileWriter.h"
 #include "itkImageRegionIterator.h"
 #include "tvBranchTableIO.h"
+#include "tvCommandRunner.h"
 #include "tvVoxelize.h"
 #include "tvWoodKnots.h"
 
@@ -15,11 +16,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace
 {
@@ -45,15 +47,16 @@ Slurp(const fs::path & path)
   return s.str();
 }
 
-/** Runs tubevote; returns the exit code, stdout+stderr in `output`. */
+/** Runs `tubevote centerline ARGUMENTS` (killed after 240 s); returns the
+ * exit code (-1: killed), stdout then stderr in `output`. */
 int
-RunTubeVote(const std::string & arguments, const fs::path & log, std::string & output)
+RunTubeVote(const std::vector<std::string> & arguments, std::string & output)
 {
-  const std::string command =
-    std::string("timeout 240 \"") + TUBEVOTE_EXECUTABLE + "\" centerline " + arguments + " > \"" + log.string() + "\" 2>&1";
-  const int status = std::system(command.c_str());
-  output = Slurp(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::vector<std::string> command = { TUBEVOTE_EXECUTABLE, "centerline" };
+  command.insert(command.end(), arguments.begin(), arguments.end());
+  const CommandResult r = RunCommand(command, CommandOptions{ 240.0 });
+  output = r.out + r.err + (r.timedOut ? "\n(timed out)\n" : "");
+  return r.exitCode;
 }
 
 void
@@ -107,9 +110,7 @@ TEST(LabelsCLI, LabelAllGivesOneComponentPerLabel)
   Write(map, dir / "labels.nrrd");
 
   std::string output;
-  ASSERT_EQ(RunTubeVote("\"" + (dir / "labels.nrrd").string() + "\" --label all -o \"" + (dir / "out").string() + "\"",
-                dir / "log.txt", output),
-            0)
+  ASSERT_EQ(RunTubeVote({ (dir / "labels.nrrd").string(), "--label", "all", "-o", (dir / "out").string() }, output), 0)
     << output;
   EXPECT_NE(output.find("label 3:"), std::string::npos) << output;
   EXPECT_NE(output.find("label 7:"), std::string::npos) << output;
@@ -157,9 +158,8 @@ TEST(LabelsCLI, WoodKnotsMaskGivesOneComponentPerKnot)
   Write(Voxelize(tree, spacing, itk::Matrix<double, 3, 3>::GetIdentity(), 4.0), dir / "knots.nrrd");
 
   std::string output;
-  ASSERT_EQ(RunTubeVote("\"" + (dir / "knots.nrrd").string() + "\" -o \"" + (dir / "out").string() + "\" --reference-axis 0,0,2",
-                dir / "log.txt", output),
-            0)
+  ASSERT_EQ(
+    RunTubeVote({ (dir / "knots.nrrd").string(), "-o", (dir / "out").string(), "--reference-axis", "0,0,2" }, output), 0)
     << output;
   EXPECT_NE(output.find("components:  12 out"), std::string::npos) << output;
   const auto json = ReadJSON(dir / "out" / "centerline.json");
@@ -181,9 +181,8 @@ TEST(LabelsCLI, WoodKnotsMaskGivesOneComponentPerKnot)
   }
 
   // --min-length 70: the knots shorter than 70 mm are dropped and reported.
-  ASSERT_EQ(RunTubeVote("\"" + (dir / "knots.nrrd").string() + "\" -o \"" + (dir / "short").string() + "\" --min-length 70",
-                dir / "log2.txt", output),
-            0)
+  ASSERT_EQ(
+    RunTubeVote({ (dir / "knots.nrrd").string(), "-o", (dir / "short").string(), "--min-length", "70" }, output), 0)
     << output;
   const auto pruned = ReadJSON(dir / "short" / "centerline.json");
   const double dropped = pruned["extraction"]["componentsDroppedByLength"].get<double>();

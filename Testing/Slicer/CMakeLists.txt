@@ -14,7 +14,7 @@ foreach(name tvSlicerModuleTest tvVolumePathTest)
   add_executable(${name} ${name}.cxx)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${PROJECT_SOURCE_DIR}/Applications/tubevote)
-  target_link_libraries(${name} PRIVATE TubeVoteIO TubeVoteTesting
+  target_link_libraries(${name} PRIVATE TubeVoteIO TubeVoteTesting TubeVoteCommandRunner
     ${VTK_LIBRARIES} ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"

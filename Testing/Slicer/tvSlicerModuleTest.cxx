@@ -24,10 +24,12 @@ using tubevote::testing::TubeTree;
 
 namespace
 {
+/** stdout of `tubevote ARGUMENTS` (the --xml description). */
 std::string
-Xml(const std::string & arguments, const fs::path & folder)
+Xml(std::vector<std::string> arguments)
 {
-  const auto r = RunCommand(Tubevote() + " " + arguments, folder);
+  arguments.insert(arguments.begin(), TUBEVOTE_EXECUTABLE);
+  const auto r = RunProgram(arguments);
   EXPECT_EQ(r.exitCode, 0) << r.err;
   return r.out;
 }
@@ -93,9 +95,8 @@ EdgeLengthSum(const itk::CenterlineGraph & g)
 
 TEST(SlicerModule, XmlFromBothEntryPointsIsIdenticalAndWellFormed)
 {
-  const auto dir = TestFolder();
-  const auto top = Xml("--xml", dir);
-  const auto sub = Xml("centerline --xml", dir);
+  const auto top = Xml({ "--xml" });
+  const auto sub = Xml({ "centerline", "--xml" });
   EXPECT_EQ(top, sub);
   ASSERT_EQ(top.rfind("<?xml", 0), 0u) << "stdout must be the XML only";
   EXPECT_NE(top.find("<executable>"), std::string::npos);
@@ -109,14 +110,14 @@ TEST(SlicerModule, XmlValidatesAgainstTheSubsetSchema)
   if (std::string(TUBEVOTE_XMLLINT).empty() || !fs::exists(TUBEVOTE_XMLLINT))
     GTEST_SKIP() << "xmllint not found";
   const auto dir = TestFolder();
-  for (const char * arguments : { "--xml", "centerline --xml" })
+  using Arguments = std::vector<std::string>;
+  for (const auto & entry : { std::make_pair("--xml", Arguments{ "--xml" }),
+                              std::make_pair("centerline --xml", Arguments{ "centerline", "--xml" }) })
   {
     const fs::path file = dir / "module.xml";
-    std::ofstream(file) << Xml(arguments, dir);
-    const auto r = RunCommand(Quote(TUBEVOTE_XMLLINT) + " --noout --schema " + Quote(TUBEVOTE_SLICER_XSD) + " " +
-                         Quote(file.string()),
-                       dir);
-    EXPECT_EQ(r.exitCode, 0) << arguments << ":\n" << r.err;
+    std::ofstream(file) << Xml(entry.second);
+    const auto r = RunProgram({ TUBEVOTE_XMLLINT, "--noout", "--schema", TUBEVOTE_SLICER_XSD, file.string() });
+    EXPECT_EQ(r.exitCode, 0) << entry.first << ":\n" << r.err;
   }
 }
 
@@ -125,7 +126,7 @@ TEST(SlicerModule, SchemaRejectsWhatSlicersParserRejects)
   if (std::string(TUBEVOTE_XMLLINT).empty() || !fs::exists(TUBEVOTE_XMLLINT))
     GTEST_SKIP() << "xmllint not found";
   const auto        dir = TestFolder();
-  const std::string good = Xml("--xml", dir);
+  const std::string good = Xml({ "--xml" });
   auto replaced = [&](const std::string & from, const std::string & to) {
     std::string s = good;
     const auto  at = s.find(from);
@@ -147,20 +148,17 @@ TEST(SlicerModule, SchemaRejectsWhatSlicersParserRejects)
   {
     const fs::path file = dir / "broken.xml";
     std::ofstream(file) << b.second;
-    const auto r = RunCommand(Quote(TUBEVOTE_XMLLINT) + " --noout --schema " + Quote(TUBEVOTE_SLICER_XSD) + " " +
-                         Quote(file.string()),
-                       dir);
+    const auto r = RunProgram({ TUBEVOTE_XMLLINT, "--noout", "--schema", TUBEVOTE_SLICER_XSD, file.string() });
     EXPECT_NE(r.exitCode, 0) << "schema accepted: " << b.first;
   }
 }
 
 TEST(SlicerModule, ParametersFollowTheExecutionModelRules)
 {
-  const auto dir = TestFolder();
-  const auto xml = Xml("--xml", dir);
+  const auto xml = Xml({ "--xml" });
   const auto parameters = Parameters(xml);
   ASSERT_GE(parameters.size(), 10u);
-  const auto help = RunCommand(Tubevote() + " centerline --help", dir);
+  const auto help = RunProgram({ TUBEVOTE_EXECUTABLE, "centerline", "--help" });
   ASSERT_EQ(help.exitCode, 0);
 
   const std::regex        identifier("[_A-Za-z][_A-Za-z0-9]*");
@@ -211,8 +209,8 @@ TEST(SlicerModule, WrapperPrintsTheSameXmlAndFindsTubevote)
   ASSERT_TRUE(fs::exists(TUBEVOTE_SLICER_WRAPPER)) << TUBEVOTE_SLICER_WRAPPER;
   // Slicer only takes extension-less files (Linux, macOS) as CLI executables.
   EXPECT_EQ(fs::path(TUBEVOTE_SLICER_WRAPPER).filename().string().find('.'), std::string::npos);
-  const auto expected = Xml("--xml", dir);
-  const auto wrapped = RunCommand(Quote(TUBEVOTE_SLICER_WRAPPER) + " --xml", dir);
+  const auto expected = Xml({ "--xml" });
+  const auto wrapped = RunProgram({ TUBEVOTE_SLICER_WRAPPER, "--xml" });
   EXPECT_EQ(wrapped.exitCode, 0) << wrapped.err;
   EXPECT_EQ(wrapped.out, expected);
 
@@ -220,12 +218,17 @@ TEST(SlicerModule, WrapperPrintsTheSameXmlAndFindsTubevote)
   const fs::path alone = dir / "modules" / "TubeVoteCenterline";
   fs::create_directories(alone.parent_path());
   fs::copy_file(TUBEVOTE_SLICER_WRAPPER, alone);
-  const auto byVariable =
-    RunCommand("env -i PATH=/usr/bin:/bin TUBEVOTE_EXECUTABLE=" + Tubevote() + " " + Quote(alone.string()) + " --xml", dir);
+  // Only PATH=/usr/bin:/bin and the variable, as `env -i` would leave.
+  CommandOptions bare{ 300.0 };
+  bare.clearEnvironment = true;
+  bare.environment["PATH"] = "/usr/bin:/bin";
+  CommandOptions told = bare;
+  told.environment["TUBEVOTE_EXECUTABLE"] = TUBEVOTE_EXECUTABLE;
+  const auto byVariable = RunProgram({ alone.string(), "--xml" }, told);
   EXPECT_EQ(byVariable.exitCode, 0) << byVariable.err;
   EXPECT_EQ(byVariable.out, expected);
   // And not told: a clear message and exit 127.
-  const auto lost = RunCommand("env -i PATH=/usr/bin:/bin " + Quote(alone.string()) + " --xml", dir);
+  const auto lost = RunProgram({ alone.string(), "--xml" }, bare);
   EXPECT_EQ(lost.exitCode, 127);
   EXPECT_NE(lost.err.find("cannot find the tubevote executable"), std::string::npos) << lost.err;
 }
@@ -238,16 +241,18 @@ TEST(SlicerModule, RunAsSlicerDoesReturnParametersAndProgress)
   const fs::path params = dir / "slicer.params";
   // The command line Slicer builds: the wrapper, --returnparameterfile, then
   // every parameter with its long flag (scalars always, with their value).
-  const std::string command = Quote(TUBEVOTE_SLICER_WRAPPER) + " --returnparameterfile " + Quote(params.string()) +
-                              " --inputVolume " + Quote(mask.string()) + " --rmax 0 --confidenceThreshold 0.5" +
-                              " --outputCurve " + Quote((dir / "curve.mrk.json").string()) +
-                              " --outputModel " + Quote((dir / "model.vtp").string()) +
-                              " --labelmapOut " + Quote((dir / "branches.nrrd").string()) +
-                              " --outputConfidence " + Quote((dir / "confidence.nrrd").string()) +
-                              " --outputRadius " + Quote((dir / "radius.nrrd").string()) +
-                              " --outputAccumulation " + Quote((dir / "accumulation.nrrd").string()) +
-                              " --outputDir " + Quote((dir / "all").string());
-  const auto r = RunCommand(command, dir);
+  const auto r = RunProgram({ TUBEVOTE_SLICER_WRAPPER,
+                              "--returnparameterfile", params.string(),
+                              "--inputVolume", mask.string(),
+                              "--rmax", "0",
+                              "--confidenceThreshold", "0.5",
+                              "--outputCurve", (dir / "curve.mrk.json").string(),
+                              "--outputModel", (dir / "model.vtp").string(),
+                              "--labelmapOut", (dir / "branches.nrrd").string(),
+                              "--outputConfidence", (dir / "confidence.nrrd").string(),
+                              "--outputRadius", (dir / "radius.nrrd").string(),
+                              "--outputAccumulation", (dir / "accumulation.nrrd").string(),
+                              "--outputDir", (dir / "all").string() });
   ASSERT_EQ(r.exitCode, 0) << r.err << "\n" << r.out;
   for (const char * f : { "curve.mrk.json", "model.vtp", "branches.nrrd", "confidence.nrrd", "radius.nrrd",
                           "accumulation.nrrd", "all/centerline.json" })
@@ -255,7 +260,7 @@ TEST(SlicerModule, RunAsSlicerDoesReturnParametersAndProgress)
 
   // Return parameters: every declared one, matching centerline.json.
   const auto values = ReadReturnParameters(params);
-  for (const auto & p : Parameters(Xml("--xml", dir)))
+  for (const auto & p : Parameters(Xml({ "--xml" })))
     if (IsReturnParameter(p))
       EXPECT_EQ(values.count(p.name), 1u) << p.name << " missing from the return-parameter file";
   tubevote::GraphFileMetadata meta;

@@ -6,41 +6,23 @@
 
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
+#include "tvCommandRunner.h"
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
+#include <vector>
 
 namespace tvtest
 {
 namespace fs = std::filesystem;
 
-struct CommandResult
-{
-  int         exitCode{ -1 };
-  std::string out;
-  std::string err;
-};
-
-inline std::string
-Quote(const std::string & s)
-{
-  std::string q = "'";
-  for (char c : s)
-  {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
+using tubevote::testing::CommandOptions;
+using tubevote::testing::CommandResult;
 
 inline std::string
 ReadText(const fs::path & path)
@@ -63,29 +45,14 @@ TestFolder()
   return dir;
 }
 
-/** Runs `command` (a shell line) and captures stdout, stderr and the exit code. */
+/** Runs `command` (an argument vector) with RunCommand (tvCommandRunner.h):
+ * stdout, stderr and the exit code; killed after 300 s by default (CTest
+ * gives these tests 600). Not called Run: inside a TEST body that name is
+ * ::testing::Test::Run. */
 inline CommandResult
-RunCommand(const std::string & command, const fs::path & folder)
+RunProgram(const std::vector<std::string> & command, const CommandOptions & options = CommandOptions{ 300.0 })
 {
-  const fs::path errFile = folder / "stderr.txt";
-  CommandResult  r;
-  FILE *         pipe = ::popen((command + " 2>" + Quote(errFile.string())).c_str(), "r");
-  if (!pipe)
-    return r;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0)
-    r.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = ReadText(errFile);
-  return r;
-}
-
-inline std::string
-Tubevote()
-{
-  return Quote(TUBEVOTE_EXECUTABLE);
+  return tubevote::testing::RunCommand(command, options);
 }
 
 /** `name = value` lines of a Slicer return-parameter file. */

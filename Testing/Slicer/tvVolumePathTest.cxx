@@ -140,13 +140,16 @@ struct RunResult
   fs::path                         out;
 };
 
+/** Runs `tubevote centerline INPUT -o DIR/out OPTIONS`; reads the graph
+ * when it succeeded. */
 RunResult
-Centerline(const fs::path & input, const std::string & options, const fs::path & dir)
+Centerline(const fs::path & input, const std::vector<std::string> & options, const fs::path & dir)
 {
   RunResult r;
   r.out = dir / "out";
-  r.command = RunCommand(Tubevote() + " centerline " + Quote(input.string()) + " -o " + Quote(r.out.string()) + " " + options,
-                  dir);
+  std::vector<std::string> command = { TUBEVOTE_EXECUTABLE, "centerline", input.string(), "-o", r.out.string() };
+  command.insert(command.end(), options.begin(), options.end());
+  r.command = RunProgram(command);
   if (r.command.exitCode == 0)
     r.graph = tubevote::ReadCenterlineGraphJSON((r.out / "centerline.json").string(), &r.meta);
   return r;
@@ -192,7 +195,7 @@ TEST_P(VolumeFormats, YBranchAnisotropicRotatedShifted)
   const fs::path input = dir / ("y" + GetParam());
   WriteImageFile(mask.GetPointer(), input);
 
-  const auto r = Centerline(input, "", dir);
+  const auto r = Centerline(input, {}, dir);
   ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
   // The automatic r_max is printed, and is 1.2 x the largest inscribed ball.
   EXPECT_NE(r.command.out.find("estimated"), std::string::npos) << r.command.out;
@@ -215,7 +218,7 @@ TEST(VolumePath, ThreeLevelTreeAnisotropicRotatedShifted)
   const auto mask = MakeMask(ScaledTree(2.5), truth);
   const fs::path input = dir / "tree.nii.gz";
   WriteImageFile(mask.GetPointer(), input);
-  const auto r = Centerline(input, "", dir);
+  const auto r = Centerline(input, {}, dir);
   ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
   ExpectMatches(*r.graph, truth, "three-level tree");
   ExpectMapsOverlayInput(input, r.out);
@@ -252,14 +255,14 @@ TEST(VolumePath, LabelSelectsOneObjectOfATwoLabelMap)
   WriteImageFile(union_.GetPointer(), input);
 
   {
-    const auto r = Centerline(input, "--label 2", dir);
+    const auto r = Centerline(input, { "--label", "2" }, dir);
     ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
     ExpectMatches(*r.graph, cylinder, "--label 2 (cylinder)");
     EXPECT_NEAR(Parameter(r.meta, "rmax"), 1.2 * 3.6, 1.2 * 0.7);
   }
   {
     fs::remove_all(dir / "out");
-    const auto r = Centerline(input, "--label 1", dir);
+    const auto r = Centerline(input, { "--label", "1" }, dir);
     ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
     ExpectMatches(*r.graph, y, "--label 1 (Y-branch)");
   }
@@ -285,7 +288,7 @@ TEST(VolumePath, ThresholdOnAFloatLevelSet)
   const fs::path below = dir / "levelset.nrrd";
   WriteImageFile(level.GetPointer(), below);
   {
-    const auto r = Centerline(below, "--threshold 0 --inside below", dir);
+    const auto r = Centerline(below, { "--threshold", "0", "--inside", "below" }, dir);
     ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
     ExpectMatches(*r.graph, truth, "level set, inside below 0");
     ExpectMapsOverlayInput(below, r.out);
@@ -297,12 +300,12 @@ TEST(VolumePath, ThresholdOnAFloatLevelSet)
   WriteImageFile(level.GetPointer(), above);
   {
     fs::remove_all(dir / "out");
-    const auto r = Centerline(above, "--threshold 5 --inside above", dir);
+    const auto r = Centerline(above, { "--threshold", "5", "--inside", "above" }, dir);
     ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
     ExpectMatches(*r.graph, truth, "level set, inside above 5");
   }
   // A float image without --threshold is a usage error (exit 2).
-  const auto r = RunCommand(Tubevote() + " centerline " + Quote(below.string()) + " -q -o " + Quote((dir / "x").string()), dir);
+  const auto r = RunProgram({ TUBEVOTE_EXECUTABLE, "centerline", below.string(), "-q", "-o", (dir / "x").string() });
   EXPECT_EQ(r.exitCode, 2) << r.err;
 }
 
@@ -319,8 +322,8 @@ TEST(VolumePath, MapsInOtherFormatsMatchTheNrrdMaps)
   WriteImageFile(mask.GetPointer(), input);
   const fs::path confidence = dir / "confidence.mha", radius = dir / "radius.nii.gz", labels = dir / "labels.nii.gz";
   const auto     r = Centerline(input,
-                            "--output-confidence " + Quote(confidence.string()) + " --output-radius " +
-                              Quote(radius.string()) + " --labelmap-out " + Quote(labels.string()),
+                            { "--output-confidence", confidence.string(), "--output-radius", radius.string(),
+                              "--labelmap-out", labels.string() },
                             dir);
   ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
   auto expectSame = [&](const fs::path & nrrd, const fs::path & other) {
@@ -341,7 +344,7 @@ TEST(VolumePath, MapsInOtherFormatsMatchTheNrrdMaps)
   expectSame(r.out / "radius.nrrd", radius);
   // The label map in NRRD: the same labels as the NIfTI one.
   const fs::path labelsNrrd = dir / "labels.nrrd";
-  const auto     again = Centerline(input, "--labelmap-out " + Quote(labelsNrrd.string()), dir);
+  const auto     again = Centerline(input, { "--labelmap-out", labelsNrrd.string() }, dir);
   ASSERT_EQ(again.command.exitCode, 0) << again.command.err;
   expectSame(labelsNrrd, labels);
 }
@@ -354,7 +357,7 @@ TEST(VolumePath, BranchLabelMapOnTheYBranch)
   const fs::path input = dir / "y.nrrd";
   WriteImageFile(mask.GetPointer(), input);
   const fs::path labelsPath = dir / "branches.nrrd";
-  const auto     r = Centerline(input, "--labelmap-out " + Quote(labelsPath.string()), dir);
+  const auto     r = Centerline(input, { "--labelmap-out", labelsPath.string() }, dir);
   ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
   ASSERT_TRUE(fs::exists(labelsPath));
   const auto labels = ReadImage<LabelImage>(labelsPath);
@@ -416,9 +419,7 @@ TEST(VolumePath, BranchLabelMapOnTheYBranch)
   EXPECT_EQ(majority.size(), 3u) << "each truth branch has its own label";
 
   // Not for meshes: a usage error before any work.
-  const auto bad = RunCommand(Tubevote() + " centerline " + Quote((dir / "out" / "centerline.vtp").string()) +
-                         " --rmax 2 -q --labelmap-out " + Quote((dir / "x.nrrd").string()) + " -o " +
-                         Quote((dir / "y").string()),
-                       dir);
+  const auto bad = RunProgram({ TUBEVOTE_EXECUTABLE, "centerline", (dir / "out" / "centerline.vtp").string(), "--rmax",
+                                "2", "-q", "--labelmap-out", (dir / "x.nrrd").string(), "-o", (dir / "y").string() });
   EXPECT_EQ(bad.exitCode, 2) << bad.err;
 }

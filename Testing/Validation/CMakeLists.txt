@@ -16,7 +16,7 @@ add_executable(tvCompareCenterline Tools/tvCompareCenterline.cxx)
 target_link_libraries(tvCompareCenterline PRIVATE TubeVoteValidation CLI11::CLI11)
 vtk_module_autoinit(TARGETS tvCompareCenterline MODULES ${VTK_LIBRARIES})
 
-tubevote_add_gtests(Validation TubeVoteValidation TubeVoteIO TubeVoteTesting ${VTK_LIBRARIES}
+tubevote_add_gtests(Validation TubeVoteValidation TubeVoteIO TubeVoteTesting TubeVoteCommandRunner ${VTK_LIBRARIES}
   nlohmann_json::nlohmann_json)
 if(TubeVote_BUILD_TESTING)
   file(GLOB validation_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cxx)

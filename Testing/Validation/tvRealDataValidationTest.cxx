@@ -11,14 +11,16 @@
  *=========================================================================*/
 #include "itkCenterlineGraphMeasurements.h"
 #include "tvCenterlineGraphIO.h"
+#include "tvCommandRunner.h"
 #include "tvValidationCompare.h"
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace
@@ -26,6 +28,9 @@ namespace
 namespace fs = std::filesystem;
 using tubevote::validation::Comparison;
 using tubevote::validation::CompareOptions;
+using tubevote::testing::CommandOptions;
+using tubevote::testing::CommandResult;
+using tubevote::testing::RunCommand;
 
 /** The shared data folder, or "" when TUBEVOTE_SHARED_DATA is unset or absent. */
 std::string
@@ -56,22 +61,34 @@ DataFile(const std::string & set, const std::string & file)
                  << (std::getenv("TUBEVOTE_SHARED_DATA") ? std::getenv("TUBEVOTE_SHARED_DATA") : "unset") << ")"; \
   }
 
-/** Runs `tubevote centerline <input> <arguments> -o <fresh folder> -q` and
- * returns the graph of its centerline.json (nullptr on failure). */
+/** The arguments as one line, for messages. */
+std::string
+Join(const std::vector<std::string> & arguments)
+{
+  std::string line;
+  for (const auto & a : arguments)
+    line += (line.empty() ? "" : " ") + a;
+  return line;
+}
+
+/** Runs `tubevote centerline <input> <arguments> -q -o <fresh folder>` and
+ * returns the graph of its centerline.json (nullptr on failure). Killed
+ * after 280 s, before CTest's 300 s, so that the failure says so. */
 itk::CenterlineGraph::Pointer
-RunTubeVote(const std::string & name, const std::string & input, const std::string & arguments, double * seconds)
+RunTubeVote(const std::string & name, const std::string & input, const std::vector<std::string> & arguments,
+            double * seconds)
 {
   const fs::path dir = fs::path(TUBEVOTE_VALIDATION_WORK_DIR) / (name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
-  const std::string command = std::string("\"") + TUBEVOTE_EXECUTABLE + "\" centerline \"" + input + "\" " +
-                              arguments + " -q -o \"" + dir.string() + "\"";
-  const auto start = std::chrono::steady_clock::now();
-  const int  status = std::system(command.c_str());
-  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (status != 0)
+  std::vector<std::string> command = { TUBEVOTE_EXECUTABLE, "centerline", input };
+  command.insert(command.end(), arguments.begin(), arguments.end());
+  command.insert(command.end(), { "-q", "-o", dir.string() });
+  const CommandResult r = RunCommand(command, CommandOptions{ 280.0 });
+  *seconds = r.seconds;
+  if (r.exitCode != 0)
   {
-    ADD_FAILURE() << "command failed (status " << status << "): " << command;
+    ADD_FAILURE() << "command failed: " << Join(command) << "\n" << r;
     return nullptr;
   }
   auto graph = tubevote::ReadCenterlineGraphJSON((dir / "centerline.json").string());
@@ -95,7 +112,7 @@ TEST(RealData, AortaSurfaceMatchesVMTKCenterline)
   REQUIRE_DATA(mesh, "vmtk-test-data", "aorta-surface-open-ends.stl");
   REQUIRE_DATA(reference, "vmtk-test-data", "aorta-centerline.vtp");
   double     seconds = 0.0;
-  const auto graph = RunTubeVote("aorta-mesh", mesh, "--rmax 9", &seconds);
+  const auto graph = RunTubeVote("aorta-mesh", mesh, { "--rmax", "9" }, &seconds);
   ASSERT_TRUE(graph);
   const Comparison c = CompareWith(*graph, reference, CompareOptions());
   std::cout << "aorta surface (" << seconds << " s): " << c << std::endl;
@@ -113,7 +130,7 @@ TEST(RealData, CerebralTreeMatchesVMTKCenterlines)
   REQUIRE_DATA(mesh, "gmsh-centerline-benchmarks", "cerebral.stl");
   REQUIRE_DATA(reference, "gmsh-centerline-benchmarks", "centerlinesCEREBRAL.vtk");
   double     seconds = 0.0;
-  const auto graph = RunTubeVote("cerebral", mesh, "--rmax 3.5", &seconds);
+  const auto graph = RunTubeVote("cerebral", mesh, { "--rmax", "3.5" }, &seconds);
   ASSERT_TRUE(graph);
   const Comparison c = CompareWith(*graph, reference, CompareOptions());
   std::cout << "cerebral (" << seconds << " s): " << c << std::endl;
@@ -129,15 +146,16 @@ TEST(RealData, CerebralTreeMatchesVMTKCenterlines)
 TEST(RealData, PartialScanSectionIsOneStraightAxis)
 {
   REQUIRE_DATA(mesh, "cdcvam-samples", "sectionS0.1.off");
-  for (const auto & run : { std::make_pair(std::string("--rmax 8"), 1.10),
-                            std::make_pair(std::string("--rmax 8 --grid-step 0.4"), 1.05) })
+  using Arguments = std::vector<std::string>;
+  for (const auto & run : { std::make_pair(Arguments{ "--rmax", "8" }, 1.10),
+                            std::make_pair(Arguments{ "--rmax", "8", "--grid-step", "0.4" }, 1.05) })
   {
-    SCOPED_TRACE(run.first);
+    SCOPED_TRACE(Join(run.first));
     double     seconds = 0.0;
     const auto graph = RunTubeVote("section", mesh, run.first, &seconds);
     ASSERT_TRUE(graph);
     const auto branches = itk::MeasureBranches(graph.GetPointer());
-    std::cout << "section, " << run.first << " (" << seconds << " s): " << graph->GetNumberOfVertices()
+    std::cout << "section, " << Join(run.first) << " (" << seconds << " s): " << graph->GetNumberOfVertices()
               << " vertices, " << branches.size() << " branches, length " << graph->GetTotalLength() << std::endl;
     EXPECT_EQ(graph->GetNumberOfComponents(), 1u);
     EXPECT_EQ(graph->GetJunctions().size(), 0u);
@@ -154,7 +172,7 @@ TEST(RealData, KnotIsOneClosedLoop)
 {
   REQUIRE_DATA(mesh, "cgal-debian-data", "knot1.off");
   double     seconds = 0.0;
-  const auto graph = RunTubeVote("knot", mesh, "--rmax 0.12", &seconds);
+  const auto graph = RunTubeVote("knot", mesh, { "--rmax", "0.12" }, &seconds);
   ASSERT_TRUE(graph);
   std::cout << "knot (" << seconds << " s): " << graph->GetNumberOfVertices() << " vertices, length "
             << graph->GetTotalLength() << ", " << graph->GetNumberOfCycles() << " cycles" << std::endl;
@@ -180,7 +198,8 @@ TEST(RealData, NeuronMeshMatchesSkeleton)
   REQUIRE_DATA(reference, "navis-hemibrain", "754534424.swc");
   double     seconds = 0.0;
   const auto graph = RunTubeVote(
-    "neuron", mesh, "--rmax 60 --grid-step 10 --orientation winding --max-memory 200G --no-maps", &seconds);
+    "neuron", mesh, { "--rmax", "60", "--grid-step", "10", "--orientation", "winding", "--max-memory", "200G", "--no-maps" },
+    &seconds);
   ASSERT_TRUE(graph);
   CompareOptions o;
   o.Tolerance = 1.0;
@@ -197,7 +216,7 @@ TEST(RealData, AirwayMaskMatchesTree)
   REQUIRE_DATA(mask, "chaste-lung-airways", "airway_mask_0.5mm.nrrd");
   REQUIRE_DATA(reference, "chaste-lung-airways", "TestSubject002MajorAirways.swc");
   double     seconds = 0.0;
-  const auto graph = RunTubeVote("airways", mask, "--rmax 10 --min-length 20", &seconds);
+  const auto graph = RunTubeVote("airways", mask, { "--rmax", "10", "--min-length", "20" }, &seconds);
   ASSERT_TRUE(graph);
   CompareOptions o;
   o.Tolerance = 1.0;
@@ -218,7 +237,8 @@ TEST(RealData, AortaLevelSetMatchesVMTKCenterline)
   REQUIRE_DATA(volume, "vmtk-test-data", "aorta-final-levelset.mha");
   REQUIRE_DATA(reference, "vmtk-test-data", "aorta-centerline.vtp");
   double     seconds = 0.0;
-  const auto graph = RunTubeVote("aorta-levelset", volume, "--threshold 0 --inside below --rmax 9", &seconds);
+  const auto graph =
+    RunTubeVote("aorta-levelset", volume, { "--threshold", "0", "--inside", "below", "--rmax", "9" }, &seconds);
   ASSERT_TRUE(graph);
   const Comparison c = CompareWith(*graph, reference, CompareOptions(), { -1.0, -1.0, 1.0 });
   std::cout << "aorta level set (" << seconds << " s): " << c << std::endl;

@@ -1,0 +1,1 @@
+tubevote_add_gtests(Testing TubeVoteCommandRunner)
