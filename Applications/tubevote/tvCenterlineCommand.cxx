@@ -8,7 +8,6 @@
  *=========================================================================*/
 #include "tvCenterlineCommand.h"
 
-#include "itkImageIOFactory.h"
 #include "itkImageAlgorithm.h"
 #include "itkLazyZeroImageContainer.h"
 #include "itkMultiThreaderBase.h"
@@ -31,6 +30,7 @@
 #include "tvRunOutputs.h"
 #include "tvThicknessIO.h"
 #include "tvRender.h"
+#include "tvVolumeInput.h"
 
 #include <algorithm>
 #include <cctype>
@@ -109,89 +109,6 @@ ReadPointCloudInput(const std::string & path, StepReporter & steps, PipelineInpu
   steps.End();
 }
 
-/** Reads the volume in its own pixel type and keeps its ForegroundBox
- * (tvForegroundRule.h): the grid without pixels and, as float, only the
- * foreground's box plus one voxel; the whole image read is freed. */
-template <typename TPixel>
-void
-ReadForegroundBox(const std::string & path, const ForegroundRule & rule, PipelineInput & in)
-{
-  using ImageType = itk::Image<TPixel, 3>;
-  ForegroundBox box;
-  {
-    const auto image = ReadImageFile<ImageType>(path);
-    box = CropToForegroundBox(image.GetPointer(), rule, path);
-  }
-  in.grid = box.grid;
-  in.volume = box.volume;
-}
-
-void
-ReadVolumeInput(const std::string & path, const CenterlineOptions & o, StepReporter & steps, PipelineInput & in)
-{
-  steps.Begin("read volume");
-  if (!fs::exists(path))
-  {
-    throw InputError(path, "no such file");
-  }
-  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
-  if (!io)
-  {
-    throw InputError(path, "not a readable image (unknown format or corrupt header)");
-  }
-  try
-  {
-    io->SetFileName(path);
-    io->ReadImageInformation();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw InputError(path, std::string("cannot read the image header: ") + e.GetDescription());
-  }
-  if (io->GetNumberOfDimensions() != 3)
-  {
-    throw InputError(path, "the image is " + std::to_string(io->GetNumberOfDimensions()) +
-                             "-D; a 3-D volume is needed");
-  }
-  if (io->GetNumberOfComponents() != 1)
-  {
-    throw InputError(path, "the image has " + std::to_string(io->GetNumberOfComponents()) +
-                             " components per voxel; a scalar label or mask image is needed");
-  }
-  const auto component = io->GetComponentType();
-  const bool isFloat = component == itk::IOComponentEnum::FLOAT || component == itk::IOComponentEnum::DOUBLE;
-  if (isFloat && std::isnan(o.threshold) && o.label.empty())
-  {
-    throw UsageError(path + ": a floating-point image needs --threshold X (and --inside below|above)");
-  }
-  const ForegroundRule rule = ForegroundRuleFromOptions(o);
-  switch (component)
-  {
-    case itk::IOComponentEnum::UCHAR:
-      ReadForegroundBox<uint8_t>(path, rule, in);
-      break;
-    case itk::IOComponentEnum::CHAR:
-      ReadForegroundBox<int8_t>(path, rule, in);
-      break;
-    case itk::IOComponentEnum::USHORT:
-      ReadForegroundBox<uint16_t>(path, rule, in);
-      break;
-    case itk::IOComponentEnum::SHORT:
-      ReadForegroundBox<int16_t>(path, rule, in);
-      break;
-    case itk::IOComponentEnum::UINT:
-      ReadForegroundBox<uint32_t>(path, rule, in);
-      break;
-    case itk::IOComponentEnum::INT:
-      ReadForegroundBox<int32_t>(path, rule, in);
-      break;
-    default: // float, double and 64-bit integers: as float
-      ReadForegroundBox<float>(path, rule, in);
-      break;
-  }
-  steps.End();
-}
-
 /** The pipeline's parameters from the options (same defaults). The label
  * and threshold, which apply to volumes only, are SetVolumeParameters'. */
 PipelineParameters
@@ -225,14 +142,16 @@ ToPipelineParameters(const CenterlineOptions & o, const itk::Vector<double, 3> &
   return p;
 }
 
-/** Volumes: the foreground rule of --threshold / --inside / --label (a
- * number: ForegroundRuleFromOptions checked it when reading). */
+/** Volumes: the foreground rule of --threshold / --inside / --label, which
+ * the reading crops to. Throws UsageError for a --label that is no number
+ * (ForegroundRuleFromOptions). */
 void
 SetVolumeParameters(const CenterlineOptions & o, PipelineParameters & p)
 {
+  const ForegroundRule rule = ForegroundRuleFromOptions(o);
   p.threshold = o.threshold;
   p.insideBelow = o.inside == "below";
-  if (std::isnan(o.threshold) && !o.label.empty())
+  if (rule.mode == ForegroundRule::Mode::Label)
     p.label = std::stod(o.label);
 }
 
@@ -482,11 +401,15 @@ RunCenterline(const CenterlineOptions & o)
   else if (kind == InputKind::PointCloud)
     ReadPointCloudInput(input, steps, in);
   else
-    ReadVolumeInput(input, o, steps, in);
+  {
+    steps.Begin("read volume");
+    SetVolumeParameters(o, parameters);
+    in = ReadVolumeInput(input, parameters, "--threshold X (and --inside below|above)");
+    steps.End();
+  }
 
   if (kind == InputKind::Volume)
   {
-    SetVolumeParameters(o, parameters);
     // A map asked for in a format other than NRRD is pasted into a zero
     // image of the whole input grid first (WriteNrrdOnGrid needs none).
     bool pasted = false;

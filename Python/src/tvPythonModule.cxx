@@ -12,7 +12,6 @@
  *=========================================================================*/
 #include "itkImportImageContainer.h"
 #include "itkProcessObject.h"
-#include "tvImageIO.h"
 #include "tvInputKind.h"
 #include "tvMemoryBudget.h"
 #include "tvInputError.h"
@@ -22,8 +21,7 @@
 #include "tvPointCloudIO.h"
 #include "tvRunOutputs.h"
 #include "tvUsageError.h"
-
-#include "itkImageIOFactory.h"
+#include "tvVolumeInput.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -448,15 +446,6 @@ CenterlinePoints(py::array_t<double, py::array::c_style | py::array::forcecast> 
   return Execute(make, kwargs);
 }
 
-/** Reads the volume file in its pixel type as the CLI does. */
-template <typename TPixel>
-void
-ReadVolumeFile(const std::string & path, Run & run)
-{
-  const auto image = ReadImageFile<itk::Image<TPixel, 3>>(path);
-  run.input = MakeVolumeInput(image.GetPointer(), run.parameters, path);
-}
-
 std::shared_ptr<Run>
 CenterlineFile(const std::string & path, py::dict kwargs)
 {
@@ -486,52 +475,7 @@ CenterlineFile(const std::string & path, py::dict kwargs)
       run.input = MakePointCloudInput(cloud.GetPointer(), report.hasNormals, path);
       return;
     }
-    auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
-    if (!io)
-      throw InputError(path, "not a readable image (unknown format or corrupt header)");
-    try
-    {
-      io->SetFileName(path);
-      io->ReadImageInformation();
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      throw InputError(path, std::string("cannot read the image header: ") + e.GetDescription());
-    }
-    if (io->GetNumberOfDimensions() != 3)
-      throw InputError(path, "the image is " + std::to_string(io->GetNumberOfDimensions()) +
-                               "-D; a 3-D volume is needed");
-    if (io->GetNumberOfComponents() != 1)
-      throw InputError(path, "the image has " + std::to_string(io->GetNumberOfComponents()) +
-                               " components per voxel; a scalar label or mask image is needed");
-    const auto component = io->GetComponentType();
-    const bool isFloat = component == itk::IOComponentEnum::FLOAT || component == itk::IOComponentEnum::DOUBLE;
-    if (isFloat && std::isnan(run.parameters.threshold) && std::isnan(run.parameters.label))
-      throw UsageError(path + ": a floating-point image needs threshold=X (and inside='below'|'above')");
-    switch (component)
-    {
-      case itk::IOComponentEnum::UCHAR:
-        ReadVolumeFile<uint8_t>(path, run);
-        break;
-      case itk::IOComponentEnum::CHAR:
-        ReadVolumeFile<int8_t>(path, run);
-        break;
-      case itk::IOComponentEnum::USHORT:
-        ReadVolumeFile<uint16_t>(path, run);
-        break;
-      case itk::IOComponentEnum::SHORT:
-        ReadVolumeFile<int16_t>(path, run);
-        break;
-      case itk::IOComponentEnum::UINT:
-        ReadVolumeFile<uint32_t>(path, run);
-        break;
-      case itk::IOComponentEnum::INT:
-        ReadVolumeFile<int32_t>(path, run);
-        break;
-      default: // float, double and 64-bit integers: as float, as the CLI
-        ReadVolumeFile<float>(path, run);
-        break;
-    }
+    run.input = ReadVolumeInput(path, run.parameters, "threshold=X (and inside='below'|'above')");
   };
   return Execute(make, kwargs);
 }

@@ -1,0 +1,154 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+// Tests of tubevote::ReadVolumeInput: the header checks, the float-volume
+// rule with the caller's spelling of the threshold option, and the
+// foreground box of integer and float volumes on the file's grid.
+
+#include "tvIOTestUtilities.h"
+#include "tvImageIO.h"
+#include "tvUsageError.h"
+#include "tvVolumeInput.h"
+
+#include "itkImage.h"
+
+#include <cmath>
+#include <cstdint>
+
+using tubevote::testing::ExpectInputError;
+using tubevote::testing::TempDir;
+using tubevote::testing::WriteFile;
+
+namespace
+{
+/** A 10 x 8 x 6 image, spacing (0.5, 1, 2), origin (1, 2, 3), valued
+ * `inside` on the box [3, 5] x [2, 4] x [1, 3] and `outside` elsewhere. */
+template <typename TPixel>
+typename itk::Image<TPixel, 3>::Pointer
+MakeBoxImage(TPixel inside, TPixel outside)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  auto                          image = ImageType::New();
+  typename ImageType::SizeType size = { { 10, 8, 6 } };
+  image->SetRegions(typename ImageType::RegionType(size));
+  typename ImageType::SpacingType spacing;
+  spacing[0] = 0.5;
+  spacing[1] = 1.0;
+  spacing[2] = 2.0;
+  image->SetSpacing(spacing);
+  typename ImageType::PointType origin;
+  origin[0] = 1.0;
+  origin[1] = 2.0;
+  origin[2] = 3.0;
+  image->SetOrigin(origin);
+  image->Allocate();
+  image->FillBuffer(outside);
+  for (itk::IndexValueType z = 1; z <= 3; ++z)
+    for (itk::IndexValueType y = 2; y <= 4; ++y)
+      for (itk::IndexValueType x = 3; x <= 5; ++x)
+        image->SetPixel({ { x, y, z } }, inside);
+  return image;
+}
+
+const char * const CLISpelling = "--threshold X (and --inside below|above)";
+
+/** The box plus one voxel: index [2, 6] x [1, 5] x [0, 4] of the file's
+ * grid, whose geometry the grid keeps. */
+void
+ExpectForegroundBox(const tubevote::PipelineInput & in, const std::string & path)
+{
+  EXPECT_EQ(in.kind, tubevote::PipelineInputKind::Volume);
+  EXPECT_EQ(in.name, path);
+  ASSERT_TRUE(in.grid);
+  ASSERT_TRUE(in.volume);
+  const itk::Size<3> gridSize = { { 10, 8, 6 } };
+  EXPECT_EQ(in.grid->GetLargestPossibleRegion().GetSize(), gridSize);
+  EXPECT_DOUBLE_EQ(in.grid->GetSpacing()[2], 2.0);
+  EXPECT_DOUBLE_EQ(in.grid->GetOrigin()[0], 1.0);
+  const itk::Size<3> size = { { 5, 5, 5 } };
+  EXPECT_EQ(in.volume->GetLargestPossibleRegion().GetSize(), size);
+  EXPECT_DOUBLE_EQ(in.volume->GetOrigin()[0], 1.0 + 2 * 0.5);
+  EXPECT_DOUBLE_EQ(in.volume->GetOrigin()[1], 2.0 + 1 * 1.0);
+  EXPECT_DOUBLE_EQ(in.volume->GetOrigin()[2], 3.0 + 0 * 2.0);
+}
+} // namespace
+
+TEST(VolumeInput, ReadsAnIntegerMaskAsItsForegroundBox)
+{
+  TempDir           dir;
+  const std::string path = dir / "mask.nrrd";
+  tubevote::WriteImageFile(MakeBoxImage<uint16_t>(7, 0).GetPointer(), path);
+  const auto in = tubevote::ReadVolumeInput(path, tubevote::PipelineParameters(), CLISpelling);
+  ExpectForegroundBox(in, path);
+  // Voxel (4, 3, 2) of the file (inside) and (2, 1, 0) (the padding).
+  itk::Index<3> inside, padding;
+  itk::Point<double, 3> p;
+  in.grid->TransformIndexToPhysicalPoint({ { 4, 3, 2 } }, p);
+  ASSERT_TRUE(in.volume->TransformPhysicalPointToIndex(p, inside));
+  in.grid->TransformIndexToPhysicalPoint({ { 2, 1, 0 } }, p);
+  ASSERT_TRUE(in.volume->TransformPhysicalPointToIndex(p, padding));
+  EXPECT_FLOAT_EQ(in.volume->GetPixel(inside), 7.0f);
+  EXPECT_FLOAT_EQ(in.volume->GetPixel(padding), 0.0f);
+}
+
+TEST(VolumeInput, FloatVolumeNeedsAThresholdNamedAsTheCallerSpellsIt)
+{
+  TempDir           dir;
+  const std::string path = dir / "level.mha";
+  tubevote::WriteImageFile(MakeBoxImage<float>(-1.0f, 1.0f).GetPointer(), path);
+  for (const std::string spelling : { CLISpelling, "threshold=X (and inside='below'|'above')" })
+  {
+    try
+    {
+      tubevote::ReadVolumeInput(path, tubevote::PipelineParameters(), spelling);
+      ADD_FAILURE() << "no UsageError";
+    }
+    catch (const tubevote::UsageError & e)
+    {
+      EXPECT_EQ(std::string(e.what()), path + ": a floating-point image needs " + spelling);
+    }
+  }
+  tubevote::PipelineParameters p;
+  p.threshold = 0.0; // inside below 0: the box
+  ExpectForegroundBox(tubevote::ReadVolumeInput(path, p, CLISpelling), path);
+  tubevote::PipelineParameters labelled;
+  labelled.label = -1.0; // a label is a rule too
+  ExpectForegroundBox(tubevote::ReadVolumeInput(path, labelled, CLISpelling), path);
+}
+
+TEST(VolumeInput, RefusesWhatIsNoScalar3DVolume)
+{
+  TempDir           dir;
+  const auto        none = tubevote::PipelineParameters();
+  const std::string missing = dir / "missing.nrrd";
+  ExpectInputError([&] { tubevote::ReadVolumeInput(missing, none, CLISpelling); }, { missing, "no such file" });
+  ExpectInputError([&] { tubevote::ReadVolumeInput(dir.Path().string(), none, CLISpelling); },
+                   { "is a folder, not a file" });
+
+  const std::string garbage = dir / "garbage.nrrd";
+  WriteFile(garbage, "this is no image\n");
+  ExpectInputError([&] { tubevote::ReadVolumeInput(garbage, none, CLISpelling); }, { garbage });
+
+  using Slice = itk::Image<uint8_t, 2>;
+  auto             slice = Slice::New();
+  Slice::SizeType  sliceSize = { { 4, 4 } };
+  slice->SetRegions(Slice::RegionType(sliceSize));
+  slice->Allocate(true);
+  const std::string flat = dir / "slice.nrrd";
+  tubevote::WriteImageFile(slice.GetPointer(), flat);
+  ExpectInputError([&] { tubevote::ReadVolumeInput(flat, none, CLISpelling); }, { flat, "2-D; a 3-D volume is needed" });
+
+  using Vectors = itk::Image<itk::Vector<float, 3>, 3>;
+  auto              field = Vectors::New();
+  Vectors::SizeType fieldSize = { { 3, 3, 3 } };
+  field->SetRegions(Vectors::RegionType(fieldSize));
+  field->Allocate(true);
+  const std::string vectors = dir / "field.nrrd";
+  tubevote::WriteImageFile(field.GetPointer(), vectors);
+  ExpectInputError([&] { tubevote::ReadVolumeInput(vectors, none, CLISpelling); }, { vectors, "3 components per voxel" });
+
+  const std::string empty = dir / "empty.nrrd";
+  tubevote::WriteImageFile(MakeBoxImage<uint8_t>(0, 0).GetPointer(), empty);
+  ExpectInputError([&] { tubevote::ReadVolumeInput(empty, none, CLISpelling); }, { empty, "the foreground is empty" });
+}
