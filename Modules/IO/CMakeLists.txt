@@ -2,6 +2,10 @@
 # uses VTK and JSON; the filters never include these headers.
 find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED) # tvNrrdOnGridWriter: parallel gzip of the maps
+# Every src/*.cxx: the writers, tvMeshIO.cxx (the public mesh entry points
+# and the choice of reader) and behind it one reader per mesh format,
+# tvMeshReader<Format>.cxx, with their shared checks in
+# tvMeshReaderCommon.cxx.
 file(GLOB io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cxx)
 add_library(TubeVoteIO ${io_sources})
 add_library(TubeVote::IO ALIAS TubeVoteIO)
