@@ -380,6 +380,12 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
 int
 RunCenterline(const CenterlineOptions & o)
 {
+  return RunCenterline(o, nullptr);
+}
+
+int
+RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
+{
   // Every large image of the run (the reader's, the filters' working and
   // output images, the maps pasted for non-NRRD outputs) gets lazily mapped
   // zero pages: no serial memset of Allocate(true), and the first-touch
@@ -642,6 +648,11 @@ RunCenterline(const CenterlineOptions & o)
   PauseForTesting("commit");
   out.Commit();
   steps.End();
+  if (kept != nullptr)
+  {
+    kept->graph = run.graph;
+    kept->metadata = meta;
+  }
 
   if (style != ProgressStyle::Quiet && style != ProgressStyle::Slicer)
   {

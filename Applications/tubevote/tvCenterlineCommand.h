@@ -4,6 +4,8 @@
 #ifndef tvCenterlineCommand_h
 #define tvCenterlineCommand_h
 
+#include "itkCenterlineGraph.h"
+#include "tvCenterlineGraphIO.h"
 #include "tvUsageError.h"
 
 #include <CLI/CLI.hpp>
@@ -73,6 +75,21 @@ AddCenterlineOptions(CLI::App & command, CenterlineOptions & options);
  * failures (exit code 1). Returns 0. */
 int
 RunCenterline(const CenterlineOptions & options);
+
+/** What a run of the command computed, kept in memory for a caller that
+ * goes on with it (`--label all` merges the per-label graphs from these):
+ * the pipeline's graph and the metadata written next to it in
+ * centerline.json. The maps and points of the run are not kept. */
+struct CenterlineRunResult
+{
+  itk::CenterlineGraph::Pointer graph;
+  GraphFileMetadata             metadata;
+};
+
+/** RunCenterline(options), and on success \a result (if given) receives
+ * the graph and metadata of the files written. Not for `--label all`. */
+int
+RunCenterline(const CenterlineOptions & options, CenterlineRunResult * result);
 
 /** The Slicer Execution Model description printed by --xml. */
 std::string

@@ -1,10 +1,12 @@
 /*=========================================================================
- *  TubeVote command line: many labels per input (issue 8).
+ *  TubeVote command line: many labels per input.
  *
  *  `--label all` runs the whole volume pipeline once per non-zero label and
  *  merges the graphs, each vertex tagged with its label. Separate runs are
  *  simple and exact: no ray, dilation or bridge of one label can reach
- *  another, and each label gets its own automatic r_max.
+ *  another, and each label gets its own automatic r_max. Each run writes
+ *  its own folder and hands its graph and metadata back in memory; the
+ *  merge is made from those, not from the files.
  *=========================================================================*/
 #include "tvLabels.h"
 
@@ -169,10 +171,11 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
     sub.outputConfidence.clear();
     sub.outputRadius.clear();
     sub.labelmapOut.clear();
-    std::ostringstream line;
+    std::ostringstream  line;
+    CenterlineRunResult run;
     try
     {
-      RunCenterline(sub);
+      RunCenterline(sub, &run);
     }
     catch (const itk::ExceptionObject & e)
     {
@@ -183,8 +186,8 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
       extraction.emplace_back("labelsWithoutCenterline", 0.0);
       continue;
     }
-    GraphFileMetadata labelMeta;
-    const auto        graph = ReadCenterlineGraphJSON((fs::path(sub.outputDir) / "centerline.json").string(), &labelMeta);
+    const GraphFileMetadata & labelMeta = run.metadata;
+    const auto &              graph = run.graph;
     AppendGraph(*merged, *graph);
     if (meta.numericParameters.empty())
       meta = labelMeta;

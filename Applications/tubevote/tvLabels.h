@@ -1,5 +1,5 @@
 /*=========================================================================
- *  TubeVote command line: many labels per input (issue 8).
+ *  TubeVote command line: many labels per input.
  *=========================================================================*/
 #ifndef tvLabels_h
 #define tvLabels_h
@@ -33,7 +33,8 @@ AppendGraph(itk::CenterlineGraph & target, const itk::CenterlineGraph & source);
  * (its own boundary points, r_max, vote, graph and clean-up, so nothing is
  * shared or bridged across labels), each in <output>/label-<L>/; then the
  * merged graph (vertex Label = L) in <output>/: centerline.json/.vtp/.mrk.json
- * /.swc, branches.csv, components.csv. Returns 0. */
+ * /.swc, branches.csv, components.csv, merged from the runs' graphs in
+ * memory. Returns 0. */
 int
 RunCenterlineAllLabels(const CenterlineOptions & options);
 } // namespace tubevote
