@@ -31,6 +31,7 @@
 #include "tvRunOutputs.h"
 #include "tvThicknessIO.h"
 #include "tvRender.h"
+#include "tvReturnParameters.h"
 
 #include <algorithm>
 #include <cctype>
@@ -625,12 +626,8 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
     rmin = 0.0;
   if (!o.returnParameterFile.empty())
   {
-    std::ofstream ret(out.Path("", o.returnParameterFile));
-    ret << "vertexCount = " << result->GetNumberOfVertices() << "\n";
-    ret << "branchCount = " << numberOfBranches << "\n";
-    ret << "totalLength = " << totalLength << "\n";
-    ret << "rmaxUsed = " << rmax << "\n";
-    if (!ret)
+    const ReturnParameters values{ result->GetNumberOfVertices(), numberOfBranches, totalLength, rmax };
+    if (!WriteReturnParameterFile(out.Path("", o.returnParameterFile), values))
       throw InputError(o.returnParameterFile, "cannot write the return parameters");
   }
   if (!o.png.empty())

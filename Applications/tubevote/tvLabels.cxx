@@ -17,12 +17,12 @@
 #include "tvCenterlineGraphIO.h"
 #include "tvInputError.h"
 #include "tvOutputTransaction.h"
+#include "tvReturnParameters.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <set>
@@ -154,6 +154,7 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
   std::vector<std::pair<std::string, double>> extraction;
   std::vector<std::string>                    lines;
   GraphFileMetadata                           meta;
+  double                                      rmaxUsed = 0.0; // the largest of the labels'
   for (const int label : labels)
   {
     CenterlineOptions sub = o;
@@ -193,7 +194,10 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
       meta = labelMeta;
     for (const auto & p : labelMeta.numericParameters)
       if (p.first == "rmax")
+      {
         meta.numericParameters.emplace_back("rmax.label" + std::to_string(label), p.second);
+        rmaxUsed = std::max(rmaxUsed, p.second);
+      }
     for (const auto & p : labelMeta.extraction)
     {
       // Counts add up; limits (the same for every label) are kept once.
@@ -253,10 +257,9 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
   }
   if (!o.returnParameterFile.empty())
   {
-    std::ofstream ret(o.returnParameterFile);
-    ret << "vertexCount = " << merged->GetNumberOfVertices() << "\n";
-    ret << "branchCount = " << branches.size() << "\n";
-    ret << "totalLength = " << merged->GetTotalLength() << "\n";
+    const ReturnParameters values{ merged->GetNumberOfVertices(), branches.size(), merged->GetTotalLength(), rmaxUsed };
+    if (!WriteReturnParameterFile(o.returnParameterFile, values))
+      throw InputError(o.returnParameterFile, "cannot write the return parameters");
   }
   if (!quiet)
   {

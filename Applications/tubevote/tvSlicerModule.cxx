@@ -183,7 +183,7 @@ SlicerModuleDescription()
     </double>
     <double>
       <name>rmaxUsed</name>
-      <description><![CDATA[The largest radius the run used (given or estimated).]]></description>
+      <description><![CDATA[The largest radius the run used (given or estimated; with the label value all, the largest of the labels' radii).]]></description>
       <label>r_max used (mm)</label>
       <channel>output</channel>
     </double>

@@ -1,6 +1,7 @@
 /*=========================================================================
- *  The 3D Slicer CLI module (issue 5): the --xml description, the wrapper,
- *  the return-parameter file and the progress tags, on the real binary.
+ *  The 3D Slicer CLI module: the --xml description, the wrapper, the
+ *  return-parameter file (every declared value, in volume, mesh and
+ *  every-label runs) and the progress tags, on the real binary.
  *
  *  What Slicer relies on (see Applications/tubevote/tvSlicerModule.cxx):
  *  `EXE --xml` prints a description its ModuleDescriptionParser accepts;
@@ -9,13 +10,20 @@
  *=========================================================================*/
 #include "itkCenterlineGraph.h"
 #include "itkImage.h"
+#include "itkImageRegionIterator.h"
 #include "tvCenterlineGraphIO.h"
 #include "tvSlicerTestUtilities.h"
+#include "tvTriangleMesh.h"
 #include "tvTubeTree.h"
 #include "tvVoxelize.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <limits>
 #include <regex>
 #include <set>
 
@@ -88,6 +96,125 @@ EdgeLengthSum(const itk::CenterlineGraph & g)
   for (const auto & e : g.GetEdges())
     sum += g.GetVertex(e.first).Position.EuclideanDistanceTo(g.GetVertex(e.second).Position);
   return sum;
+}
+
+/** A two-label map (label 3: a tube of radius 2.5 mm along z; label 7: one
+ * of radius 2 mm along x, 12 mm away) on a 0.5 mm grid, written to `path`. */
+void
+WriteTwoLabelMap(const fs::path & path)
+{
+  const TubeTree a = TubeTree::MakeCylinder(30.0, 2.5, TubeTree::MakeVector(0, 0, 1));
+  tubevote::testing::Point3 c(0.0);
+  c[1] = 12.0;
+  const TubeTree                      b = TubeTree::MakeCylinder(24.0, 2.0, TubeTree::MakeVector(1, 0, 0), c);
+  tubevote::testing::VoxelizeOptions options;
+  options.Spacing.Fill(0.5);
+  options.ExplicitGeometry = true;
+  options.Origin[0] = -18.0;
+  options.Origin[1] = -8.0;
+  options.Origin[2] = -20.0;
+  options.Size[0] = 73;
+  options.Size[1] = 57;
+  options.Size[2] = 81;
+  const auto ma = tubevote::testing::Voxelize(a, options);
+  const auto mb = tubevote::testing::Voxelize(b, options);
+  using LabelImage = itk::Image<unsigned char, 3>;
+  auto map = LabelImage::New();
+  map->CopyInformation(ma);
+  map->SetRegions(ma->GetLargestPossibleRegion());
+  map->Allocate(true);
+  itk::ImageRegionIterator<LabelImage> it(map, map->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+    it.Set(ma->GetPixel(it.GetIndex()) ? 3 : (mb->GetPixel(it.GetIndex()) ? 7 : 0));
+  WriteImageFile(map.GetPointer(), path);
+}
+
+/** The Y-branch phantom's surface (0.5 mm edges), written as ASCII OFF. */
+void
+WriteYBranchMesh(const fs::path & path)
+{
+  const auto    mesh = tubevote::testing::MakeTubeMesh(TubeTree::MakeYBranch());
+  std::ofstream out(path);
+  out << std::setprecision(9) << "OFF\n" << mesh.vertices.size() << " " << mesh.faces.size() << " 0\n";
+  for (const auto & v : mesh.vertices)
+    out << v[0] << " " << v[1] << " " << v[2] << "\n";
+  for (const auto & f : mesh.faces)
+    out << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+}
+
+/** A number of centerline.json's "parameters". */
+double
+NumericParameter(const tubevote::GraphFileMetadata & meta, const std::string & name)
+{
+  for (const auto & p : meta.numericParameters)
+    if (p.first == name)
+      return p.second;
+  ADD_FAILURE() << "no parameter " << name << " in centerline.json";
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/** Runs `arguments` as Slicer does (the wrapper, --returnparameterfile F)
+ * and checks F against the description and the run's centerline.json:
+ * every declared return parameter is there once, in its declared type's
+ * format (integer: decimal digits; double: a finite number read back whole),
+ * vertexCount and branchCount are the graph's, totalLength is its summed
+ * edge length. Returns the values and the graph's metadata. */
+std::map<std::string, std::string>
+RunAndCheckReturnParameters(const std::string & arguments, const fs::path & dir, const fs::path & json,
+                            tubevote::GraphFileMetadata & meta)
+{
+  const fs::path params = dir / "slicer.params";
+  const auto     r = RunCommand(Quote(TUBEVOTE_SLICER_WRAPPER) + " --returnparameterfile " + Quote(params.string()) +
+                            " " + arguments,
+                          dir);
+  EXPECT_EQ(r.exitCode, 0) << r.err << "\n" << r.out;
+  const auto values = ReadReturnParameters(params);
+
+  std::set<std::string> declared;
+  for (const auto & p : Parameters(Xml("--xml", dir)))
+  {
+    if (!IsReturnParameter(p))
+      continue;
+    declared.insert(p.name);
+    const auto it = values.find(p.name);
+    if (it == values.end())
+    {
+      ADD_FAILURE() << p.name << " (" << p.tag << ") is declared but missing from the return-parameter file";
+      continue;
+    }
+    const std::string & text = it->second;
+    if (p.tag == "integer")
+    {
+      EXPECT_TRUE(std::regex_match(text, std::regex("-?[0-9]+"))) << p.name << " = '" << text << "' is not an integer";
+    }
+    else if (p.tag == "double" || p.tag == "float")
+    {
+      char *       end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      EXPECT_TRUE(!text.empty() && *end == '\0' && std::isfinite(value))
+        << p.name << " = '" << text << "' is not a finite number";
+    }
+    else
+    {
+      ADD_FAILURE() << "no format check for the return type <" << p.tag << "> of " << p.name;
+    }
+  }
+  // The description's return values, as the Slicer module documents them.
+  EXPECT_EQ(declared, (std::set<std::string>{ "vertexCount", "branchCount", "totalLength", "rmaxUsed" }));
+  for (const auto & v : values)
+    EXPECT_EQ(declared.count(v.first), 1u) << v.first << " is returned but not declared";
+
+  const auto graph = tubevote::ReadCenterlineGraphJSON(json.string(), &meta);
+  EXPECT_GT(graph->GetNumberOfVertices(), 0u);
+  if (values.count("vertexCount") == 1 && values.count("branchCount") == 1 && values.count("totalLength") == 1)
+  {
+    EXPECT_EQ(std::stoull(values.at("vertexCount")), graph->GetNumberOfVertices());
+    EXPECT_EQ(std::stoull(values.at("branchCount")), graph->GetBranches().size());
+    // The shortest round-trip form: the value of centerline.json exactly.
+    EXPECT_DOUBLE_EQ(std::stod(values.at("totalLength")), graph->GetTotalLength());
+    EXPECT_NEAR(std::stod(values.at("totalLength")), EdgeLengthSum(*graph), 1e-9 * EdgeLengthSum(*graph));
+  }
+  return values;
 }
 } // namespace
 
@@ -304,4 +431,51 @@ TEST(SlicerModule, RunAsSlicerDoesReturnParametersAndProgress)
   const auto lastEnd = r.out.rfind("</filter-end>");
   ASSERT_NE(lastEnd, std::string::npos);
   EXPECT_EQ(r.out.find('<', lastEnd + 1), std::string::npos) << "the run ends with <filter-end>";
+}
+
+// Every return value the description declares, in every kind of run: a
+// volume (r_max estimated), a mesh (r_max given) and every label of a label
+// map (one r_max per label; rmaxUsed is the largest).
+TEST(SlicerModule, ReturnParameterFileOfAVolumeRun)
+{
+  const auto dir = TestFolder();
+  WriteYMask(dir / "y.nrrd");
+  tubevote::GraphFileMetadata meta;
+  const auto values = RunAndCheckReturnParameters(
+    "--inputVolume " + Quote((dir / "y.nrrd").string()) + " --outputDir " + Quote((dir / "out").string()), dir,
+    dir / "out" / "centerline.json", meta);
+  ASSERT_EQ(values.count("rmaxUsed"), 1u);
+  const double rmax = std::stod(values.at("rmaxUsed"));
+  EXPECT_DOUBLE_EQ(rmax, NumericParameter(meta, "rmax"));
+  EXPECT_NEAR(rmax, 1.2 * 2.0, 1.2 * 0.5); // 1.2 x the largest inscribed ball (trunk radius 2 mm)
+}
+
+TEST(SlicerModule, ReturnParameterFileOfAMeshRun)
+{
+  const auto dir = TestFolder();
+  WriteYBranchMesh(dir / "y.off");
+  tubevote::GraphFileMetadata meta;
+  const auto values = RunAndCheckReturnParameters("--inputModel " + Quote((dir / "y.off").string()) +
+                                                    " --rmax 3 --outputDir " + Quote((dir / "out").string()),
+                                                  dir, dir / "out" / "centerline.json", meta);
+  ASSERT_EQ(values.count("rmaxUsed"), 1u);
+  EXPECT_EQ(std::stod(values.at("rmaxUsed")), 3.0); // as given
+  EXPECT_DOUBLE_EQ(NumericParameter(meta, "rmax"), 3.0);
+}
+
+TEST(SlicerModule, ReturnParameterFileOfEveryLabelRun)
+{
+  const auto dir = TestFolder();
+  WriteTwoLabelMap(dir / "labels.nrrd");
+  tubevote::GraphFileMetadata meta;
+  const auto values = RunAndCheckReturnParameters("--inputVolume " + Quote((dir / "labels.nrrd").string()) +
+                                                    " --label all --outputDir " + Quote((dir / "out").string()),
+                                                  dir, dir / "out" / "centerline.json", meta);
+  ASSERT_EQ(values.count("rmaxUsed"), 1u);
+  const double rmax = std::stod(values.at("rmaxUsed"));
+  const double rmax3 = NumericParameter(meta, "rmax.label3");
+  const double rmax7 = NumericParameter(meta, "rmax.label7");
+  EXPECT_DOUBLE_EQ(rmax, std::max(rmax3, rmax7));
+  EXPECT_NEAR(rmax3, 1.2 * 2.5, 1.2 * 0.5); // each label's own estimate: radii 2.5 and 2 mm
+  EXPECT_NEAR(rmax7, 1.2 * 2.0, 1.2 * 0.5);
 }
