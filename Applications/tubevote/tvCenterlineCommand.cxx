@@ -31,6 +31,7 @@
 #include "tvThicknessIO.h"
 #include "tvRender.h"
 #include "tvVolumeInput.h"
+#include "tvReturnParameters.h"
 
 #include <algorithm>
 #include <cctype>
@@ -299,6 +300,12 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
 int
 RunCenterline(const CenterlineOptions & o)
 {
+  return RunCenterline(o, nullptr);
+}
+
+int
+RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
+{
   // Every large image of the run (the reader's, the filters' working and
   // output images, the maps pasted for non-NRRD outputs) gets lazily mapped
   // zero pages: no serial memset of Allocate(true), and the first-touch
@@ -542,12 +549,8 @@ RunCenterline(const CenterlineOptions & o)
     rmin = 0.0;
   if (!o.returnParameterFile.empty())
   {
-    std::ofstream ret(out.Path("", o.returnParameterFile));
-    ret << "vertexCount = " << result->GetNumberOfVertices() << "\n";
-    ret << "branchCount = " << numberOfBranches << "\n";
-    ret << "totalLength = " << totalLength << "\n";
-    ret << "rmaxUsed = " << rmax << "\n";
-    if (!ret)
+    const ReturnParameters values{ result->GetNumberOfVertices(), numberOfBranches, totalLength, rmax };
+    if (!WriteReturnParameterFile(out.Path("", o.returnParameterFile), values))
       throw InputError(o.returnParameterFile, "cannot write the return parameters");
   }
   if (!o.png.empty())
@@ -565,6 +568,11 @@ RunCenterline(const CenterlineOptions & o)
   PauseForTesting("commit");
   out.Commit();
   steps.End();
+  if (kept != nullptr)
+  {
+    kept->graph = run.graph;
+    kept->metadata = meta;
+  }
 
   if (style != ProgressStyle::Quiet && style != ProgressStyle::Slicer)
   {

@@ -1,10 +1,12 @@
 /*=========================================================================
- *  TubeVote command line: many labels per input (issue 8).
+ *  TubeVote command line: many labels per input.
  *
  *  `--label all` runs the whole volume pipeline once per non-zero label and
  *  merges the graphs, each vertex tagged with its label. Separate runs are
  *  simple and exact: no ray, dilation or bridge of one label can reach
- *  another, and each label gets its own automatic r_max.
+ *  another, and each label gets its own automatic r_max. Each run writes
+ *  its own folder and hands its graph and metadata back in memory; the
+ *  merge is made from those, not from the files.
  *=========================================================================*/
 #include "tvLabels.h"
 
@@ -15,12 +17,12 @@
 #include "tvCenterlineGraphIO.h"
 #include "tvInputError.h"
 #include "tvOutputTransaction.h"
+#include "tvReturnParameters.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <set>
@@ -152,6 +154,7 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
   std::vector<std::pair<std::string, double>> extraction;
   std::vector<std::string>                    lines;
   GraphFileMetadata                           meta;
+  double                                      rmaxUsed = 0.0; // the largest of the labels'
   for (const int label : labels)
   {
     CenterlineOptions sub = o;
@@ -169,10 +172,11 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
     sub.outputConfidence.clear();
     sub.outputRadius.clear();
     sub.labelmapOut.clear();
-    std::ostringstream line;
+    std::ostringstream  line;
+    CenterlineRunResult run;
     try
     {
-      RunCenterline(sub);
+      RunCenterline(sub, &run);
     }
     catch (const itk::ExceptionObject & e)
     {
@@ -183,14 +187,17 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
       extraction.emplace_back("labelsWithoutCenterline", 0.0);
       continue;
     }
-    GraphFileMetadata labelMeta;
-    const auto        graph = ReadCenterlineGraphJSON((fs::path(sub.outputDir) / "centerline.json").string(), &labelMeta);
+    const GraphFileMetadata & labelMeta = run.metadata;
+    const auto &              graph = run.graph;
     AppendGraph(*merged, *graph);
     if (meta.numericParameters.empty())
       meta = labelMeta;
     for (const auto & p : labelMeta.numericParameters)
       if (p.first == "rmax")
+      {
         meta.numericParameters.emplace_back("rmax.label" + std::to_string(label), p.second);
+        rmaxUsed = std::max(rmaxUsed, p.second);
+      }
     for (const auto & p : labelMeta.extraction)
     {
       // Counts add up; limits (the same for every label) are kept once.
@@ -250,10 +257,9 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
   }
   if (!o.returnParameterFile.empty())
   {
-    std::ofstream ret(o.returnParameterFile);
-    ret << "vertexCount = " << merged->GetNumberOfVertices() << "\n";
-    ret << "branchCount = " << branches.size() << "\n";
-    ret << "totalLength = " << merged->GetTotalLength() << "\n";
+    const ReturnParameters values{ merged->GetNumberOfVertices(), branches.size(), merged->GetTotalLength(), rmaxUsed };
+    if (!WriteReturnParameterFile(o.returnParameterFile, values))
+      throw InputError(o.returnParameterFile, "cannot write the return parameters");
   }
   if (!quiet)
   {
