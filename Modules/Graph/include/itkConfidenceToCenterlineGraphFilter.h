@@ -229,8 +229,111 @@ protected:
   GenerateData() override;
 
 private:
+  using IndexType = typename RegionType::IndexType;
+  /** The crop's geometry (index to physical point); never allocated. */
+  using GeometryImageType = Image<uint8_t, ImageDimension>;
+  struct CenterlineVoxels;
+  struct CropGrid;
+  struct Components;
+  struct Regions;
+  struct RegionStatistics;
+  struct RegionVertices;
+
   double
   GetGridStep() const;
+
+  // The steps of GenerateData, in order.
+  /** Throws unless the three input images share one grid: the steps index them with one offset. */
+  void
+  CheckSameGrid(const ConfidenceImageType *   confidence,
+                const AccumulationImageType * accumulation,
+                const RadiusImageType *       radius) const;
+  /** A voted voxel that passes both thresholds: the test of a centerline voxel, the same in both scans. */
+  bool
+  IsCenterlineVoxel(double confidence, double accumulation) const;
+  /** The centerline voxels, from the rays' maxima when given, else by a scan; throws when there is none. */
+  CenterlineVoxels
+  FindCenterlineVoxels(const ConfidenceImageType * confidence, const AccumulationImageType * accumulation) const;
+  /** Centerline voxels among the rays' maxima only: the votes are nonzero nowhere else. */
+  CenterlineVoxels
+  FindVotedCenterlineVoxels(const ConfidenceImageType * confidence, const AccumulationImageType * accumulation) const;
+  /** Centerline voxels by a scan of the whole image, for a confidence image without its rays. */
+  CenterlineVoxels
+  ScanCenterlineVoxels(const ConfidenceImageType * confidence, const AccumulationImageType * accumulation) const;
+  /** The crop around the centerline voxels: the work then costs their extent, not the image's. */
+  static CropGrid
+  MakeCropGrid(const CenterlineVoxels & centerline, const ConfidenceImageType * confidence, double dilation);
+  /** Full-image offsets to crop offsets, in the same (raster) order. */
+  static std::vector<SizeValueType>
+  ToCropOffsets(const std::vector<SizeValueType> & fullOffsets, const CropGrid & grid);
+  /** The dilated set, as a sorted list: balls around the centerline voxels, so that neighbours connect. */
+  static std::vector<SizeValueType>
+  DilateCenterlineVoxels(const std::vector<SizeValueType> & centerVoxels,
+                         const CropGrid &                   grid,
+                         const SpacingType &                spacing,
+                         double                             dilation);
+  /** Face-connected components of the dilated set, and of each centerline voxel, to rank them. */
+  Components
+  LabelComponents(const std::vector<SizeValueType> & domain,
+                  const std::vector<SizeValueType> & centerVoxels,
+                  const CropGrid &                   grid) const;
+  /** The components kept, most centerline voxels first, after MinimumComponentSize and MaximumNumberOfComponents. */
+  std::vector<uint32_t>
+  RankComponents(const Components & components) const;
+  /** Drops the unranked components' voxels (throws if none is ranked); returns rank + 1 per component, 0: dropped. */
+  std::vector<uint32_t>
+  DropUnrankedComponents(const std::vector<uint32_t> & ranked,
+                         std::vector<SizeValueType> &  domain,
+                         Components &                  components) const;
+  /** One start voxel per kept component (StartRule, or StartPoint for its component): the fronts' origins. */
+  std::vector<SizeValueType>
+  FindStartVoxels(const std::vector<SizeValueType> & centerVoxels,
+                  const std::vector<SizeValueType> & domain,
+                  const Components &                 components,
+                  const std::vector<uint32_t> &      kept,
+                  std::size_t                        numberOfKept,
+                  const CropGrid &                   grid,
+                  const AccumulationImageType *      accumulation,
+                  const RadiusImageType *            radius) const;
+  /** Geodesic distance from the start voxels inside the set (fast marching at unit speed), per set voxel. */
+  static std::vector<float>
+  GeodesicDistance(const std::vector<SizeValueType> & domain,
+                   const std::vector<SizeValueType> & seed,
+                   const CropGrid &                   grid,
+                   const SpacingType &                spacing);
+  /** The geodesic interval of each set voxel (+ 1; 0: unreached), which the regions split. */
+  static std::vector<uint32_t>
+  GeodesicLevels(const std::vector<float> & arrival, double interval);
+  /** The connected regions of equal interval: one vertex each. */
+  static Regions
+  SplitLevelsIntoRegions(const std::vector<SizeValueType> & domain,
+                         const std::vector<uint32_t> &      levelOf,
+                         const CropGrid &                   grid);
+  /** Sums over each region's voxels and centerline voxels, from which its vertex is made. */
+  static std::vector<RegionStatistics>
+  MeasureRegions(const std::vector<SizeValueType> & domain,
+                 const Components &                 components,
+                 const std::vector<uint32_t> &      kept,
+                 const std::vector<uint32_t> &      levelOf,
+                 const Regions &                    regions,
+                 const CropGrid &                   grid,
+                 const ConfidenceImageType *        confidence,
+                 const AccumulationImageType *      accumulation,
+                 const RadiusImageType *            radius);
+  /** One vertex per region, in a deterministic order (component, level, first voxel). */
+  static RegionVertices
+  AddRegionVertices(const std::vector<RegionStatistics> & stats, GraphType * graph);
+  /** Edges between face-adjacent regions of consecutive intervals: branchings split, loops close. */
+  static void
+  AddRegionEdges(const std::vector<SizeValueType> &           domain,
+                 const Regions &                              regions,
+                 const std::vector<RegionStatistics> &        stats,
+                 const std::vector<GraphType::VertexIdType> & vertexOf,
+                 const CropGrid &                             grid,
+                 GraphType *                                  graph);
+  /** Vertices without a voted voxel take the radius of their nearest graph neighbour. */
+  static void
+  PropagateRadius(std::vector<bool> hasRadius, GraphType * graph);
 
   double        m_ConfidenceThreshold{ 0.5 };
   double        m_MinimumAccumulation{ 0.0 };
