@@ -5,6 +5,7 @@
 #ifndef itkSegmentationToOrientedPointsFilter_h
 #define itkSegmentationToOrientedPointsFilter_h
 
+#include "itkCovariantVector.h"
 #include "itkImage.h"
 #include "itkMeshSource.h"
 #include "itkOrientedPointSet.h"
@@ -205,8 +206,68 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  using SizeType = typename InputImageType::SizeType;
+  using SpacingType = typename InputImageType::SpacingType;
+  using RealImageType = Image<float, 3>;
+  using GradientImageType = Image<CovariantVector<float, 3>, 3>;
+  struct ForegroundBox;
+  struct BoundaryVoxels;
+  struct TileGroups;
+  struct TileImages;
+  struct OrientedVoxels;
+
   bool
   IsForeground(InputPixelType value) const;
+
+  // The steps of GenerateData, in order.
+  /** Bounding box and count of the foreground; throws when there is no boundary (none, or all foreground). */
+  ForegroundBox
+  FindForegroundBox(const InputImageType * input) const;
+  /** The foreground of the box as a 0/1 mask, padded by 3 sigma of background so the smoothing sees an outside. */
+  typename MaskImageType::Pointer
+  MakePaddedMask(const InputImageType * input, const RegionType & box, double sigma) const;
+  /** Fills the enclosed background cavities in place: their walls would give inward normals. */
+  void
+  FillCavities(MaskImageType * mask) const;
+  /** The foreground voxels with a background face neighbour, in slice, row, column order, and the foreground count. */
+  BoundaryVoxels
+  FindBoundaryVoxels(const MaskImageType * mask, const RegionType & box) const;
+  /** Groups the boundary voxels by gradient tile, so that each tile is smoothed once. */
+  TileGroups
+  GroupByTile(const std::vector<IndexType> & boundaryVoxels,
+              const RegionType &             box,
+              const SpacingType &            spacing,
+              double                         largestSigma) const;
+  /** Normal (and point) of each boundary voxel, tile by tile in parallel: the smoothed mask only near the boundary. */
+  OrientedVoxels
+  OrientBoundaryVoxels(const MaskImageType *          mask,
+                       const RegionType &             box,
+                       const std::vector<IndexType> & boundaryVoxels,
+                       const TileGroups &             tiles,
+                       double                         sigma,
+                       double                         subVoxelSigma) const;
+  /** The region of the tile holding voxel `first`: its core plus the margin the smoothing needs, in the mask. */
+  static RegionType
+  TileRegion(const IndexType & first, const RegionType & box, const RegionType & maskRegion, const TileGroups & tiles);
+  /** The smoothed gradient of one tile (and the value and light gradient for sub-voxel positions). */
+  TileImages
+  SmoothTile(const MaskImageType * mask, const RegionType & tile, double sigma, double subVoxelSigma) const;
+  /** Normal and point of the boundary voxels of tile group t; each writes only its own entries. */
+  static void
+  OrientTileVoxels(const MaskImageType *          mask,
+                   const std::vector<IndexType> & boundaryVoxels,
+                   const TileGroups &             tiles,
+                   SizeValueType                  t,
+                   const TileImages &             images,
+                   double                         sigma,
+                   double                         subVoxelSigma,
+                   OrientedVoxels &               oriented);
+  /** Boundary voxels with a normal: the output's size. */
+  static SizeValueType
+  CountValid(const OrientedVoxels & oriented);
+  /** Sets the output's points and normals in slice, row, column order (throws if none); returns each one's voxel. */
+  std::vector<IndexType>
+  WriteOutput(const std::vector<IndexType> & boundaryVoxels, const OrientedVoxels & oriented, double sigma);
 
   ForegroundModeEnum m_ForegroundMode{ ForegroundModeEnum::NonZero };
   InputPixelType     m_Label{ 1 };
