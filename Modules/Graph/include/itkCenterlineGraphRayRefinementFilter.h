@@ -10,6 +10,10 @@
 #include "itkOrientedPointSet.h"
 #include "itkSimpleDataObjectDecorator.h"
 
+#include <array>
+#include <limits>
+#include <vector>
+
 namespace itk
 {
 /** \class CenterlineGraphRayRefinementFilter
@@ -177,6 +181,61 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  using PointDataContainerType = typename PointSetType::PointDataContainer;
+  /** The owner of a ray that no vertex captures. */
+  static constexpr std::size_t NoVertex = std::numeric_limits<std::size_t>::max();
+  struct RayGroups;
+  struct Displacements;
+  struct BranchFrame;
+
+  // The steps of GenerateData, in order.
+  /** Throws unless the points have normals and one ray maximum each: known only once upstream has run. */
+  void
+  CheckInputContents(const PointSetType * points) const;
+  /** The nearest vertex of each ray's maximum, NoVertex beyond the capture distance: which rays see which vertex. */
+  std::vector<std::size_t>
+  AssignRaysToVertices(const PointSetType * points, const GraphType::VertexContainer & vertices, double capture) const;
+  /** The rays of each vertex, in ray order (a counting sort), so that each vertex's sums run in a fixed order. */
+  static RayGroups
+  GroupRaysByVertex(const std::vector<std::size_t> & owner, std::size_t numberOfVertices);
+  /** The move across its branch of each vertex of degree 1 or 2 with enough rays, from the input positions only. */
+  Displacements
+  FitDisplacements(const PointSetType *                         points,
+                   const RayGroups &                            groups,
+                   const GraphType::VertexContainer &           vertices,
+                   const std::vector<GraphType::VertexIdList> & adjacency,
+                   double                                       capture,
+                   double                                       maximumMove) const;
+  /** Smooths the moves along the branches (SmoothingIterations Jacobi sweeps), keeping them across the tangent. */
+  void
+  SmoothDisplacements(const std::vector<GraphType::VertexIdList> & adjacency, Displacements & displacements) const;
+  /** Moves the output's vertices; returns the length of each move, for the statistics. */
+  static std::vector<double>
+  ApplyDisplacements(const Displacements & displacements, GraphType * output);
+
+  // Helpers of the steps.
+  /** The unit direction of ray i; {0, 0, 0} for a zero or non-finite normal, which casts no ray. */
+  static std::array<double, 3>
+  UnitNormal(const PointDataContainerType * normals, SizeValueType i);
+  /** The branch frame from neighbour a to b; false when they coincide (no tangent). */
+  static bool
+  MakeBranchFrame(const GraphType::PointType & a, const GraphType::PointType & b, BranchFrame & frame);
+  /** The in-plane move (e1, e2 coordinates) of vertex v at p that brings it closest to its rays (IRLS, Cauchy). */
+  std::array<double, 2>
+  FitInPlane(const PointSetType *         points,
+             const RayGroups &            groups,
+             std::size_t                  v,
+             const GraphType::PointType & p,
+             const BranchFrame &          frame,
+             double                       cauchy,
+             double                       maximumMove) const;
+  /** Solves H y = g (2 x 2) along the eigen-directions of H above the threshold only: the others are not observed. */
+  static std::array<double, 2>
+  SolveTruncated(double h00, double h01, double h11, double g0, double g1, double threshold);
+  /** The median (upper, for an even count), 0 for none. */
+  static double
+  Median(std::vector<double> values);
+
   double        m_GridStep{ 0.0 };
   double        m_CaptureDistance{ 0.0 };
   double        m_MaximumDisplacement{ 0.0 };

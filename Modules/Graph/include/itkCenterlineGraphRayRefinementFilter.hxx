@@ -56,12 +56,69 @@ CenterlineGraphRayRefinementFilter<TPointSet>::VerifyPreconditions() ITKv5_CONST
 }
 
 template <typename TPointSet>
+struct CenterlineGraphRayRefinementFilter<TPointSet>::RayGroups
+{
+  std::vector<std::size_t> First; // the rays of vertex v: Rays[First[v]] to Rays[First[v + 1] - 1]
+  std::vector<std::size_t> Rays;  // in ray order within each vertex
+};
+
+template <typename TPointSet>
+struct CenterlineGraphRayRefinementFilter<TPointSet>::Displacements
+{
+  std::vector<std::array<double, 3>> Displacement; // per vertex, across its branch
+  std::vector<std::array<double, 3>> Tangent;      // per vertex, unit
+  // Written from the worker threads: bytes, not std::vector<bool>'s bits.
+  std::vector<unsigned char> Moved;
+};
+
+// A unit tangent t of the branch at a vertex and an orthonormal basis
+// (e1, e2) of the plane across it.
+template <typename TPointSet>
+struct CenterlineGraphRayRefinementFilter<TPointSet>::BranchFrame
+{
+  double t[3];
+  double e1[3];
+  double e2[3];
+};
+
+template <typename TPointSet>
 void
 CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
 {
   const PointSetType * points = this->GetPointSet();
-  // The inputs' contents are known only once the upstream filters have run
-  // (VerifyPreconditions comes before), so they are checked here.
+  this->CheckInputContents(points);
+  this->CopyInputToOutput();
+  GraphType *         output = this->GetOutput();
+  const SizeValueType numberOfRays = points->GetNumberOfPoints();
+  const std::size_t   numberOfVertices = output->GetNumberOfVertices();
+  m_NumberOfMovedVertices = 0;
+  m_MedianDisplacement = 0.0;
+  if (numberOfVertices == 0 || numberOfRays == 0)
+  {
+    this->UpdateProgress(1.0f);
+    return;
+  }
+
+  const double                   capture = this->GetEffectiveCaptureDistance();
+  const auto &                   vertices = output->GetVertices();
+  const auto                     adjacency = output->GetAdjacency();
+  const std::vector<std::size_t> owner = this->AssignRaysToVertices(points, vertices, capture);
+  this->UpdateProgress(0.4f);
+  const RayGroups groups = Self::GroupRaysByVertex(owner, numberOfVertices);
+  Displacements   displacements = this->FitDisplacements(
+    points, groups, vertices, adjacency, capture, this->GetEffectiveMaximumDisplacement());
+  this->UpdateProgress(0.8f);
+  this->SmoothDisplacements(adjacency, displacements);
+  const std::vector<double> moves = Self::ApplyDisplacements(displacements, output);
+  m_NumberOfMovedVertices = moves.size();
+  m_MedianDisplacement = Self::Median(moves);
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphRayRefinementFilter<TPointSet>::CheckInputContents(const PointSetType * points) const
+{
   if (points->GetPoints() == nullptr)
   {
     itkExceptionMacro("The oriented point set has no points container.");
@@ -78,24 +135,33 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
     itkExceptionMacro("The ray maxima must hold one entry per point (" << n << "), got "
                                                                        << this->GetRayMaxima()->Get().size() << ".");
   }
-  this->CopyInputToOutput();
-  GraphType *          output = this->GetOutput();
-  const auto &         maxima = this->GetRayMaxima()->Get();
-  const SizeValueType  numberOfRays = points->GetNumberOfPoints();
-  const std::size_t    numberOfVertices = output->GetNumberOfVertices();
-  m_NumberOfMovedVertices = 0;
-  m_MedianDisplacement = 0.0;
-  if (numberOfVertices == 0 || numberOfRays == 0)
+}
+
+template <typename TPointSet>
+std::array<double, 3>
+CenterlineGraphRayRefinementFilter<TPointSet>::UnitNormal(const PointDataContainerType * normals, SizeValueType i)
+{
+  const auto &          nv = normals->ElementAt(i);
+  std::array<double, 3> n{ static_cast<double>(nv[0]), static_cast<double>(nv[1]), static_cast<double>(nv[2]) };
+  const double          norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(norm > 0.0) || !std::isfinite(norm))
   {
-    this->UpdateProgress(1.0f);
-    return;
+    return std::array<double, 3>{ 0.0, 0.0, 0.0 };
   }
+  for (double & c : n)
+  {
+    c /= norm;
+  }
+  return n;
+}
 
-  const double capture = this->GetEffectiveCaptureDistance();
-  const double maximumMove = this->GetEffectiveMaximumDisplacement();
-  const auto & vertices = output->GetVertices();
-  const auto   adjacency = output->GetAdjacency();
-
+template <typename TPointSet>
+std::vector<std::size_t>
+CenterlineGraphRayRefinementFilter<TPointSet>::AssignRaysToVertices(const PointSetType *              points,
+                                                                    const GraphType::VertexContainer & vertices,
+                                                                    double capture) const
+{
+  const std::size_t   numberOfVertices = vertices.size();
   std::vector<double> vertexCoordinates(3 * numberOfVertices);
   for (std::size_t v = 0; v < numberOfVertices; ++v)
   {
@@ -108,27 +174,12 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
   TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
 
-  // 1. Each ray with a maximum: its nearest vertex, when the maximum lies
-  // within the capture distance (each ray writes only its own slot).
-  const auto * coords = points->GetPoints();
-  const auto * normals = points->GetPointData();
-  // The unit direction of ray i; {0, 0, 0} for a zero or non-finite normal.
-  auto unitNormal = [normals](SizeValueType i) {
-    const auto &          nv = normals->ElementAt(i);
-    std::array<double, 3> n{ static_cast<double>(nv[0]), static_cast<double>(nv[1]), static_cast<double>(nv[2]) };
-    const double          norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (!(norm > 0.0) || !std::isfinite(norm))
-    {
-      return std::array<double, 3>{ 0.0, 0.0, 0.0 };
-    }
-    for (double & c : n)
-    {
-      c /= norm;
-    }
-    return n;
-  };
-  constexpr std::size_t    none = std::numeric_limits<std::size_t>::max();
-  std::vector<std::size_t> owner(numberOfRays, none);
+  // Each ray writes only its own slot.
+  const auto &             maxima = this->GetRayMaxima()->Get();
+  const SizeValueType      numberOfRays = points->GetNumberOfPoints();
+  const auto *             coords = points->GetPoints();
+  const auto *             normals = points->GetPointData();
+  std::vector<std::size_t> owner(numberOfRays, Self::NoVertex);
   MultiThreaderBase *      threader = this->GetMultiThreader();
   threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   threader->ParallelizeArray(
@@ -136,7 +187,7 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
     numberOfRays,
     [&](SizeValueType i) {
       const RayMaximum & m = maxima[i];
-      const auto         n = unitNormal(i);
+      const auto         n = Self::UnitNormal(normals, i);
       if (m.Offset < 0 || !(m.Distance >= 0.0f) || (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0))
       {
         return;
@@ -155,13 +206,21 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
       }
     },
     nullptr);
-  this->UpdateProgress(0.4f);
+  return owner;
+}
 
-  // 2. The rays of each vertex, in ray order (counting sort).
-  std::vector<std::size_t> first(numberOfVertices + 1, 0);
+template <typename TPointSet>
+auto
+CenterlineGraphRayRefinementFilter<TPointSet>::GroupRaysByVertex(const std::vector<std::size_t> & owner,
+                                                                 std::size_t numberOfVertices) -> RayGroups
+{
+  // Counting sort.
+  RayGroups                  groups;
+  std::vector<std::size_t> & first = groups.First;
+  first.assign(numberOfVertices + 1, 0);
   for (const std::size_t v : owner)
   {
-    if (v != none)
+    if (v != Self::NoVertex)
     {
       ++first[v + 1];
     }
@@ -170,30 +229,42 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
   {
     first[v + 1] += first[v];
   }
-  std::vector<std::size_t> rays(first[numberOfVertices]);
+  groups.Rays.resize(first[numberOfVertices]);
+  std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+  for (std::size_t i = 0; i < owner.size(); ++i)
   {
-    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
-    for (std::size_t i = 0; i < owner.size(); ++i)
+    if (owner[i] != Self::NoVertex)
     {
-      if (owner[i] != none)
-      {
-        rays[fill[owner[i]]++] = i;
-      }
+      groups.Rays[fill[owner[i]]++] = i;
     }
   }
+  return groups;
+}
 
-  // 3. The new position of each vertex, from the input positions only.
-  const double                       cauchy = 0.5 * capture;
-  std::vector<std::array<double, 3>> displacement(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
-  std::vector<std::array<double, 3>> tangent(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
-  // Written from the worker threads: bytes, not std::vector<bool>'s bits.
-  std::vector<unsigned char>         moved(numberOfVertices, 0);
+template <typename TPointSet>
+auto
+CenterlineGraphRayRefinementFilter<TPointSet>::FitDisplacements(
+  const PointSetType *                         points,
+  const RayGroups &                            groups,
+  const GraphType::VertexContainer &           vertices,
+  const std::vector<GraphType::VertexIdList> & adjacency,
+  double                                       capture,
+  double                                       maximumMove) const -> Displacements
+{
+  // From the input positions only: each vertex writes only its own entries.
+  const std::size_t numberOfVertices = vertices.size();
+  Displacements     out;
+  out.Displacement.assign(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
+  out.Tangent.assign(numberOfVertices, std::array<double, 3>{ 0.0, 0.0, 0.0 });
+  out.Moved.assign(numberOfVertices, 0);
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   threader->ParallelizeArray(
     0,
     numberOfVertices,
     [&](SizeValueType v) {
       const auto & nb = adjacency[v];
-      const auto   count = first[v + 1] - first[v];
+      const auto   count = groups.First[v + 1] - groups.First[v];
       if ((nb.size() != 1 && nb.size() != 2) || count < m_MinimumNumberOfRays)
       {
         return;
@@ -201,117 +272,12 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
       const auto & p = vertices[v].Position;
       const auto & a = vertices[nb[0]].Position;
       const auto & b = nb.size() == 2 ? vertices[nb[1]].Position : p;
-      double       t[3];
-      double       tn = 0.0;
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        t[k] = b[k] - a[k];
-        tn += t[k] * t[k];
-      }
-      tn = std::sqrt(tn);
-      if (!(tn > 0.0))
+      BranchFrame  frame;
+      if (!Self::MakeBranchFrame(a, b, frame))
       {
         return;
       }
-      for (double & c : t)
-      {
-        c /= tn;
-      }
-      // An orthonormal basis (e1, e2) of the plane across the branch.
-      const unsigned int axis = std::abs(t[0]) < 0.6 ? 0 : 1;
-      double             e1[3] = { 0.0, 0.0, 0.0 };
-      e1[axis] = 1.0;
-      const double dot = e1[0] * t[0] + e1[1] * t[1] + e1[2] * t[2];
-      double       e1n = 0.0;
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        e1[k] -= dot * t[k];
-        e1n += e1[k] * e1[k];
-      }
-      e1n = std::sqrt(e1n);
-      for (double & c : e1)
-      {
-        c /= e1n;
-      }
-      const double e2[3] = { t[1] * e1[2] - t[2] * e1[1], t[2] * e1[0] - t[0] * e1[2], t[0] * e1[1] - t[1] * e1[0] };
-
-      // In the plane, ray i is the line u_i + s a_i seen from p: with
-      // x = p + y1 e1 + y2 e2, |(I - n n^T)(x - o)|^2 is quadratic in y, with
-      // Hessian I2 - a a^T and gradient term E^T (o - p) - a (n . (o - p)).
-      // The 2 x 2 normal equations are solved in closed form.
-      double y[2] = { 0.0, 0.0 };
-      for (unsigned int it = 0; it < m_NumberOfIterations; ++it)
-      {
-        double h00 = 0.0, h01 = 0.0, h11 = 0.0, g0 = 0.0, g1 = 0.0, weightSum = 0.0;
-        for (std::size_t r = first[v]; r < first[v + 1]; ++r)
-        {
-          const std::size_t i = rays[r];
-          const auto        n = unitNormal(i);
-          const auto &      o = coords->ElementAt(i);
-          double            u[3];
-          for (unsigned int k = 0; k < 3; ++k)
-          {
-            u[k] = static_cast<double>(o[k]) - p[k];
-          }
-          const double a0 = n[0] * e1[0] + n[1] * e1[1] + n[2] * e1[2];
-          const double a1 = n[0] * e2[0] + n[1] * e2[1] + n[2] * e2[2];
-          const double nu = n[0] * u[0] + n[1] * u[1] + n[2] * u[2];
-          const double b0 = (u[0] * e1[0] + u[1] * e1[1] + u[2] * e1[2]) - a0 * nu;
-          const double b1 = (u[0] * e2[0] + u[1] * e2[1] + u[2] * e2[2]) - a1 * nu;
-          double       w = 1.0;
-          if (it > 0)
-          {
-            // Squared distance from the current x to the line: y^T H y - 2 b^T y + |u|^2 - nu^2.
-            const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-            const double yHy = y[0] * y[0] + y[1] * y[1] - (a0 * y[0] + a1 * y[1]) * (a0 * y[0] + a1 * y[1]);
-            const double d2 = std::max(0.0, yHy - 2.0 * (b0 * y[0] + b1 * y[1]) + uu - nu * nu);
-            w = 1.0 / (1.0 + d2 / (cauchy * cauchy));
-          }
-          h00 += w * (1.0 - a0 * a0);
-          h01 += w * (-a0 * a1);
-          h11 += w * (1.0 - a1 * a1);
-          g0 += w * b0;
-          g1 += w * b1;
-          weightSum += w;
-        }
-        // Truncated least squares: the eigen-directions of the 2 x 2 matrix
-        // whose weight is below MinimumDirectionWeight x the total weight
-        // are left alone (closed form: no library call is needed for 2 x 2).
-        const double mean = 0.5 * (h00 + h11);
-        const double spread = std::sqrt(0.25 * (h00 - h11) * (h00 - h11) + h01 * h01);
-        const double mu[2] = { mean + spread, mean - spread };
-        double       q[2][2];
-        if (std::abs(h01) > 1e-12 * std::max(1.0, mean))
-        {
-          const double qx = mu[0] - h11, qy = h01, qn = std::sqrt(qx * qx + qy * qy);
-          q[0][0] = qx / qn;
-          q[0][1] = qy / qn;
-        }
-        else
-        {
-          q[0][0] = h00 >= h11 ? 1.0 : 0.0;
-          q[0][1] = h00 >= h11 ? 0.0 : 1.0;
-        }
-        q[1][0] = -q[0][1];
-        q[1][1] = q[0][0];
-        const double threshold = std::max(m_MinimumDirectionWeight * weightSum, 1e-12);
-        y[0] = y[1] = 0.0;
-        for (unsigned int j = 0; j < 2; ++j)
-        {
-          if (mu[j] >= threshold)
-          {
-            const double c = (q[j][0] * g0 + q[j][1] * g1) / mu[j];
-            y[0] += c * q[j][0];
-            y[1] += c * q[j][1];
-          }
-        }
-        const double length = std::sqrt(y[0] * y[0] + y[1] * y[1]);
-        if (length > maximumMove)
-        {
-          y[0] *= maximumMove / length;
-          y[1] *= maximumMove / length;
-        }
-      }
+      std::array<double, 2> y = this->FitInPlane(points, groups, v, p, frame, 0.5 * capture, maximumMove);
       // Inverse-variance blend with the barycentre: the rays' centre errs by
       // about RayCentreNoise x r, the barycentre by about a grid step.
       if (m_RayCentreNoise > 0.0 && vertices[v].Radius > 0.0)
@@ -323,15 +289,183 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
       }
       for (unsigned int k = 0; k < 3; ++k)
       {
-        displacement[v][k] = y[0] * e1[k] + y[1] * e2[k];
-        tangent[v][k] = t[k];
+        out.Displacement[v][k] = y[0] * frame.e1[k] + y[1] * frame.e2[k];
+        out.Tangent[v][k] = frame.t[k];
       }
-      moved[v] = 1;
+      out.Moved[v] = 1;
     },
     nullptr);
-  this->UpdateProgress(0.8f);
+  return out;
+}
 
-  // 4. Smoothing of the displacements along the branches (Jacobi sweeps).
+template <typename TPointSet>
+bool
+CenterlineGraphRayRefinementFilter<TPointSet>::MakeBranchFrame(const GraphType::PointType & a,
+                                                               const GraphType::PointType & b,
+                                                               BranchFrame &                frame)
+{
+  double * t = frame.t;
+  double * e1 = frame.e1;
+  double   tn = 0.0;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    t[k] = b[k] - a[k];
+    tn += t[k] * t[k];
+  }
+  tn = std::sqrt(tn);
+  if (!(tn > 0.0))
+  {
+    return false;
+  }
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    t[k] /= tn;
+  }
+  const unsigned int axis = std::abs(t[0]) < 0.6 ? 0 : 1;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    e1[k] = 0.0;
+  }
+  e1[axis] = 1.0;
+  const double dot = e1[0] * t[0] + e1[1] * t[1] + e1[2] * t[2];
+  double       e1n = 0.0;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    e1[k] -= dot * t[k];
+    e1n += e1[k] * e1[k];
+  }
+  e1n = std::sqrt(e1n);
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    e1[k] /= e1n;
+  }
+  frame.e2[0] = t[1] * e1[2] - t[2] * e1[1];
+  frame.e2[1] = t[2] * e1[0] - t[0] * e1[2];
+  frame.e2[2] = t[0] * e1[1] - t[1] * e1[0];
+  return true;
+}
+
+template <typename TPointSet>
+std::array<double, 2>
+CenterlineGraphRayRefinementFilter<TPointSet>::FitInPlane(const PointSetType *         points,
+                                                          const RayGroups &            groups,
+                                                          std::size_t                  v,
+                                                          const GraphType::PointType & p,
+                                                          const BranchFrame &          frame,
+                                                          double                       cauchy,
+                                                          double                       maximumMove) const
+{
+  // In the plane, ray i is the line u_i + s a_i seen from p: with
+  // x = p + y1 e1 + y2 e2, |(I - n n^T)(x - o)|^2 is quadratic in y, with
+  // Hessian I2 - a a^T and gradient term E^T (o - p) - a (n . (o - p)).
+  // The 2 x 2 normal equations are solved in closed form; from the second
+  // iteration on, each ray is weighted by a Cauchy function of its distance.
+  const auto *   coords = points->GetPoints();
+  const auto *   normals = points->GetPointData();
+  const double * e1 = frame.e1;
+  const double * e2 = frame.e2;
+  double         y[2] = { 0.0, 0.0 };
+  for (unsigned int it = 0; it < m_NumberOfIterations; ++it)
+  {
+    double h00 = 0.0, h01 = 0.0, h11 = 0.0, g0 = 0.0, g1 = 0.0, weightSum = 0.0;
+    for (std::size_t r = groups.First[v]; r < groups.First[v + 1]; ++r)
+    {
+      const std::size_t i = groups.Rays[r];
+      const auto        n = Self::UnitNormal(normals, i);
+      const auto &      o = coords->ElementAt(i);
+      double            u[3];
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        u[k] = static_cast<double>(o[k]) - p[k];
+      }
+      const double a0 = n[0] * e1[0] + n[1] * e1[1] + n[2] * e1[2];
+      const double a1 = n[0] * e2[0] + n[1] * e2[1] + n[2] * e2[2];
+      const double nu = n[0] * u[0] + n[1] * u[1] + n[2] * u[2];
+      const double b0 = (u[0] * e1[0] + u[1] * e1[1] + u[2] * e1[2]) - a0 * nu;
+      const double b1 = (u[0] * e2[0] + u[1] * e2[1] + u[2] * e2[2]) - a1 * nu;
+      double       w = 1.0;
+      if (it > 0)
+      {
+        // Squared distance from the current x to the line: y^T H y - 2 b^T y + |u|^2 - nu^2.
+        const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        const double yHy = y[0] * y[0] + y[1] * y[1] - (a0 * y[0] + a1 * y[1]) * (a0 * y[0] + a1 * y[1]);
+        const double d2 = std::max(0.0, yHy - 2.0 * (b0 * y[0] + b1 * y[1]) + uu - nu * nu);
+        w = 1.0 / (1.0 + d2 / (cauchy * cauchy));
+      }
+      h00 += w * (1.0 - a0 * a0);
+      h01 += w * (-a0 * a1);
+      h11 += w * (1.0 - a1 * a1);
+      g0 += w * b0;
+      g1 += w * b1;
+      weightSum += w;
+    }
+    const std::array<double, 2> solution =
+      Self::SolveTruncated(h00, h01, h11, g0, g1, std::max(m_MinimumDirectionWeight * weightSum, 1e-12));
+    y[0] = solution[0];
+    y[1] = solution[1];
+    const double length = std::sqrt(y[0] * y[0] + y[1] * y[1]);
+    if (length > maximumMove)
+    {
+      y[0] *= maximumMove / length;
+      y[1] *= maximumMove / length;
+    }
+  }
+  return std::array<double, 2>{ y[0], y[1] };
+}
+
+template <typename TPointSet>
+std::array<double, 2>
+CenterlineGraphRayRefinementFilter<TPointSet>::SolveTruncated(double h00,
+                                                              double h01,
+                                                              double h11,
+                                                              double g0,
+                                                              double g1,
+                                                              double threshold)
+{
+  // The eigen-directions of the 2 x 2 matrix whose eigenvalue is below the
+  // threshold are left alone (closed form: no library call is needed for
+  // 2 x 2).
+  const double mean = 0.5 * (h00 + h11);
+  const double spread = std::sqrt(0.25 * (h00 - h11) * (h00 - h11) + h01 * h01);
+  const double mu[2] = { mean + spread, mean - spread };
+  double       q[2][2];
+  if (std::abs(h01) > 1e-12 * std::max(1.0, mean))
+  {
+    const double qx = mu[0] - h11, qy = h01, qn = std::sqrt(qx * qx + qy * qy);
+    q[0][0] = qx / qn;
+    q[0][1] = qy / qn;
+  }
+  else
+  {
+    q[0][0] = h00 >= h11 ? 1.0 : 0.0;
+    q[0][1] = h00 >= h11 ? 0.0 : 1.0;
+  }
+  q[1][0] = -q[0][1];
+  q[1][1] = q[0][0];
+  std::array<double, 2> y{ 0.0, 0.0 };
+  for (unsigned int j = 0; j < 2; ++j)
+  {
+    if (mu[j] >= threshold)
+    {
+      const double c = (q[j][0] * g0 + q[j][1] * g1) / mu[j];
+      y[0] += c * q[j][0];
+      y[1] += c * q[j][1];
+    }
+  }
+  return y;
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphRayRefinementFilter<TPointSet>::SmoothDisplacements(
+  const std::vector<GraphType::VertexIdList> & adjacency,
+  Displacements &                              displacements) const
+{
+  // Jacobi sweeps: the mean over the moved vertex and its moved neighbours,
+  // minus its component along the tangent.
+  const std::size_t numberOfVertices = displacements.Moved.size();
+  const auto &      moved = displacements.Moved;
+  auto &            displacement = displacements.Displacement;
   for (unsigned int sweep = 0; sweep < m_SmoothingIterations; ++sweep)
   {
     std::vector<std::array<double, 3>> next = displacement;
@@ -354,7 +488,7 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
           count += 1.0;
         }
       }
-      const auto & t = tangent[v];
+      const auto & t = displacements.Tangent[v];
       double       along = 0.0;
       for (unsigned int k = 0; k < 3; ++k)
       {
@@ -368,31 +502,43 @@ CenterlineGraphRayRefinementFilter<TPointSet>::GenerateData()
     }
     displacement.swap(next);
   }
+}
 
+template <typename TPointSet>
+std::vector<double>
+CenterlineGraphRayRefinementFilter<TPointSet>::ApplyDisplacements(const Displacements & displacements,
+                                                                  GraphType *           output)
+{
   std::vector<double> moves;
-  for (std::size_t v = 0; v < numberOfVertices; ++v)
+  for (std::size_t v = 0; v < displacements.Moved.size(); ++v)
   {
-    if (!moved[v])
+    if (!displacements.Moved[v])
     {
       continue;
     }
-    GraphType::Vertex vertex = vertices[v];
+    GraphType::Vertex vertex = output->GetVertex(static_cast<VertexIdType>(v));
     double            length2 = 0.0;
     for (unsigned int k = 0; k < 3; ++k)
     {
-      vertex.Position[k] += displacement[v][k];
-      length2 += displacement[v][k] * displacement[v][k];
+      vertex.Position[k] += displacements.Displacement[v][k];
+      length2 += displacements.Displacement[v][k] * displacements.Displacement[v][k];
     }
     output->SetVertex(static_cast<VertexIdType>(v), vertex);
     moves.push_back(std::sqrt(length2));
   }
-  m_NumberOfMovedVertices = moves.size();
-  if (!moves.empty())
+  return moves;
+}
+
+template <typename TPointSet>
+double
+CenterlineGraphRayRefinementFilter<TPointSet>::Median(std::vector<double> values)
+{
+  if (values.empty())
   {
-    std::nth_element(moves.begin(), moves.begin() + moves.size() / 2, moves.end());
-    m_MedianDisplacement = moves[moves.size() / 2];
+    return 0.0;
   }
-  this->UpdateProgress(1.0f);
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
 }
 
 template <typename TPointSet>
