@@ -142,6 +142,33 @@ ToPipelineParameters(const CenterlineOptions & o, const itk::Vector<double, 3> &
   return p;
 }
 
+/** The rule of --label / --threshold / --inside. Throws UsageError for a
+ * --label that is no number. */
+ForegroundRule
+ForegroundRuleFromOptions(const CenterlineOptions & o)
+{
+  ForegroundRule rule;
+  if (!std::isnan(o.threshold))
+  {
+    rule.mode = ForegroundRule::Mode::Threshold;
+    rule.threshold = o.threshold;
+    rule.insideBelow = o.inside == "below";
+  }
+  else if (!o.label.empty())
+  {
+    rule.mode = ForegroundRule::Mode::Label;
+    try
+    {
+      rule.label = static_cast<float>(std::stod(o.label));
+    }
+    catch (const std::exception &)
+    {
+      throw UsageError("--label: expected a number, got '" + o.label + "'");
+    }
+  }
+  return rule;
+}
+
 /** Volumes: the foreground rule of --threshold / --inside / --label, which
  * the reading crops to. Throws UsageError for a --label that is no number
  * (ForegroundRuleFromOptions). */

@@ -26,10 +26,10 @@ gtest_discover_tests(tvCenterlineCLITest
   DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 300 LABELS "cli")
 
-# The command line's header-only helpers (tvBranchLabelMap.h), unit-tested
-# directly.
+# The foreground box that the command line crops a volume to
+# (ForegroundBoundingRegion, tvForegroundRule.h in Modules/Pipeline),
+# unit-tested directly.
 add_executable(tvForegroundBoxTest tvForegroundBoxTest.cxx)
-target_include_directories(tvForegroundBoxTest PRIVATE ${PROJECT_SOURCE_DIR}/Applications/tubevote)
 target_link_libraries(tvForegroundBoxTest PRIVATE TubeVotePipeline TubeVoteGraph ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tvForegroundBoxTest
   TEST_PREFIX "CLI."

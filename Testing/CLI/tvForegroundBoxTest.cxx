@@ -7,7 +7,7 @@
 // does not start at index 0, whatever the number of threads; an empty
 // region for an empty mask.
 
-#include "tvBranchLabelMap.h"
+#include "tvForegroundRule.h"
 
 #include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"

@@ -1,9 +1,8 @@
 /*=========================================================================
- *  TubeVote command line: the foreground of a segmented volume, and the
- *  branch label map. See tvBranchLabelMap.h.
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
 #include "tvBranchLabelMap.h"
-#include "tvCenterlineCommand.h"
 
 #include "itkImageRegionConstIteratorWithIndex.h"
 
@@ -11,34 +10,10 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace tubevote
 {
-ForegroundRule
-ForegroundRuleFromOptions(const CenterlineOptions & o)
-{
-  ForegroundRule rule;
-  if (!std::isnan(o.threshold))
-  {
-    rule.mode = ForegroundRule::Mode::Threshold;
-    rule.threshold = o.threshold;
-    rule.insideBelow = o.inside == "below";
-  }
-  else if (!o.label.empty())
-  {
-    rule.mode = ForegroundRule::Mode::Label;
-    try
-    {
-      rule.label = static_cast<float>(std::stod(o.label));
-    }
-    catch (const std::exception &)
-    {
-      throw UsageError("--label: expected a number, got '" + o.label + "'");
-    }
-  }
-  return rule;
-}
-
 BranchLabelImageType::Pointer
 MakeBranchLabelMap(const VolumeImageType *      volume,
                    const ForegroundRule &       rule,

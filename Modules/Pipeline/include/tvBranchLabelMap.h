@@ -1,34 +1,24 @@
 /*=========================================================================
- *  TubeVote command line: the branch label map (`tubevote centerline
- *  --labelmap-out FILE`) and the foreground rule of the options (the rule
- *  itself: tvForegroundRule.h, Modules/Pipeline).
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
 #ifndef tvBranchLabelMap_h
 #define tvBranchLabelMap_h
 
 #include "itkCenterlineGraph.h"
 #include "tvForegroundRule.h"
-#include "itkImage.h"
-#include "itkImageScanlineConstIterator.h"
-#include "itkMultiThreaderBase.h"
 
-#include <algorithm>
-#include <limits>
-#include <mutex>
-
+#include <cstddef>
 #include <cstdint>
 
 namespace tubevote
 {
-struct CenterlineOptions;
-/** The rule of --label / --threshold / --inside (--label must be a number). */
-ForegroundRule
-ForegroundRuleFromOptions(const CenterlineOptions & options);
-
 using BranchLabelImageType = itk::Image<uint16_t, 3>;
-/** \brief The branch label map: an image on the volume's grid (same size,
- * spacing, origin, direction) where each foreground voxel holds 1 + the id of
- * the branch it belongs to (ids in CenterlineGraph::GetBranches() order, as in
+
+/** \brief The branch label map of a run on a segmented volume (the CLI's
+ * `--labelmap-out`): an image on the volume's grid (same size, spacing,
+ * origin, direction) where each foreground voxel holds 1 + the id of the
+ * branch it belongs to (ids in CenterlineGraph::GetBranches() order, as in
  * centerline.json "branches"), and 0 elsewhere.
  *
  * "Belongs to": each branch is its polyline of graph vertices, a chain of
@@ -41,8 +31,20 @@ using BranchLabelImageType = itk::Image<uint16_t, 3>;
  * the graph missed) stay 0. Work: every segment visits the voxels of its
  * reach box only.
  *
- * \param unlabelled when given, receives the number of foreground voxels left 0.
- * Throws std::length_error over 65535 branches. */
+ * A function of the Pipeline module rather than an ITK filter of the Graph
+ * module: the foreground is the volume as read under the run's
+ * ForegroundRule (a label map or a level set, not a mask), so it sits next
+ * to that rule, and it needs no mask image of its own.
+ *
+ * - volume: the segmented volume (or its ForegroundBox crop);
+ * - rule: which voxels of it are the foreground;
+ * - graph: the run's centerline graph, in physical space;
+ * - reachFactor: how many radii from a branch a voxel may lie (default 2);
+ * - unlabelled: when given, receives the number of foreground voxels left 0.
+ * Throws std::length_error over 65534 branches.
+ *
+ * \sa ForegroundRule, itk::CenterlineGraph::GetBranches
+ * \ingroup TubeVotePipeline */
 BranchLabelImageType::Pointer
 MakeBranchLabelMap(const VolumeImageType *      volume,
                    const ForegroundRule &       rule,
