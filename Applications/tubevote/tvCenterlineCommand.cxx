@@ -8,7 +8,6 @@
  *=========================================================================*/
 #include "tvCenterlineCommand.h"
 
-#include "itkImageAlgorithm.h"
 #include "itkLazyZeroImageContainer.h"
 #include "itkMultiThreaderBase.h"
 #include "tvBranchLabelMap.h"
@@ -20,9 +19,9 @@
 #include "tvInputKind.h"
 #include "tvInterrupt.h"
 #include "tvLabels.h"
+#include "tvMapOnGridWriter.h"
 #include "tvMemoryBudget.h"
 #include "tvMeshIO.h"
-#include "tvNrrdOnGridWriter.h"
 #include "tvOutputTransaction.h"
 #include "tvPipeline.h"
 #include "tvPointCloudIO.h"
@@ -48,7 +47,6 @@
 namespace tubevote
 {
 namespace fs = std::filesystem;
-using FloatImage = itk::Image<float, 3>;
 
 namespace
 {
@@ -180,22 +178,6 @@ SetVolumeParameters(const CenterlineOptions & o, PipelineParameters & p)
   p.insideBelow = o.inside == "below";
   if (rule.mode == ForegroundRule::Mode::Label)
     p.label = std::stod(o.label);
-}
-
-/** Copies a cropped map into a zero image of the full input grid. */
-template <typename TImage>
-typename TImage::Pointer
-PasteIntoGrid(const TImage * crop, const FloatImage * grid)
-{
-  auto full = TImage::New();
-  full->CopyInformation(grid);
-  full->SetRegions(grid->GetLargestPossibleRegion());
-  full->Allocate(true);
-  typename TImage::IndexType start;
-  grid->TransformPhysicalPointToIndex(crop->GetOrigin(), start);
-  typename TImage::RegionType target(start, crop->GetLargestPossibleRegion().GetSize());
-  itk::ImageAlgorithm::Copy(crop, full.GetPointer(), crop->GetLargestPossibleRegion(), target);
-  return full;
 }
 
 /** Output files, grouped per folder, each folder one OutputTransaction. */
@@ -435,47 +417,17 @@ RunCenterline(const CenterlineOptions & o)
     steps.End();
   }
 
-  if (kind == InputKind::Volume)
-  {
-    // A map asked for in a format other than NRRD is pasted into a zero
-    // image of the whole input grid first (WriteNrrdOnGrid needs none).
-    bool pasted = false;
-    for (const std::string * path : { &o.outputAccumulation, &o.outputConfidence, &o.outputRadius, &o.labelmapOut })
-    {
-      pasted = pasted || (!path->empty() && !tubevote::IsNrrdPath(*path));
-    }
-    parameters.extraPeakBytes = pasted ? 4.0 * static_cast<double>(in.grid->GetLargestPossibleRegion().GetNumberOfPixels()) : 0.0;
-  }
+  // Maps of a volume lie on the input grid, so that they overlay it; meshes
+  // and clouds: the map's own grid (tvMapOnGridWriter.h). A map asked for
+  // in a format other than NRRD costs a zero image of the whole grid.
+  const itk::ImageBase<3> * mapGrid = kind == InputKind::Volume ? in.grid.GetPointer() : nullptr;
+  parameters.extraPeakBytes =
+    MapOnGridPeakBytes(mapGrid, { o.outputAccumulation, o.outputConfidence, o.outputRadius, o.labelmapOut });
 
   Outputs out(outputDir);
-  // Maps of a volume lie on the input grid, so that they overlay it. They
-  // were computed on the foreground box: a NRRD is written on the grid
-  // straight from the box (WriteNrrdOnGrid, which also gzips the slices in
-  // parallel); other formats go through a zero image of the whole grid and
-  // ITK's writer. Meshes: the map's own grid.
   // `nonzero`: where the map can be nonzero, if known (the voted region).
   auto writeMap = [&](auto * image, const std::string & path, const itk::ImageRegion<3> * nonzero = nullptr) {
-    using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
-    const itk::ImageBase<3> * grid = kind == InputKind::Volume ? static_cast<const itk::ImageBase<3> *>(in.grid.GetPointer())
-                                                               : static_cast<const itk::ImageBase<3> *>(image);
-    if (tubevote::IsNrrdPath(path))
-    {
-      tubevote::WriteNrrdOnGrid(image, grid, path, nonzero);
-      return;
-    }
-    typename ImageType::Pointer full;
-    if (kind == InputKind::Volume)
-    {
-      full = PasteIntoGrid<ImageType>(image, in.grid);
-    }
-    else
-    {
-      // A view of the pixels without the vote's pipeline (the writer would
-      // otherwise update it).
-      full = ImageType::New();
-      full->Graft(image);
-    }
-    tubevote::WriteImageFile(full.GetPointer(), path);
+    WriteMapOnGrid(image, mapGrid, path, nonzero);
   };
   // The pipeline reports its steps to the progress display, and the maps
   // once they are final (PipelineMapsEvent): they are written on their own

@@ -45,7 +45,8 @@ void
 WriteRunFiles(const PipelineInput & input, const PipelineResult & run, const GraphFileMetadata & metadata,
               const RunOutputPaths & paths);
 
-/** The three maps of a run as gzip NRRD (WriteNrrdOnGrid) on `grid`: a
+/** The three maps of a run on `grid` (WriteMapOnGrid, tvMapOnGridWriter.h:
+ * gzip NRRD for .nrrd paths, any other format ITK writes otherwise): a
  * volume's input grid (the maps are on its foreground box) or, for meshes
  * and clouds, nullptr (each map's own grid). Empty paths are skipped. */
 void

@@ -5,7 +5,7 @@
 #include "tvRunOutputs.h"
 
 #include "tvBranchTableIO.h"
-#include "tvNrrdOnGridWriter.h"
+#include "tvMapOnGridWriter.h"
 #include "tvThicknessIO.h"
 
 #include <future>
@@ -111,12 +111,11 @@ void
 WriteRunMaps(const PipelineMaps & maps, const itk::ImageBase<3> * grid, const std::string & accumulationPath,
              const std::string & confidencePath, const std::string & radiusPath)
 {
-  auto gridOf = [grid](const itk::ImageBase<3> * image) { return grid ? grid : image; };
   if (!accumulationPath.empty() && maps.accumulation)
-    WriteNrrdOnGrid(maps.accumulation.GetPointer(), gridOf(maps.accumulation), accumulationPath, nullptr);
+    WriteMapOnGrid(maps.accumulation.GetPointer(), grid, accumulationPath, nullptr);
   if (!confidencePath.empty() && maps.confidence)
-    WriteNrrdOnGrid(maps.confidence.GetPointer(), gridOf(maps.confidence), confidencePath, &maps.votedRegion);
+    WriteMapOnGrid(maps.confidence.GetPointer(), grid, confidencePath, &maps.votedRegion);
   if (!radiusPath.empty() && maps.radius)
-    WriteNrrdOnGrid(maps.radius.GetPointer(), gridOf(maps.radius), radiusPath, &maps.votedRegion);
+    WriteMapOnGrid(maps.radius.GetPointer(), grid, radiusPath, &maps.votedRegion);
 }
 } // namespace tubevote
