@@ -4,8 +4,6 @@
 # the tests put on PYTHONPATH; `cmake --install` copies it into
 # TubeVote_PYTHON_INSTALL_DIR.
 pybind11_add_module(_core MODULE src/tvPythonModule.cxx)
-# tvInputKind.h: the CLI's classification of a path by its extension.
-target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/Applications/tubevote)
 target_link_libraries(_core PRIVATE TubeVoteIO TubeVotePipeline TubeVoteGraph TubeVoteSources TubeVoteCore
   ${ITK_LIBRARIES})
 set(TubeVote_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python/tubevote)

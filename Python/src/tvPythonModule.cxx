@@ -455,7 +455,7 @@ CenterlineFile(const std::string & path, py::dict kwargs)
       throw InputError(path, "no such file");
     if (fs::is_directory(path))
       throw InputError(path, "is a folder, not a file");
-    // The CLI's classification by extension (tvInputKind.h).
+    // The classification by extension the CLI uses (tvInputKind.h, IO).
     const PipelineInputKind kind = ClassifyInput(path);
     if (kind != PipelineInputKind::Volume && !(run.parameters.rmax > 0.0))
       throw UsageError("--rmax R (the largest tube radius, mm) is required for meshes and point clouds");

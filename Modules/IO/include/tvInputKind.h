@@ -1,5 +1,9 @@
 /*=========================================================================
- *  TubeVote command line: what kind of input a path names.
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *  What kind of input a path names, from its extension: the one rule of
+ *  the CLI (`centerline`, `render`) and the Python package.
  *=========================================================================*/
 #ifndef tvInputKind_h
 #define tvInputKind_h
@@ -32,8 +36,9 @@ using InputKind = PipelineInputKind;
 
 /** The input kind from the extension (case-insensitive): the ITK image
  * formats are volumes; .xyz/.txt/.pts/.asc, and .ply files without faces,
- * are point clouds; everything else is a mesh. Used by `centerline` and by
- * `render`, so that both read a path the same way. */
+ * are point clouds; everything else is a mesh. Used by `centerline`, by
+ * `render` and by Python's tubevote.centerline(path), so that all read a
+ * path the same way. */
 inline InputKind
 ClassifyInput(const std::string & path)
 {
