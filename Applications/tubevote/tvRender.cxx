@@ -8,6 +8,7 @@
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "tvCenterlineGraphIO.h"
+#include "tvForegroundRule.h"
 #include "tvHeadless.h"
 #include "tvInputError.h"
 #include "tvPointCloudIO.h"
@@ -404,51 +405,36 @@ MeshToPolyData(const TriangleMeshType & mesh)
 vtkSmartPointer<vtkPolyData>
 VolumeToSurface(const RenderImageType & volume, const VolumeSurfaceOptions & o)
 {
-  const auto region = volume.GetLargestPossibleRegion();
-  const bool byThreshold = !std::isnan(o.threshold);
-  const bool byLabel = !o.label.empty();
-  float      label = 0.0f;
-  if (byLabel)
+  // The foreground as the pipeline reads it (tvForegroundRule.h).
+  const bool     byThreshold = !std::isnan(o.threshold);
+  ForegroundRule rule;
+  if (byThreshold)
   {
+    rule.mode = ForegroundRule::Mode::Threshold;
+    rule.threshold = o.threshold;
+    rule.insideBelow = o.insideBelow;
+  }
+  else if (!o.label.empty())
+  {
+    rule.mode = ForegroundRule::Mode::Label;
     try
     {
-      label = std::stof(o.label);
+      rule.label = std::stof(o.label);
     }
     catch (const std::exception &)
     {
       throw InputError("--label: expected a number, got '" + o.label + "'");
     }
   }
-  auto inside = [&](float v) {
-    if (byThreshold)
-      return o.insideBelow ? v < o.threshold : v > o.threshold;
-    if (byLabel)
-      return v == label;
-    return v != 0.0f;
-  };
+  auto inside = [&rule](float v) { return rule.Inside(v); };
   // Bounding box of the foreground.
-  itk::Index<3> lo, hi;
-  lo.Fill(itk::NumericTraits<itk::IndexValueType>::max());
-  hi.Fill(itk::NumericTraits<itk::IndexValueType>::NonpositiveMin());
-  itk::ImageRegionConstIteratorWithIndex<RenderImageType> it(&volume, region);
-  std::size_t                                             count = 0;
-  for (; !it.IsAtEnd(); ++it)
-  {
-    if (inside(it.Get()))
-    {
-      const auto idx = it.GetIndex();
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], idx[k]);
-        hi[k] = std::max(hi[k], idx[k]);
-      }
-      ++count;
-    }
-  }
-  if (count == 0)
+  const auto box = ForegroundBoundingRegion(&volume, rule);
+  if (box.GetNumberOfPixels() == 0)
   {
     throw InputError("the volume has no foreground voxel: nothing to draw");
   }
+  const itk::Index<3> lo = box.GetIndex();
+  const itk::Index<3> hi = box.GetUpperIndex();
   // Copy with one voxel of background around, so the surface is closed.
   int dims[3];
   for (int k = 0; k < 3; ++k)
@@ -463,14 +449,9 @@ VolumeToSurface(const RenderImageType & volume, const VolumeSurfaceOptions & o)
   const float outside = byThreshold ? static_cast<float>(o.threshold + (o.insideBelow ? 1.0 : -1.0) * (1.0 + std::abs(o.threshold)))
                                     : 0.0f;
   values->Fill(outside);
-  for (it.GoToBegin(); !it.IsAtEnd(); ++it)
+  for (itk::ImageRegionConstIteratorWithIndex<RenderImageType> it(&volume, box); !it.IsAtEnd(); ++it)
   {
-    const auto idx = it.GetIndex();
-    bool       in = true;
-    for (int k = 0; k < 3; ++k)
-      in = in && idx[k] >= lo[k] && idx[k] <= hi[k];
-    if (!in)
-      continue;
+    const auto      idx = it.GetIndex();
     const vtkIdType id = (idx[0] - lo[0] + 1) + dims[0] * ((idx[1] - lo[1] + 1) + static_cast<vtkIdType>(dims[1]) * (idx[2] - lo[2] + 1));
     values->SetValue(id, byThreshold ? it.Get() : (inside(it.Get()) ? 1.0f : 0.0f));
   }
