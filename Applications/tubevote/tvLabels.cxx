@@ -15,6 +15,7 @@
 #include "itkImageRegionConstIterator.h"
 #include "tvBranchTableIO.h"
 #include "tvCenterlineGraphIO.h"
+#include "tvForegroundRule.h"
 #include "tvInputError.h"
 #include "tvOutputTransaction.h"
 #include "tvReturnParameters.h"
@@ -62,40 +63,6 @@ ParseReferenceAxis(const std::string & text)
     throw UsageError("--reference-axis must be a non-zero finite vector, got '" + text + "'");
   }
   return axis;
-}
-
-std::vector<int>
-FindLabels(const itk::Image<float, 3> * image)
-{
-  std::set<float>                             values;
-  itk::ImageRegionConstIterator<itk::Image<float, 3>> it(image, image->GetBufferedRegion());
-  for (; !it.IsAtEnd(); ++it)
-  {
-    if (it.Get() != 0.0f)
-      values.insert(it.Get());
-  }
-  std::vector<int> labels;
-  for (const float v : values)
-  {
-    if (!std::isfinite(v) || v != std::round(v))
-    {
-      std::ostringstream s;
-      s << "--label all needs an integer label map, found the value " << v;
-      throw UsageError(s.str());
-    }
-    labels.push_back(static_cast<int>(v));
-  }
-  return labels;
-}
-
-void
-AppendGraph(itk::CenterlineGraph & target, const itk::CenterlineGraph & source)
-{
-  const std::size_t offset = target.GetNumberOfVertices();
-  for (const auto & v : source.GetVertices())
-    target.AddVertex(v);
-  for (const auto & e : source.GetEdges())
-    target.AddEdge(e.first + offset, e.second + offset);
 }
 
 int
@@ -189,7 +156,7 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
     }
     const GraphFileMetadata & labelMeta = run.metadata;
     const auto &              graph = run.graph;
-    AppendGraph(*merged, *graph);
+    merged->Append(*graph);
     if (meta.numericParameters.empty())
       meta = labelMeta;
     for (const auto & p : labelMeta.numericParameters)

@@ -19,16 +19,6 @@ namespace tubevote
 itk::Vector<double, 3>
 ParseReferenceAxis(const std::string & text);
 
-/** The distinct non-zero voxel values of a label map, increasing. Throws
- * UsageError when a value is not an integer. */
-std::vector<int>
-FindLabels(const itk::Image<float, 3> * image);
-
-/** Appends the vertices and edges of `source` to `target` (ids shifted by the
- * number of vertices already in target; Labels kept). */
-void
-AppendGraph(itk::CenterlineGraph & target, const itk::CenterlineGraph & source);
-
 /** `tubevote centerline MAP --label all`: one full run per non-zero label
  * (its own boundary points, r_max, vote, graph and clean-up, so nothing is
  * shared or bridged across labels), each in <output>/label-<L>/; then the

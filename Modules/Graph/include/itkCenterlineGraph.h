@@ -131,6 +131,12 @@ public:
   void
   Graft(const DataObject * data) override;
 
+  /** Appends the vertices and edges of another graph, its ids shifted by
+   * the number of vertices already here (fields, Label included, kept):
+   * the union of disjoint graphs, e.g. one per label of a label map. */
+  void
+  Append(const Self & other);
+
   /** Deep copy of another graph. */
   void
   DeepCopy(const Self * other);

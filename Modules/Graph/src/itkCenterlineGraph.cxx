@@ -168,6 +168,20 @@ CenterlineGraph::Graft(const DataObject * data)
 }
 
 void
+CenterlineGraph::Append(const Self & other)
+{
+  const std::size_t offset = m_Vertices.size();
+  for (const auto & v : other.m_Vertices)
+  {
+    this->AddVertex(v);
+  }
+  for (const auto & e : other.m_Edges)
+  {
+    this->AddEdge(e.first + offset, e.second + offset);
+  }
+}
+
+void
 CenterlineGraph::DeepCopy(const Self * other)
 {
   if (other == nullptr)

@@ -321,3 +321,32 @@ TEST(CenterlineGraph, GraftAndDeepCopy)
   EXPECT_FALSE(grafted->HasEdge(1, 2));
   EXPECT_THROW(grafted->DeepCopy(nullptr), itk::ExceptionObject);
 }
+
+TEST(CenterlineGraph, AppendShiftsTheIdsAndKeepsTheFields)
+{
+  auto a = GraphType::New();
+  auto b = GraphType::New();
+  for (int i = 0; i < 3; ++i)
+  {
+    GraphType::Vertex v;
+    v.Position[0] = i;
+    v.Label = 3;
+    a->AddVertex(v);
+    v.Position[1] = 10.0;
+    v.Radius = 0.5 * (i + 1);
+    v.Label = 7;
+    b->AddVertex(v);
+  }
+  a->AddEdge(0, 1);
+  a->AddEdge(1, 2);
+  b->AddEdge(0, 2);
+  a->Append(*b);
+  ASSERT_EQ(a->GetNumberOfVertices(), 6u);
+  EXPECT_EQ(a->GetNumberOfEdges(), 3u);
+  EXPECT_TRUE(a->HasEdge(3, 5));
+  EXPECT_FALSE(a->HasEdge(2, 3));
+  EXPECT_EQ(a->GetNumberOfComponents(), 3u); // {0,1,2}, {3,5}, {4}
+  EXPECT_EQ(a->GetVertex(5).Label, 7);
+  EXPECT_DOUBLE_EQ(a->GetVertex(5).Radius, 1.5);
+  EXPECT_EQ(a->GetVertex(0).Label, 3);
+}

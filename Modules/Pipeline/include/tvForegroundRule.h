@@ -15,6 +15,7 @@
 #include <limits>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include <cstdint>
 
@@ -171,6 +172,12 @@ CropToForegroundBox(const TImage * image, const ForegroundRule & rule, const std
  * voxel is inside. */
 ForegroundMaskImageType::Pointer
 MakeForegroundMask(const VolumeImageType * volume, const ForegroundRule & rule, const std::string & name);
+
+/** The distinct non-zero voxel values of a label map, increasing: the labels
+ * `--label all` runs one by one. Throws UsageError when a value is not an
+ * integer. */
+std::vector<int>
+FindLabels(const itk::Image<float, 3> * image);
 } // namespace tubevote
 
 #endif

@@ -264,3 +264,21 @@ TEST(Pipeline, BadInputThrowsTheCommandLinesErrors)
     EXPECT_NE(std::string(e.what()).find("not enough memory"), std::string::npos) << e.what();
   }
 }
+
+TEST(ForegroundRule, FindLabelsListsTheNonZeroIntegerValues)
+{
+  using ImageType = itk::Image<float, 3>;
+  auto                  image = ImageType::New();
+  ImageType::RegionType region;
+  region.SetSize({ { 4, 3, 2 } });
+  image->SetRegions(region);
+  image->Allocate(true);
+  image->SetPixel({ { 1, 1, 0 } }, 7.0f);
+  image->SetPixel({ { 2, 1, 1 } }, 3.0f);
+  image->SetPixel({ { 3, 2, 1 } }, 7.0f);
+  EXPECT_EQ(FindLabels(image), (std::vector<int>{ 3, 7 }));
+  image->SetPixel({ { 0, 0, 0 } }, 2.5f);
+  EXPECT_THROW(FindLabels(image), UsageError);
+  image->FillBuffer(0.0f);
+  EXPECT_TRUE(FindLabels(image).empty());
+}
