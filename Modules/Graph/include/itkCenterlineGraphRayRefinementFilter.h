@@ -6,7 +6,7 @@
 #define itkCenterlineGraphRayRefinementFilter_h
 
 #include "itkAccumulationConfidenceImageFilter.h"
-#include "itkCenterlineGraphToCenterlineGraphFilter.h"
+#include "itkCenterlineGraphRayFilter.h"
 #include "itkOrientedPointSet.h"
 #include "itkSimpleDataObjectDecorator.h"
 
@@ -73,46 +73,24 @@ namespace itk
  * \ingroup TubeVoteGraph
  */
 template <typename TPointSet = OrientedPointSet3>
-class ITK_TEMPLATE_EXPORT CenterlineGraphRayRefinementFilter : public CenterlineGraphToCenterlineGraphFilter
+class ITK_TEMPLATE_EXPORT CenterlineGraphRayRefinementFilter : public CenterlineGraphRayFilter<TPointSet>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(CenterlineGraphRayRefinementFilter);
 
   using Self = CenterlineGraphRayRefinementFilter;
-  using Superclass = CenterlineGraphToCenterlineGraphFilter;
+  using Superclass = CenterlineGraphRayFilter<TPointSet>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(CenterlineGraphRayRefinementFilter, CenterlineGraphToCenterlineGraphFilter);
+  itkTypeMacro(CenterlineGraphRayRefinementFilter, CenterlineGraphRayFilter);
 
-  using PointSetType = TPointSet;
-  using RayMaximumContainer = std::vector<RayMaximum, LazyZeroAllocator<RayMaximum>>;
-  using RayMaximumObjectType = SimpleDataObjectDecorator<RayMaximumContainer>;
-
-  /** The oriented points that cast the rays (required). */
-  void
-  SetPointSet(const PointSetType * points)
-  {
-    this->SetNthInput(1, const_cast<PointSetType *>(points));
-  }
-  const PointSetType *
-  GetPointSet() const
-  {
-    return static_cast<const PointSetType *>(this->ProcessObject::GetInput(1));
-  }
-
-  /** One RayMaximum per point (required). */
-  void
-  SetRayMaxima(const RayMaximumObjectType * maxima)
-  {
-    this->SetNthInput(2, const_cast<RayMaximumObjectType *>(maxima));
-  }
-  const RayMaximumObjectType *
-  GetRayMaxima() const
-  {
-    return static_cast<const RayMaximumObjectType *>(this->ProcessObject::GetInput(2));
-  }
+  using typename Superclass::PointSetType;
+  using typename Superclass::RayMaximumContainer;
+  using typename Superclass::RayMaximumObjectType;
+  using GraphType = CenterlineGraph;
+  using VertexIdType = GraphType::VertexIdType;
 
   /** Voxel size of the vote, mm; the scale of the automatic distances.
    * Default 0 (unset). */
@@ -181,20 +159,14 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  using PointDataContainerType = typename PointSetType::PointDataContainer;
-  /** The owner of a ray that no vertex captures. */
-  static constexpr std::size_t NoVertex = std::numeric_limits<std::size_t>::max();
+  using typename Superclass::PointDataContainerType;
+  using Superclass::NoVertex;
   struct RayGroups;
   struct Displacements;
   struct BranchFrame;
 
   // The steps of GenerateData, in order.
-  /** Throws unless the points have normals and one ray maximum each: known only once upstream has run. */
-  void
-  CheckInputContents(const PointSetType * points) const;
-  /** The nearest vertex of each ray's maximum, NoVertex beyond the capture distance: which rays see which vertex. */
-  std::vector<std::size_t>
-  AssignRaysToVertices(const PointSetType * points, const GraphType::VertexContainer & vertices, double capture) const;
+  // CheckInputContents, then AssignRaysToVertices (CenterlineGraphRayFilter), then:
   /** The rays of each vertex, in ray order (a counting sort), so that each vertex's sums run in a fixed order. */
   static RayGroups
   GroupRaysByVertex(const std::vector<std::size_t> & owner, std::size_t numberOfVertices);
@@ -214,9 +186,6 @@ private:
   ApplyDisplacements(const Displacements & displacements, GraphType * output);
 
   // Helpers of the steps.
-  /** The unit direction of ray i; {0, 0, 0} for a zero or non-finite normal, which casts no ray. */
-  static std::array<double, 3>
-  UnitNormal(const PointDataContainerType * normals, SizeValueType i);
   /** The branch frame from neighbour a to b; false when they coincide (no tangent). */
   static bool
   MakeBranchFrame(const GraphType::PointType & a, const GraphType::PointType & b, BranchFrame & frame);

@@ -5,10 +5,7 @@
 #ifndef itkCenterlineGraphSheetPruningFilter_h
 #define itkCenterlineGraphSheetPruningFilter_h
 
-#include "itkAccumulationConfidenceImageFilter.h"
-#include "itkCenterlineGraphToCenterlineGraphFilter.h"
-#include "itkOrientedPointSet.h"
-#include "itkSimpleDataObjectDecorator.h"
+#include "itkCenterlineGraphRayFilter.h"
 
 namespace itk
 {
@@ -41,9 +38,8 @@ namespace itk
  * their ends.
  *
  * Inputs: the graph (SetInput), the oriented points that cast the rays
- * (SetPointSet) and their maxima (SetRayMaxima, output 3 of
- * AccumulationConfidenceImageFilter: ray i's maximum lies at
- * o_i + Distance_i n_i). A ray is given to the vertex nearest to its
+ * (SetPointSet) and their maxima (SetRayMaxima), as for every
+ * CenterlineGraphRayFilter. A ray is given to the vertex nearest to its
  * maximum when that lies within 1.5 x GridStep.
  *
  * Parameters (mm where they are lengths): GridStep, the vote's voxel size
@@ -58,45 +54,22 @@ namespace itk
  * \ingroup TubeVoteGraph
  */
 template <typename TPointSet = OrientedPointSet3>
-class ITK_TEMPLATE_EXPORT CenterlineGraphSheetPruningFilter : public CenterlineGraphToCenterlineGraphFilter
+class ITK_TEMPLATE_EXPORT CenterlineGraphSheetPruningFilter : public CenterlineGraphRayFilter<TPointSet>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(CenterlineGraphSheetPruningFilter);
 
   using Self = CenterlineGraphSheetPruningFilter;
-  using Superclass = CenterlineGraphToCenterlineGraphFilter;
+  using Superclass = CenterlineGraphRayFilter<TPointSet>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
   itkNewMacro(Self);
-  itkTypeMacro(CenterlineGraphSheetPruningFilter, CenterlineGraphToCenterlineGraphFilter);
+  itkTypeMacro(CenterlineGraphSheetPruningFilter, CenterlineGraphRayFilter);
 
-  using PointSetType = TPointSet;
-  using RayMaximumContainer = std::vector<RayMaximum, LazyZeroAllocator<RayMaximum>>;
-  using RayMaximumObjectType = SimpleDataObjectDecorator<RayMaximumContainer>;
-
-  /** The oriented points that cast the rays (required). */
-  void
-  SetPointSet(const PointSetType * points)
-  {
-    this->SetNthInput(1, const_cast<PointSetType *>(points));
-  }
-  const PointSetType *
-  GetPointSet() const
-  {
-    return static_cast<const PointSetType *>(this->ProcessObject::GetInput(1));
-  }
-
-  /** One RayMaximum per point (required). */
-  void
-  SetRayMaxima(const RayMaximumObjectType * maxima)
-  {
-    this->SetNthInput(2, const_cast<RayMaximumObjectType *>(maxima));
-  }
-  const RayMaximumObjectType *
-  GetRayMaxima() const
-  {
-    return static_cast<const RayMaximumObjectType *>(this->ProcessObject::GetInput(2));
-  }
+  using typename Superclass::PointSetType;
+  using typename Superclass::RayMaximumContainer;
+  using typename Superclass::RayMaximumObjectType;
+  using GraphType = CenterlineGraph;
 
   /** Voxel size of the vote, mm (required, > 0). Default 0 (unset). */
   itkSetMacro(GridStep, double);

@@ -20,10 +20,7 @@
 namespace itk
 {
 template <typename TPointSet>
-CenterlineGraphSheetPruningFilter<TPointSet>::CenterlineGraphSheetPruningFilter()
-{
-  this->SetNumberOfRequiredInputs(3);
-}
+CenterlineGraphSheetPruningFilter<TPointSet>::CenterlineGraphSheetPruningFilter() = default;
 
 template <typename TPointSet>
 void
@@ -61,57 +58,12 @@ std::vector<double>
 CenterlineGraphSheetPruningFilter<TPointSet>::ComputeVoteSpread(const CenterlineGraph & graph) const
 {
   const PointSetType * points = this->GetPointSet();
-  const auto &         maxima = this->GetRayMaxima()->Get();
   const auto &         vertices = graph.GetVertices();
   const std::size_t    numberOfVertices = vertices.size();
   const SizeValueType  numberOfRays = points->GetNumberOfPoints();
 
-  std::vector<double> coordinates(3 * numberOfVertices);
-  for (std::size_t v = 0; v < numberOfVertices; ++v)
-  {
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      coordinates[3 * v + k] = vertices[v].Position[k];
-    }
-  }
-  TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &coordinates };
-  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  tree.buildIndex();
-
-  // The vertex nearest to each ray's maximum, if within 1.5 grid steps (each
-  // ray writes its own slot).
-  constexpr std::size_t    none = std::numeric_limits<std::size_t>::max();
-  const double             capture = 1.5 * m_GridStep;
-  std::vector<std::size_t> owner(numberOfRays, none);
-  const auto *             coords = points->GetPoints();
-  const auto *             normals = points->GetPointData();
-  MultiThreaderBase *      threader = this->GetMultiThreader();
-  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  threader->ParallelizeArray(
-    0,
-    numberOfRays,
-    [&](SizeValueType i) {
-      const RayMaximum & m = maxima[i];
-      const auto &       nv = normals->ElementAt(i);
-      const double       norm = nv.GetNorm();
-      if (m.Offset < 0 || !(m.Distance >= 0.0f) || !(norm > 0.0) || !std::isfinite(norm))
-      {
-        return;
-      }
-      const auto & p = coords->ElementAt(i);
-      double       query[3];
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        query[k] = static_cast<double>(p[k]) + static_cast<double>(m.Distance) * nv[k] / norm;
-      }
-      std::size_t nearest = 0;
-      double      d2 = 0.0;
-      if (tree.knnSearch(query, 1, &nearest, &d2) == 1 && d2 <= capture * capture)
-      {
-        owner[i] = nearest;
-      }
-    },
-    nullptr);
+  const std::vector<std::size_t> owner = this->AssignRaysToVertices(points, vertices, 1.5 * m_GridStep);
+  const auto *                   normals = points->GetPointData();
 
   // Sum n n^T per vertex in ray order (serial: the sums do not depend on the
   // threads), then lambda_2 / lambda_1.
@@ -126,17 +78,16 @@ CenterlineGraphSheetPruningFilter<TPointSet>::ComputeVoteSpread(const Centerline
   for (SizeValueType i = 0; i < numberOfRays; ++i)
   {
     const std::size_t v = owner[i];
-    if (v == none)
+    if (v == Superclass::NoVertex)
     {
       continue;
     }
-    const auto & nv = normals->ElementAt(i);
-    const double norm = nv.GetNorm();
+    const auto n = Superclass::UnitNormal(normals, i);
     for (unsigned int r = 0; r < 3; ++r)
     {
       for (unsigned int c = 0; c < 3; ++c)
       {
-        tensor[v](r, c) += nv[r] * nv[c] / (norm * norm);
+        tensor[v](r, c) += n[r] * n[c];
       }
     }
     ++count[v];
@@ -206,24 +157,8 @@ void
 CenterlineGraphSheetPruningFilter<TPointSet>::GenerateData()
 {
   const PointSetType * points = this->GetPointSet();
-  // The inputs' contents are known only once the upstream filters have run
-  // (VerifyPreconditions comes before), so they are checked here.
-  if (points->GetPoints() == nullptr)
-  {
-    itkExceptionMacro("The oriented point set has no points container.");
-  }
+  this->CheckInputContents(points);
   const SizeValueType n = points->GetNumberOfPoints();
-  if (n > 0 && (points->GetPointData() == nullptr || points->GetPointData()->Size() != n))
-  {
-    itkExceptionMacro("The point set has " << n << " points but "
-                                           << (points->GetPointData() ? points->GetPointData()->Size() : 0)
-                                           << " normals.");
-  }
-  if (this->GetRayMaxima()->Get().size() != n)
-  {
-    itkExceptionMacro("The ray maxima must hold one entry per point (" << n << "), got "
-                                                                       << this->GetRayMaxima()->Get().size() << ".");
-  }
   this->CopyInputToOutput();
   GraphType *       output = this->GetOutput();
   const std::size_t numberOfVertices = output->GetNumberOfVertices();
