@@ -53,7 +53,9 @@ CenterlineGraphForegroundCenteringFilter<TMaskImage>::GenerateData()
   const double                     h = *std::max_element(spacing.Begin(), spacing.End());
 
   std::vector<PointType> moved(vertices.size());
-  std::vector<bool>      isMoved(vertices.size(), false);
+  // Written from the worker threads: bytes, not std::vector<bool>'s bits
+  // (two threads setting bits of one word lose one of the writes).
+  std::vector<unsigned char> isMoved(vertices.size(), 0);
   auto centre = [&](SizeValueType index) {
     const IdType v = index;
     const double r = vertices[v].Radius;
@@ -114,7 +116,7 @@ CenterlineGraphForegroundCenteringFilter<TMaskImage>::GenerateData()
       move *= largest / length;
     }
     moved[v] = p + move;
-    isMoved[v] = true;
+    isMoved[v] = 1;
   };
   auto threader = MultiThreaderBase::New();
   threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
