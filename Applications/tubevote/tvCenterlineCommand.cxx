@@ -18,6 +18,7 @@
 #include "tvInputError.h"
 #include "tvInputKind.h"
 #include "tvInterrupt.h"
+#include "tvIsotropicResampling.h"
 #include "tvLabels.h"
 #include "tvMapOnGridWriter.h"
 #include "tvMemoryBudget.h"
@@ -135,6 +136,7 @@ ToPipelineParameters(const CenterlineOptions & o, const itk::Vector<double, 3> &
   p.minLength = o.minLength;
   p.referenceAxis = referenceAxis;
   p.sigma = o.sigma;
+  p.nativeGrid = o.nativeGrid;
   p.threads = o.threads;
   p.memoryBudget = budget;
   p.keepMaps = false; // the map writer holds the maps it writes (PipelineMapsEvent)
@@ -284,6 +286,9 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--inside", o.inside, "With --threshold: inside is below or above the threshold (default below)")
     ->check(CLI::IsMember({ "below", "above" }));
   c.add_option("--sigma", o.sigma, "Volumes: Gaussian sigma of the gradient normals, mm (default one voxel diagonal)");
+  c.add_flag("--native-grid,--nativeGrid", o.nativeGrid,
+             "Volumes: vote on an anisotropic grid as it is (default: resample it to its finest spacing first; the "
+             "maps then lie on that grid)");
   c.add_option("--threads", o.threads, "Number of threads (default: all cores)");
   c.add_option("--max-memory", o.maxMemory, "Memory budget, e.g. 8G or 512M (default 3/4 of physical memory)");
   c.add_flag("--quiet,-q", o.quiet, "No progress and no summary");
@@ -424,12 +429,16 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
     steps.End();
   }
 
-  // Maps of a volume lie on the input grid, so that they overlay it; meshes
+  // Maps of a volume cover the whole input, so that they overlay it: on its
+  // grid, or on its isotropic counterpart where an anisotropic volume voted
+  // (VoteGrid); the branch label map labels the input's own voxels. Meshes
   // and clouds: the map's own grid (tvMapOnGridWriter.h). A map asked for
   // in a format other than NRRD costs a zero image of the whole grid.
-  const itk::ImageBase<3> * mapGrid = kind == InputKind::Volume ? in.grid.GetPointer() : nullptr;
+  const VolumeImageType::Pointer voteGrid = VoteGrid(in, parameters);
+  const itk::ImageBase<3> *      mapGrid = voteGrid.GetPointer();
   parameters.extraPeakBytes =
-    MapOnGridPeakBytes(mapGrid, { o.outputAccumulation, o.outputConfidence, o.outputRadius, o.labelmapOut });
+    std::max(MapOnGridPeakBytes(mapGrid, { o.outputAccumulation, o.outputConfidence, o.outputRadius }),
+             MapOnGridPeakBytes(in.grid.GetPointer(), { o.labelmapOut }));
 
   Outputs out(outputDir);
   // `nonzero`: where the map can be nonzero, if known (the voted region).
@@ -509,7 +518,7 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   {
     // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
-    writeMap(labels.GetPointer(), out.Path("", o.labelmapOut));
+    WriteMapOnGrid(labels.GetPointer(), in.grid.GetPointer(), out.Path("", o.labelmapOut));
   }
   if (!mapsTask.valid())
     throw std::logic_error("the maps were not written: the confidence filter did not run");

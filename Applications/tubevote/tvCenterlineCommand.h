@@ -47,6 +47,7 @@ struct CenterlineOptions
   double      threshold{ std::numeric_limits<double>::quiet_NaN() };
   std::string inside{ "below" };
   double      sigma{ 0.0 };
+  bool        nativeGrid{ false };
   unsigned    threads{ 0 };
   std::string maxMemory;
   bool        quiet{ false };

@@ -135,14 +135,14 @@ SlicerModuleDescription()
     <image fileExtensions=".nrrd">
       <name>outputConfidence</name>
       <longflag>outputConfidence</longflag>
-      <description><![CDATA[Confidence in [0, 1] on the input grid.]]></description>
+      <description><![CDATA[Confidence in [0, 1] over the input volume (on its grid; an anisotropic grid at its finest spacing).]]></description>
       <label>Confidence map</label>
       <channel>output</channel>
     </image>
     <image fileExtensions=".nrrd">
       <name>outputRadius</name>
       <longflag>outputRadius</longflag>
-      <description><![CDATA[Radius estimate in mm on the input grid.]]></description>
+      <description><![CDATA[Radius estimate in mm over the input volume (on its grid; an anisotropic grid at its finest spacing).]]></description>
       <label>Radius map</label>
       <channel>output</channel>
     </image>

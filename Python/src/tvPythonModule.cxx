@@ -15,6 +15,7 @@
 #include "tvInputKind.h"
 #include "tvMemoryBudget.h"
 #include "tvInputError.h"
+#include "tvIsotropicResampling.h"
 #include "tvMeshIO.h"
 #include "tvOutputTransaction.h"
 #include "tvPipeline.h"
@@ -180,6 +181,8 @@ ToParameters(const py::dict & d)
   if (d.contains("inside"))
     p.insideBelow = d["inside"].cast<std::string>() == "below";
   p.sigma = Number(d, "sigma", p.sigma);
+  if (d.contains("native_grid"))
+    p.nativeGrid = d["native_grid"].cast<bool>();
   if (d.contains("threads"))
     p.threads = d["threads"].cast<unsigned>();
   p.memoryBudget = Number(d, "max_memory", p.memoryBudget);
@@ -713,9 +716,9 @@ Write(const Run & run, const std::string & folder, const std::string & inputName
       paths.components = tx.TemporaryPath("components.csv");
       if (maps)
       {
-        const itk::ImageBase<3> * grid = run.input.kind == PipelineInputKind::Volume
-                                           ? static_cast<const itk::ImageBase<3> *>(run.input.grid.GetPointer())
-                                           : nullptr;
+        // A volume's maps lie on the grid it voted on (tvIsotropicResampling.h).
+        const VolumeImageType::Pointer voteGrid = VoteGrid(run.input, run.parameters);
+        const itk::ImageBase<3> *      grid = voteGrid.GetPointer();
         WriteRunMaps(run.result.maps, grid, tx.TemporaryPath("accumulation.nrrd"),
                      tx.TemporaryPath("confidence.nrrd"), tx.TemporaryPath("radius.nrrd"));
       }

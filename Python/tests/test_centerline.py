@@ -93,6 +93,25 @@ def test_zyx_indexing_spacing_origin_direction():
     assert c.accumulation.ndim == 3
 
 
+def test_anisotropic_volume_votes_at_its_finest_spacing():
+    # The same x-axis tube on a 0.5 x 0.5 x 1 mm grid: resampled to 0.5 mm before the vote (the
+    # maps lie there, over the same extent), or voted as it is with native_grid=True.
+    z, y, x = np.mgrid[0:16, 0:30, 0:60]
+    mask = (((y - 15) ** 2 * 0.25 + (z - 8) ** 2 <= 4.0) & (x >= 5) & (x < 55)).astype(np.uint8)
+    spacing = (0.5, 0.5, 1.0)
+    c = tubevote.centerline(mask, spacing=spacing)
+    native = tubevote.centerline(mask, spacing=spacing, native_grid=True)
+    assert c.summary["grid_step"] == 0.5 and native.summary["grid_step"] == 1.0
+    np.testing.assert_allclose(c.map_spacing, (0.5, 0.5, 0.5))
+    np.testing.assert_allclose(native.map_spacing, spacing)
+    assert any("resampled" in note for note in c.summary["notes"])
+    # The axis: x from 2.5 to 27 mm at y = 7.5, z = 8 mm; radius 2 mm.
+    for run in (c, native):
+        d = segment_distance(run.vertices, (2.5, 7.5, 8.0), (27.0, 7.5, 8.0))
+        assert d.max() < 0.5
+    assert abs(np.median(c.radii) - 2.0) < 0.2 * 2.0
+
+
 def test_non_contiguous_array_is_accepted():
     mask = cylinder_mask()
     reference = tubevote.centerline(mask)

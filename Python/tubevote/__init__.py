@@ -35,7 +35,7 @@ _PARAMETERS = (
     "rmax", "grid_step", "confidence_threshold", "min_accumulation", "orientation", "normal_smoothing",
     "sample_spacing", "dilation", "geodesic_interval", "start_rule", "cleanup", "refine", "spur_length",
     "bridge_gap", "bridge_angle", "min_length", "reference_axis", "label", "threshold", "inside", "sigma",
-    "threads", "max_memory", "maps",
+    "native_grid", "threads", "max_memory", "maps",
 )
 _UNITS = {"": 1, "b": 1, "k": 1024, "kb": 1024, "kib": 1024, "m": 1024 ** 2, "mb": 1024 ** 2, "mib": 1024 ** 2,
           "g": 1024 ** 3, "gb": 1024 ** 3, "gib": 1024 ** 3, "t": 1024 ** 4, "tb": 1024 ** 4, "tib": 1024 ** 4}
@@ -76,7 +76,7 @@ def _parameters(params, maps_default=True):
             if isinstance(value, str):
                 value = [float(v) for v in value.split(",")]
             value = [float(v) for v in value]
-        elif name in ("cleanup", "refine", "maps"):
+        elif name in ("cleanup", "refine", "maps", "native_grid"):
             value = bool(value)
         elif name in ("min_accumulation", "threads"):
             if int(value) < 0:

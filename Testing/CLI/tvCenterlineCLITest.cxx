@@ -850,10 +850,13 @@ namespace
  * tubevote with the defaults (--threads as given) and scores the graph. */
 tubevote::testing::TreeMetrics
 RunVesselTree(const TubeTree & tree, double noise, const fs::path & dir, const std::string & threads = "2",
-              itk::CenterlineGraph::Pointer * graph = nullptr)
+              itk::CenterlineGraph::Pointer * graph = nullptr,
+              const itk::Vector<double, 3> & spacing = itk::Vector<double, 3>(0.5),
+              const itk::Matrix<double, 3, 3> & direction = itk::Matrix<double, 3, 3>::GetIdentity(),
+              const std::vector<std::string> & extraArguments = {})
 {
   namespace tvt = tubevote::testing;
-  auto mask = tvt::Voxelize(tree, itk::Vector<double, 3>(0.5));
+  auto mask = tvt::Voxelize(tree, spacing, direction);
   if (noise > 0.0)
     mask = tvt::AddBoundaryNoise(mask, noise, 7);
   const fs::path input = dir / "tree.nrrd";
@@ -862,7 +865,9 @@ RunVesselTree(const TubeTree & tree, double noise, const fs::path & dir, const s
   writer->SetFileName(input.string());
   writer->Update();
   const fs::path out = dir / "out";
-  GoodRun        g = RunGood(input.string(), out, { "--quiet", "--threads", threads });
+  std::vector<std::string> arguments{ "--quiet", "--threads", threads };
+  arguments.insert(arguments.end(), extraArguments.begin(), extraArguments.end());
+  GoodRun g = RunGood(input.string(), out, arguments);
   if (graph != nullptr)
     *graph = g.graph;
   const auto json = nlohmann::json::parse(ReadBytes(out / "centerline.json"));
@@ -986,6 +991,36 @@ TEST(VesselTreeCLI, MurrayTreeDoesNotDependOnTheThreads)
   for (std::size_t v = 0; v < one->GetNumberOfVertices(); ++v)
     EXPECT_EQ(one->GetVertex(v).Position, two->GetVertex(v).Position);
   EXPECT_EQ(one->GetEdges(), two->GetEdges());
+}
+
+// An anisotropic, rotated grid (0.5 x 0.5 x 0.7 mm, the direction of
+// tvTreeBench --rotate) is resampled to 0.5 mm before the vote
+// (tvIsotropicResampling.h): the tree comes out as on an isotropic mask.
+// Voted on its own grid (--native-grid) the dilation, slab and spur limits
+// follow the 0.7 mm axis and the thin branches drift off.
+TEST(VesselTreeCLI, AnisotropicRotatedMurrayTreeIsResampledToOneAccurateTree)
+{
+  const TubeTree                  tree = SmallMurrayTree(11);
+  itk::Vector<double, 3>          spacing(0.5);
+  spacing[2] = 0.7;
+  const itk::Matrix<double, 3, 3> direction = tubevote::testing::MakeRotation(0.3, -0.4, 0.5);
+  itk::CenterlineGraph::Pointer   graph;
+  const fs::path                  dir = FreshDir("aniso");
+  const auto resampled = RunVesselTree(tree, 0.0, dir, "2", &graph, spacing, direction);
+  const auto native = RunVesselTree(tree, 0.0, FreshDir("native"), "2", nullptr, spacing, direction, { "--native-grid" });
+  SCOPED_TRACE("resampled: " + tubevote::testing::FormatTreeMetrics(resampled));
+  SCOPED_TRACE("native: " + tubevote::testing::FormatTreeMetrics(native));
+  EXPECT_GE(resampled.F1, 0.94);
+  EXPECT_GE(resampled.ClassRecall[0], 0.90);
+  EXPECT_GE(resampled.ClassRecall[2], 0.97);
+  EXPECT_EQ(resampled.Components, 1u);
+  EXPECT_LE(std::abs(static_cast<double>(resampled.Junctions) - static_cast<double>(resampled.TruthJunctions)), 2.0);
+  EXPECT_LE(std::abs(static_cast<double>(resampled.Endpoints) - static_cast<double>(resampled.TruthEndpoints)), 2.0);
+  EXPECT_GT(resampled.F1, native.F1 + 0.02);
+  // The run says so, and votes on the 0.5 mm grid.
+  ASSERT_TRUE(graph);
+  const auto json = nlohmann::json::parse(ReadBytes(dir / "out" / "centerline.json"));
+  EXPECT_DOUBLE_EQ(json["parameters"]["gridStep"].get<double>(), 0.5);
 }
 
 TEST(VesselTreeCLI, ArteryBesideVeinStayTwoTrees)

@@ -3,7 +3,8 @@
  *  on the real binary: voxelized phantoms on anisotropic (0.4, 0.5, 0.7 mm),
  *  rotated, shifted grids in .nrrd / .nii.gz / .mha, no --rmax (automatic
  *  estimate). The graph is checked in physical space against the phantom
- *  moved to where the image puts it; every map must overlay the input.
+ *  moved to where the image puts it; every map must cover the input (on its
+ *  isotropic counterpart: an anisotropic volume votes at its finest spacing).
  *  Also --label on a two-label map, --threshold/--inside on a float level
  *  set, and --labelmap-out.
  *=========================================================================*/
@@ -17,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -171,10 +173,35 @@ ExpectMatches(const itk::CenterlineGraph & graph, const TubeTree & truth, const 
   EXPECT_EQ(m.NumberOfComponents, topology.Components) << what << ": " << m;
 }
 
+/** The grid the maps of an anisotropic input lie on: its origin and
+ * direction, its finest spacing, as many of those voxels as fit in its
+ * extent (tvIsotropicResampling.h). Never allocated. */
+template <typename TImage>
+FloatImage::Pointer
+IsotropicCounterpart(const TImage * input)
+{
+  const auto & s = input->GetSpacing();
+  const double h = std::min({ s[0], s[1], s[2] });
+  auto         grid = FloatImage::New();
+  grid->CopyInformation(input);
+  FloatImage::SpacingType spacing;
+  spacing.Fill(h);
+  grid->SetSpacing(spacing);
+  itk::Size<3> size;
+  for (unsigned k = 0; k < 3; ++k)
+    size[k] = static_cast<itk::SizeValueType>(
+                std::floor(static_cast<double>(input->GetLargestPossibleRegion().GetSize()[k] - 1) * s[k] / h + 1e-6)) +
+              1;
+  grid->SetRegions(itk::ImageRegion<3>(input->GetLargestPossibleRegion().GetIndex(), size));
+  return grid;
+}
+
+/** The maps cover the input: its extent, origin and direction, on its
+ * isotropic counterpart (an anisotropic volume votes there). */
 void
 ExpectMapsOverlayInput(const fs::path & input, const fs::path & out)
 {
-  const auto reference = ReadImage<FloatImage>(input);
+  const auto reference = IsotropicCounterpart(ReadImage<FloatImage>(input).GetPointer());
   for (const char * map : { "accumulation.nrrd", "confidence.nrrd", "radius.nrrd" })
   {
     ASSERT_TRUE(fs::exists(out / map)) << map;
@@ -326,10 +353,13 @@ TEST(VolumePath, MapsInOtherFormatsMatchTheNrrdMaps)
                               "--labelmap-out", labels.string() },
                             dir);
   ASSERT_EQ(r.command.exitCode, 0) << r.command.err;
-  auto expectSame = [&](const fs::path & nrrd, const fs::path & other) {
+  // The vote maps lie on the input's isotropic counterpart, the branch
+  // labels on the input's own voxels.
+  const auto isotropic = IsotropicCounterpart(mask.GetPointer());
+  auto       expectSame = [&](const fs::path & nrrd, const fs::path & other, const itk::ImageBase<3> * grid) {
     const auto a = ReadImage<FloatImage>(nrrd), b = ReadImage<FloatImage>(other);
     ASSERT_TRUE(SameGrid(a.GetPointer(), b.GetPointer())) << nrrd << " vs " << other;
-    ASSERT_TRUE(SameGrid(a.GetPointer(), mask.GetPointer())) << nrrd;
+    ASSERT_TRUE(SameGrid(a.GetPointer(), grid)) << nrrd;
     std::size_t differ = 0, nonzero = 0;
     itk::ImageRegionConstIterator<FloatImage> ia(a, a->GetLargestPossibleRegion()), ib(b, b->GetLargestPossibleRegion());
     for (; !ia.IsAtEnd(); ++ia, ++ib)
@@ -340,13 +370,13 @@ TEST(VolumePath, MapsInOtherFormatsMatchTheNrrdMaps)
     EXPECT_EQ(differ, 0u) << nrrd << " vs " << other;
     EXPECT_GT(nonzero, 20u) << nrrd;
   };
-  expectSame(r.out / "confidence.nrrd", confidence);
-  expectSame(r.out / "radius.nrrd", radius);
+  expectSame(r.out / "confidence.nrrd", confidence, isotropic.GetPointer());
+  expectSame(r.out / "radius.nrrd", radius, isotropic.GetPointer());
   // The label map in NRRD: the same labels as the NIfTI one.
   const fs::path labelsNrrd = dir / "labels.nrrd";
   const auto     again = Centerline(input, { "--labelmap-out", labelsNrrd.string() }, dir);
   ASSERT_EQ(again.command.exitCode, 0) << again.command.err;
-  expectSame(labelsNrrd, labels);
+  expectSame(labelsNrrd, labels, mask.GetPointer());
 }
 
 TEST(VolumePath, BranchLabelMapOnTheYBranch)

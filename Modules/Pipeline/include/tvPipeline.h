@@ -88,6 +88,7 @@ struct PipelineParameters
   double threshold{ std::numeric_limits<double>::quiet_NaN() }; ///< --threshold (volumes); NaN: none
   bool   insideBelow{ true };  ///< --inside below|above, with a threshold
   double sigma{ 0.0 };         ///< --sigma (volumes): gradient sigma; 0: one voxel diagonal
+  bool   nativeGrid{ false };  ///< --native-grid (volumes): vote on an anisotropic grid as it is; off: resample to its finest spacing (tvIsotropicResampling.h)
   unsigned threads{ 0 };       ///< --threads; 0: ITK's global default. > 0: ITK's global thread counts for the run, restored after it
   double memoryBudget{ 0.0 };  ///< --max-memory, bytes; 0: DefaultMemoryBudget()
   double extraPeakBytes{ 0.0 }; ///< bytes the caller adds at the peak (the CLI: a map pasted into the full grid)

@@ -5,6 +5,7 @@
  *  RunPipeline: the one run that every front end calls (tvPipeline.h).
  *=========================================================================*/
 #include "tvPipeline.h"
+#include "tvIsotropicResampling.h"
 
 #include "itkMultiThreaderBase.h"
 #include "itkNormalOrientationVoteFilter.h"
@@ -318,11 +319,26 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
       throw InputError(input.name, "no point cloud given");
     in = CloudToPoints(input, p, steps);
   }
-  else
+  // A volume on an anisotropic grid votes on its isotropic counterpart.
+  PipelineInput resampled;
+  const PipelineInput & volume = kind == PipelineInputKind::Volume ? resampled : input;
+  if (kind == PipelineInputKind::Volume)
   {
     if (!input.volume || !input.grid)
       throw InputError(input.name, "no volume given");
-    in = VolumeToPoints(input, p, steps);
+    const VolumeImageType::Pointer grid = VoteGrid(input, p);
+    if (grid != input.grid)
+    {
+      steps.Begin("resample to isotropic");
+      resampled = ResampleVolumeInput(input, MakeForegroundRule(p), *grid, budget);
+      steps.End();
+      in = VolumeToPoints(resampled, ResampledVolumeParameters(p), steps);
+    }
+    else
+    {
+      resampled = input;
+      in = VolumeToPoints(input, p, steps);
+    }
   }
 
   // Defaults that need the input.
@@ -334,8 +350,8 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   double h = p.gridStep > 0.0 ? p.gridStep : in.gridStep;
   if (kind == PipelineInputKind::Volume)
   {
-    // Volumes vote on their own grid.
-    const auto & spacing = input.volume->GetSpacing();
+    // Volumes vote on their own grid (isotropic by now, unless nativeGrid).
+    const auto & spacing = volume.volume->GetSpacing();
     h = std::max({ spacing[0], spacing[1], spacing[2] });
   }
   if (!(h > 0.0) || !std::isfinite(h))
@@ -399,7 +415,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   if (kind == PipelineInputKind::Volume)
   {
     estimatedPeak =
-      SetVolumeGrid(accumulation, input.grid, points, rmax, h, dilationDistance, p.extraPeakBytes, budget);
+      SetVolumeGrid(accumulation, volume.grid, points, rmax, h, dilationDistance, p.extraPeakBytes, budget);
   }
   else
   {
