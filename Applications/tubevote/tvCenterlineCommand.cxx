@@ -594,6 +594,10 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
           << (summary.meshInsideMask ? "surface's inside" : "mask") << ", " << summary.recoveredBranches
           << " missed branches traced from the uncovered surface\n";
       }
+      else if (summary.surfaceBridges > 0)
+      {
+        s << "  surface:     " << summary.surfaceBridges << " components joined: one piece of the surface votes for them\n";
+      }
     }
     if (!o.noRefine)
     {

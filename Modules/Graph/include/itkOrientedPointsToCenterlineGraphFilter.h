@@ -14,6 +14,7 @@
 #include "itkCenterlineGraphJunctionPlacementFilter.h"
 #include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkCenterlineGraphSheetPruningFilter.h"
+#include "itkCenterlineGraphSurfaceBridgingFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkNormalAccumulationImageFilter.h"
 #include "itkProcessObject.h"
@@ -30,7 +31,10 @@ namespace itk
  * default): CenterlineGraphSheetPruningFilter (the waist where two tubes
  * touch) -> [CenterlineGraphForegroundBridgingFilter] ->
  * CenterlineGraphCleanupFilter -> [CenterlineGraphEndpointExtensionFilter ->
- * CenterlineGraphBranchRecoveryFilter];
+ * CenterlineGraphBranchRecoveryFilter], or without a mask
+ * CenterlineGraphSurfaceBridgingFilter (components that one connected piece
+ * of the surface votes for are joined; it joins nothing unless given the
+ * points' surface labels through GetSurfaceBridgingFilter());
  * CenterlineGraphRayRefinementFilter (when Refinement is on, the default;
  * its GridStep is set from the accumulation grid); and, with Cleanup,
  * [CenterlineGraphForegroundCenteringFilter] ->
@@ -85,6 +89,7 @@ public:
   using CleanupFilterType = CenterlineGraphCleanupFilter;
   using RefinementFilterType = CenterlineGraphRayRefinementFilter<TPointSet>;
   using SheetPruningFilterType = CenterlineGraphSheetPruningFilter<TPointSet>;
+  using SurfaceBridgingFilterType = CenterlineGraphSurfaceBridgingFilter<TPointSet>;
   using GraphType = CenterlineGraph;
   using RayMaximumObjectType = typename ConfidenceFilterType::RayMaximumObjectType;
 
@@ -182,6 +187,11 @@ public:
   {
     return m_SheetPruningFilter;
   }
+  SurfaceBridgingFilterType *
+  GetSurfaceBridgingFilter()
+  {
+    return m_SurfaceBridgingFilter;
+  }
   CleanupFilterType *
   GetCleanupFilter()
   {
@@ -247,6 +257,7 @@ private:
   typename SheetPruningFilterType::Pointer m_SheetPruningFilter{ SheetPruningFilterType::New() };
   typename ForegroundBridgingFilterType::Pointer m_ForegroundBridgingFilter{ ForegroundBridgingFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
+  typename SurfaceBridgingFilterType::Pointer m_SurfaceBridgingFilter{ SurfaceBridgingFilterType::New() };
   typename EndpointExtensionFilterType::Pointer m_EndpointExtensionFilter{ EndpointExtensionFilterType::New() };
   typename BranchRecoveryFilterType::Pointer m_BranchRecoveryFilter{ BranchRecoveryFilterType::New() };
   typename ForegroundCenteringFilterType::Pointer m_ForegroundCenteringFilter{ ForegroundCenteringFilterType::New() };

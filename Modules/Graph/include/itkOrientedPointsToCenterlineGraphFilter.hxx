@@ -77,6 +77,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_SheetPruningFilter->GetMTime());
   t = std::max(t, m_ForegroundBridgingFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
+  t = std::max(t, m_SurfaceBridgingFilter->GetMTime());
   t = std::max(t, m_EndpointExtensionFilter->GetMTime());
   t = std::max(t, m_BranchRecoveryFilter->GetMTime());
   t = std::max(t, m_ForegroundCenteringFilter->GetMTime());
@@ -156,6 +157,18 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_CleanupFilter->Update();
     extracted = m_CleanupFilter->GetOutput();
   }
+  if (m_Cleanup && !this->GetForegroundMask() && !m_SurfaceBridgingFilter->GetSurfaceLabels().empty())
+  {
+    // Without a mask, the surface's own connectivity joins the pieces.
+    const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
+    m_SurfaceBridgingFilter->SetGridStep(*std::max_element(spacing.Begin(), spacing.End()));
+    m_SurfaceBridgingFilter->SetInput(extracted);
+    m_SurfaceBridgingFilter->SetPointSet(points);
+    m_SurfaceBridgingFilter->SetRayMaxima(m_ConfidenceFilter->GetRayMaximaOutput());
+    m_SurfaceBridgingFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    m_SurfaceBridgingFilter->Update();
+    extracted = m_SurfaceBridgingFilter->GetOutput();
+  }
   if (const MaskImageType * mask = m_Cleanup ? this->GetForegroundMask() : nullptr)
   {
     m_EndpointExtensionFilter->SetInput(extracted);
@@ -223,6 +236,8 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, I
   m_ForegroundBridgingFilter->Print(os, indent.GetNextIndent());
   os << indent << "CleanupFilter:" << std::endl;
   m_CleanupFilter->Print(os, indent.GetNextIndent());
+  os << indent << "SurfaceBridgingFilter:" << std::endl;
+  m_SurfaceBridgingFilter->Print(os, indent.GetNextIndent());
   os << indent << "EndpointExtensionFilter:" << std::endl;
   m_EndpointExtensionFilter->Print(os, indent.GetNextIndent());
   os << indent << "BranchRecoveryFilter:" << std::endl;

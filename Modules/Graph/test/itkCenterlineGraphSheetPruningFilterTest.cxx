@@ -3,6 +3,7 @@
  *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
 #include "itkCenterlineGraphSheetPruningFilter.h"
+#include "tvRaySceneTestUtilities.h"
 
 #include <gtest/gtest.h>
 
@@ -18,82 +19,13 @@ using Id = GraphType::VertexIdType;
 constexpr double Pi = 3.14159265358979323846;
 constexpr double Step = 0.5; // grid step, mm
 
-// A graph and the rays that voted for its vertices: each ray's maximum lies
-// on its vertex (origin = vertex - Distance x normal).
-struct Scene
+// The scene: a graph and the rays that voted for it; each test prunes it.
+struct Scene : tvtest::RayScene
 {
-  GraphType::Pointer                        graph{ GraphType::New() };
-  PointSetType::Pointer                     points{ PointSetType::New() };
-  FilterType::RayMaximumContainer           maxima;
-  FilterType::RayMaximumObjectType::Pointer maximaObject{ FilterType::RayMaximumObjectType::New() };
-
-  // A chain of vertices along z from z0 to z1 every 1.5 mm at (x, y), the
-  // first joined to `from` when given; returns the ids.
-  std::vector<Id>
-  AddChain(double x, double y, double z0, double z1, double radius, Id from = GraphType::VertexIdType(-1))
-  {
-    std::vector<Id> ids;
-    for (double z = z0; z <= z1 + 1e-9; z += 1.5)
-    {
-      GraphType::Vertex v;
-      v.Position[0] = x;
-      v.Position[1] = y;
-      v.Position[2] = z;
-      v.Radius = radius;
-      ids.push_back(graph->AddVertex(v));
-      if (ids.size() > 1)
-      {
-        graph->AddEdge(ids[ids.size() - 2], ids.back());
-      }
-    }
-    if (from != GraphType::VertexIdType(-1))
-    {
-      graph->AddEdge(from, ids.front());
-    }
-    return ids;
-  }
-
-  // Rays towards vertex v from `count` directions in the plane
-  // perpendicular to z, starting at angle a0 and `sweep` radians wide.
-  void
-  AddRays(Id v, unsigned int count, double a0, double sweep)
-  {
-    const auto & p = graph->GetVertex(v).Position;
-    const double r = graph->GetVertex(v).Radius;
-    for (unsigned int k = 0; k < count; ++k)
-    {
-      const double            a = a0 + sweep * k / count;
-      PointSetType::PixelType n;
-      n[0] = static_cast<float>(-std::cos(a));
-      n[1] = static_cast<float>(-std::sin(a));
-      n[2] = 0.0f;
-      PointSetType::PointType o;
-      o[0] = p[0] - r * n[0];
-      o[1] = p[1] - r * n[1];
-      o[2] = p[2];
-      const auto id = points->GetNumberOfPoints();
-      points->SetPoint(id, o);
-      points->SetPointData(id, n);
-      maxima.push_back(itk::RayMaximum{ 0, static_cast<float>(r), 10 });
-    }
-  }
-
   GraphType::Pointer
   Prune(FilterType * filter, unsigned int threads = 0)
   {
-    maximaObject->Set(maxima);
-    filter->SetInput(graph);
-    filter->SetPointSet(points);
-    filter->SetRayMaxima(maximaObject);
-    filter->SetGridStep(Step);
-    if (threads > 0)
-    {
-      filter->SetNumberOfWorkUnits(threads);
-    }
-    filter->Update();
-    GraphType::Pointer out = filter->GetOutput();
-    out->DisconnectPipeline();
-    return out;
+    return this->Run(filter, Step, threads);
   }
 };
 

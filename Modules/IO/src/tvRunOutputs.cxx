@@ -66,6 +66,7 @@ MakeRunMetadata(const PipelineResult & run, const PipelineParameters & parameter
     { "gapsBridged", static_cast<double>(summary.gapsBridged) },
     { "sheetVerticesRemoved", static_cast<double>(summary.sheetVerticesRemoved) },
     { "foregroundBridges", static_cast<double>(summary.foregroundBridges) },
+    { "surfaceBridges", static_cast<double>(summary.surfaceBridges) },
     { "recoveredBranches", static_cast<double>(summary.recoveredBranches) },
     { "meshInsideMask", summary.meshInsideMask ? 1.0 : 0.0 },
     { "outputComponents", static_cast<double>(run.graph->GetNumberOfComponents()) }

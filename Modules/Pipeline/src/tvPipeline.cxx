@@ -437,6 +437,11 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
     // Components that the foreground connects are joined inside it.
     vote->SetForegroundMask(in.mask);
   }
+  else if (kind == PipelineInputKind::Mesh && in.surfacePieces.size() == points->GetNumberOfPoints())
+  {
+    // Without an inside, those that one piece of the surface votes for.
+    vote->GetSurfaceBridgingFilter()->SetSurfaceLabels(in.surfacePieces);
+  }
   auto * cleanup = vote->GetCleanupFilter();
   cleanup->SetSpurLengthFactor(p.spurFactor);
   cleanup->SetMaximumGapFactor(p.gapFactor);
@@ -500,6 +505,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   s.foregroundMask = vote->GetForegroundMask() != nullptr;
   s.sheetVerticesRemoved = p.cleanup ? vote->GetSheetPruningFilter()->GetNumberOfRemovedVertices() : 0;
   s.foregroundBridges = s.foregroundMask ? vote->GetForegroundBridgingFilter()->GetNumberOfBridges() : 0;
+  s.surfaceBridges = p.cleanup && !in.mask ? vote->GetSurfaceBridgingFilter()->GetNumberOfBridges() : 0;
   s.recoveredBranches = s.foregroundMask ? vote->GetBranchRecoveryFilter()->GetNumberOfRecoveredBranches() : 0;
   s.meshInsideMask = s.foregroundMask && kind == PipelineInputKind::Mesh;
   s.verticesMoved = refinement->GetNumberOfMovedVertices();

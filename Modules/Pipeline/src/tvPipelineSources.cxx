@@ -4,6 +4,7 @@
  *=========================================================================*/
 #include "tvPipelineSources.h"
 
+#include "itkDisjointSets.h"
 #include "itkMeshToOrientedPointsFilter.h"
 #include "itkPointCloudNormalEstimationFilter.h"
 #include "itkSegmentationToOrientedPointsFilter.h"
@@ -26,6 +27,28 @@ bool
 VotesOrientation(const PipelineParameters & p)
 {
   return p.orientation == NormalOrientation::Auto || p.orientation == NormalOrientation::Winding;
+}
+
+/** The face-connected piece of the surface (faces sharing a vertex, in the
+ * order of their smallest point id) of each point's face. */
+std::vector<itk::IdentifierType>
+SurfacePieces(const PipelineInput::MeshType & mesh, const std::vector<itk::IdentifierType> & faceIds)
+{
+  const auto *                                       cells = mesh.GetCells();
+  itk::TubeVoteDetail::DisjointSets<itk::IdentifierType> pieces(mesh.GetNumberOfPoints());
+  for (auto it = cells->Begin(); it != cells->End(); ++it)
+  {
+    const auto * cell = it.Value();
+    for (auto id = cell->PointIdsBegin(); id != cell->PointIdsEnd(); ++id)
+    {
+      if (id != cell->PointIdsBegin())
+        pieces.Union(*cell->PointIdsBegin(), *id);
+    }
+  }
+  std::vector<itk::IdentifierType> labels(faceIds.size());
+  for (std::size_t i = 0; i < faceIds.size(); ++i)
+    labels[i] = pieces.Find(*cells->ElementAt(faceIds[i])->PointIdsBegin());
+  return labels;
 }
 } // namespace
 
@@ -59,6 +82,7 @@ MeshToPoints(const PipelineInput & input, const PipelineParameters & p, double b
   }
   in.points = faces->GetOutput();
   in.faceIds = faces->GetFaceIds();
+  in.surfacePieces = SurfacePieces(*input.mesh, in.faceIds);
   in.weights = faces->GetFaceAreas();
   in.oriented = !VotesOrientation(p);
   in.patches = faces->GetWindingPatchIds(); // empty unless winding

@@ -26,6 +26,7 @@ struct OrientedInput
   bool                             oriented{ false };
   bool                             givenNormals{ false }; // clouds: normals came with the input
   std::vector<itk::IdentifierType> faceIds;          // meshes: the face of each point
+  std::vector<itk::IdentifierType> surfacePieces;    // meshes: the face-connected piece of the surface of each point
   std::vector<double>              weights;          // meshes: face areas, for the normal smoothing
   std::vector<itk::IdentifierType> patches;          // meshes: winding patch of each point (--orientation winding)
   std::size_t                      numberOfFaces{ 0 };
