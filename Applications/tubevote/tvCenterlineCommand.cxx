@@ -31,7 +31,9 @@
 #include "tvRender.h"
 #include "tvVolumeInput.h"
 #include "tvReturnParameters.h"
+#include "tvWriteError.h"
 
+#include <cerrno>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -529,8 +531,9 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   if (!o.returnParameterFile.empty())
   {
     const ReturnParameters values{ result->GetNumberOfVertices(), numberOfBranches, totalLength, rmax };
+    errno = 0;
     if (!WriteReturnParameterFile(out.Path("", o.returnParameterFile), values))
-      throw InputError(o.returnParameterFile, "cannot write the return parameters");
+      ThrowWriteError(o.returnParameterFile, errno, "cannot write the return parameters");
   }
   if (!o.png.empty())
   {

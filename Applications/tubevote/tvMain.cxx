@@ -6,10 +6,13 @@
  *  tubevote --version
  *
  *  Exit codes: 0 success; 2 bad usage or bad input (one line on stderr);
- *  1 any other failure; 130 interrupted.
+ *  3 the environment stopped the run: disk full, an output folder missing
+ *  or not writable (one line on stderr); 1 any other (internal) failure;
+ *  130 interrupted.
  *=========================================================================*/
 #include "tvCenterlineCommand.h"
 #include "tvRenderCommand.h"
+#include "tvEnvironmentError.h"
 #include "tvInputError.h"
 #include "tvInterrupt.h"
 #include "tvVersion.h"
@@ -28,42 +31,10 @@
 
 namespace
 {
-std::string
-OneLine(std::string message)
-{
-  for (char & c : message)
-  {
-    if (c == '\n' || c == '\r')
-    {
-      c = ' ';
-    }
-  }
-  while (!message.empty() && message.back() == ' ')
-  {
-    message.pop_back();
-  }
-  // itk::ExceptionObject descriptions start with "ITK ERROR: Class(0x...): ",
-  // which names no problem: drop it, and squeeze the runs of spaces left by
-  // the flattened multi-line parts.
-  if (message.rfind("ITK ERROR: ", 0) == 0)
-  {
-    const auto close = message.find("): ");
-    if (close != std::string::npos && message.find('(') < close)
-      message = message.substr(close + 3);
-  }
-  std::string squeezed;
-  for (char c : message)
-  {
-    if (!(c == ' ' && !squeezed.empty() && squeezed.back() == ' '))
-      squeezed += c;
-  }
-  return squeezed;
-}
-
 int
 Fail(int code, const std::string & message)
 {
-  std::cerr << "tubevote: error: " << OneLine(message) << std::endl;
+  std::cerr << "tubevote: error: " << tubevote::OneLineMessage(message) << std::endl;
   return code;
 }
 } // namespace
@@ -94,6 +65,10 @@ main(int argc, char ** argv)
                 "(Kerautret et al., ICPR 2016).",
                 "tubevote" };
   app.set_version_flag("--version", std::string("tubevote ") + TUBEVOTE_VERSION);
+  const char * const exitCodes =
+    "Exit codes: 0 success; 2 bad input or usage; 3 the environment stopped the run (disk full, an output "
+    "folder missing or not writable); 1 an internal error; 130 interrupted. Errors are one line on stderr.";
+  app.footer(exitCodes);
   app.require_subcommand(0, 1);
   bool topXml = false;
   app.add_flag("--xml", topXml, "Print the 3D Slicer module description of `centerline` and exit");
@@ -103,6 +78,7 @@ main(int argc, char ** argv)
   CLI::App *                  centerline =
     app.add_subcommand("centerline", "Centerline graph with radius, and the accumulation, confidence, radius and "
                                      "thickness maps");
+  centerline->footer(exitCodes);
   centerline->add_flag("--xml", xml, "Print the 3D Slicer Execution Model description and exit");
   tubevote::AddCenterlineOptions(*centerline, options);
   tubevote::RenderCommandOptions renderOptions;
@@ -148,6 +124,10 @@ main(int argc, char ** argv)
   catch (const tubevote::UsageError & e)
   {
     return Fail(2, e.what());
+  }
+  catch (const tubevote::EnvironmentError & e)
+  {
+    return Fail(3, e.what());
   }
   catch (const tubevote::InputError & e)
   {

@@ -8,12 +8,14 @@
  *  result; the files are written by the IO module's WriteRunFiles() and
  *  WriteRunMaps(), as the CLI writes them. Errors carry the CLI's one-line
  *  messages: InputError, UsageError, itk::ExceptionObject -> ValueError,
+ *  EnvironmentError (disk full, a missing or unwritable folder) -> OSError,
  *  a run over the memory budget and std::bad_alloc -> MemoryError.
  *=========================================================================*/
 #include "itkImportImageContainer.h"
 #include "itkProcessObject.h"
 #include "tvInputKind.h"
 #include "tvMemoryBudget.h"
+#include "tvEnvironmentError.h"
 #include "tvInputError.h"
 #include "tvMeshIO.h"
 #include "tvOutputTransaction.h"
@@ -96,6 +98,12 @@ RaiseAsPython(std::exception_ptr error)
       throw py::error_already_set();
     }
     throw py::value_error(message);
+  }
+  catch (const EnvironmentError & e)
+  {
+    // Disk full, a missing or unwritable folder: the machine, not the data.
+    PyErr_SetString(PyExc_OSError, OneLine(e.what()).c_str());
+    throw py::error_already_set();
   }
   catch (const InputError & e)
   {

@@ -23,6 +23,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <cerrno>
+
 #include <cmath>
 #include <deque>
 #include <iomanip>
@@ -150,10 +152,10 @@ WriteCenterlineGraphVTP(const GraphType & graph, const std::string & path)
   writer->SetFileName(path.c_str());
   writer->SetInputData(polyData);
   writer->SetDataModeToBinary();
+  errno = 0;
   if (writer->Write() == 0 || capture.HasError())
   {
-    throw InputError(path, "cannot write VTP file" +
-                             (capture.GetErrorMessage().empty() ? "" : ": " + capture.GetErrorMessage()));
+    detail::ThrowVTKWriteError(path, writer->GetErrorCode(), errno);
   }
 }
 

@@ -8,9 +8,11 @@
 // Private helpers of TubeVoteIO (not installed).
 
 #include "tvInputError.h"
+#include "tvWriteError.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -74,21 +76,23 @@ ReadWholeFile(const std::string & path)
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-/** Writes `text` to `path` (truncating); InputError if it cannot be opened
- * or the write fails. */
+/** Writes `text` to `path` (truncating); the error of ThrowWriteError
+ * (disk full, missing folder, permission) if it cannot be opened or the
+ * write fails. */
 inline void
 WriteWholeFile(const std::string & path, const std::string & text)
 {
+  errno = 0;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out)
   {
-    throw InputError(path, "cannot open file for writing");
+    ThrowWriteError(path, errno, "cannot open the file for writing");
   }
   out << text;
-  out.flush();
+  out.close();
   if (!out)
   {
-    throw InputError(path, "write failed (disk full or file system error)");
+    ThrowWriteError(path, errno, "the write failed");
   }
 }
 } // namespace detail

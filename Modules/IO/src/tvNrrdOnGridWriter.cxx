@@ -6,6 +6,7 @@
 
 #include "tvFileUtilities.h"
 #include "tvInputError.h"
+#include "tvWriteError.h"
 
 #include "itkMultiThreaderBase.h"
 #include <zlib.h>
@@ -459,10 +460,11 @@ WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
   const std::size_t before = nrrd.BoxStart[1] * rowBytes + nrrd.BoxStart[0] * bpp; // in a slice, before the span
   const std::size_t boxEnd = nrrd.BoxStart[2] + nrrd.BoxSize[2];
 
+  errno = 0;
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file)
   {
-    throw InputError(path, "cannot write image: cannot open the file for writing");
+    ThrowWriteError(path, errno, "cannot open the file for writing");
   }
   const std::string header = Header(nrrd);
   file.write(header.data(), static_cast<std::streamsize>(header.size()));
@@ -575,7 +577,7 @@ WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
   file.close();
   if (!file)
   {
-    throw InputError(path, "cannot write image: write failed (disk full?)");
+    ThrowWriteError(path, errno, "the image write failed");
   }
 }
 } // namespace tubevote

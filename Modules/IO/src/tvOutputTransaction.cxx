@@ -5,6 +5,9 @@
 #include "tvOutputTransaction.h"
 
 #include "tvInputError.h"
+#include "tvWriteError.h"
+
+#include <cerrno>
 
 #include <filesystem>
 #include <fstream>
@@ -29,16 +32,16 @@ OutputTransaction::OutputTransaction(const std::string & outputDirectory)
   }
   else if (!fs::create_directories(m_OutputDirectory, ec) || ec)
   {
-    throw InputError(m_OutputDirectory,
-                     "cannot create output folder (" + (ec ? ec.message() : std::string("unknown error")) + ")");
+    ThrowWriteError(m_OutputDirectory, ec.value(), "cannot create the output folder");
   }
   // Probe writability now rather than after a long computation.
   const fs::path probe = fs::path(m_OutputDirectory) / (".tvtmp-" + std::to_string(::getpid()) + ".probe");
   {
+    errno = 0;
     std::ofstream out(probe);
     if (!out)
     {
-      throw InputError(m_OutputDirectory, "output folder is not writable");
+      ThrowWriteError(m_OutputDirectory, errno, "the output folder is not writable");
     }
   }
   fs::remove(probe, ec);
@@ -113,9 +116,8 @@ OutputTransaction::Commit()
     fs::rename(e.Temporary, e.Final, ec);
     if (ec)
     {
-      const std::string message = ec.message();
       Abort();
-      throw InputError(e.Final, "cannot move the new file into place (" + message + ")");
+      ThrowWriteError(e.Final, ec.value(), "cannot move the new file into place");
     }
   }
   m_Committed = true;

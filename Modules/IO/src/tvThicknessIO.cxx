@@ -16,6 +16,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <cerrno>
+
 #include <stdexcept>
 
 namespace tubevote
@@ -58,10 +60,10 @@ WritePolyData(vtkPolyData * polyData, const std::string & path)
   writer->EncodeAppendedDataOff();
   writer->SetCompressorTypeToLZ4();
   writer->SetCompressionLevel(1);
+  errno = 0;
   if (writer->Write() == 0 || capture.HasError())
   {
-    throw InputError(path, "cannot write VTP file" +
-                             (capture.GetErrorMessage().empty() ? "" : ": " + capture.GetErrorMessage()));
+    detail::ThrowVTKWriteError(path, writer->GetErrorCode(), errno);
   }
 }
 } // namespace

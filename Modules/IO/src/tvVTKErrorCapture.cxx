@@ -4,13 +4,17 @@
  *=========================================================================*/
 #include "tvVTKErrorCapture.h"
 
+#include "tvWriteError.h"
+
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
+#include <vtkErrorCode.h>
 #include <vtkLogger.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
 #include <vtkSmartPointer.h>
 
+#include <cerrno>
 #include <sstream>
 #include <vector>
 
@@ -62,6 +66,16 @@ protected:
 };
 vtkStandardNewMacro(RecordingOutputWindow);
 } // namespace
+
+void
+ThrowVTKWriteError(const std::string & path, unsigned long vtkErrorCode, int error)
+{
+  if (vtkErrorCode == vtkErrorCode::OutOfDiskSpaceError)
+  {
+    ThrowWriteError(path, ENOSPC);
+  }
+  ThrowWriteError(path, error, "the VTK writer failed");
+}
 
 std::string
 OneLine(const std::string & text)

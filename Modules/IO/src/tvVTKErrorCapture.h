@@ -51,6 +51,13 @@ private:
   Impl * m_Impl;
 };
 
+/** Throws the error of a VTK writer that failed on \a path: disk full when
+ * VTK says so (\a vtkErrorCode, the writer's GetErrorCode(), is
+ * vtkErrorCode::OutOfDiskSpaceError), else the cause ThrowWriteError finds
+ * from \a error (errno right after the write). Never VTK's executive dump. */
+[[noreturn]] void
+ThrowVTKWriteError(const std::string & path, unsigned long vtkErrorCode, int error);
+
 /** Reduce a multi-line VTK message to its informative last line. */
 std::string
 OneLine(const std::string & text);
