@@ -11,7 +11,7 @@
 #include "tvLabels.h"
 
 #include "itkCenterlineGraphMeasurements.h"
-#include "itkImageFileReader.h"
+#include "tvImageIO.h"
 #include "itkImageRegionConstIterator.h"
 #include "tvBranchTableIO.h"
 #include "tvCenterlineGraphIO.h"
@@ -19,9 +19,11 @@
 #include "tvInputError.h"
 #include "tvOutputTransaction.h"
 #include "tvReturnParameters.h"
+#include "tvWriteError.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -82,18 +84,8 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
     throw InputError(input, "no such file");
   }
   const auto referenceAxis = ParseReferenceAxis(o.referenceAxis);
-  itk::Image<float, 3>::Pointer image;
-  try
-  {
-    auto reader = itk::ImageFileReader<itk::Image<float, 3>>::New();
-    reader->SetFileName(input);
-    reader->Update();
-    image = reader->GetOutput();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw InputError(input, std::string("--label all needs a label map volume: ") + e.GetDescription());
-  }
+  // The checks of every volume read (tvImageIO.h): geometry, complete data.
+  auto image = ReadImageFile<itk::Image<float, 3>>(input);
   const auto labels = FindLabels(image);
   if (labels.empty())
   {
@@ -225,8 +217,9 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
   if (!o.returnParameterFile.empty())
   {
     const ReturnParameters values{ merged->GetNumberOfVertices(), branches.size(), merged->GetTotalLength(), rmaxUsed };
+    errno = 0;
     if (!WriteReturnParameterFile(o.returnParameterFile, values))
-      throw InputError(o.returnParameterFile, "cannot write the return parameters");
+      ThrowWriteError(o.returnParameterFile, errno, "cannot write the return parameters");
   }
   if (!quiet)
   {

@@ -8,28 +8,49 @@
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "tvInputError.h"
+#include "tvWriteError.h"
+
+#include <cerrno>
 
 #include <string>
 
 namespace tubevote
 {
+/** Reads the header of the image file `path` and checks it before any
+ * voxel is read: a known format, a sane geometry (finite, non-zero spacing;
+ * a negative spacing is folded into the direction by itk::ImageFileReader;
+ * a finite, non-singular direction; a finite origin within 1e9 mm), and
+ * image data that is all there and no more (raw: the header's byte count,
+ * overflow-checked, against the data file; gzip / zlib: the inflated
+ * length and the stream's integrity). MetaImage, NIfTI and NRRD are
+ * checked, with attached or detached data.
+ * Returns the ImageIO with its information read. Throws InputError (one
+ * line naming the file and the problem) otherwise; what ITK, MetaIO or
+ * NrrdIO print meanwhile is kept out of stderr.
+ * \sa ReadImageFile */
+itk::ImageIOBase::Pointer
+ReadImageHeader(const std::string & path);
+
+/** Runs `reader`'s Update() for the image file `path`, with ITK's and
+ * MetaIO's messages captured: an exception, or a warning that reports
+ * lost data (a short read, a truncated or corrupt stream), becomes one
+ * InputError "cannot read the image: ..."; other warnings are printed on
+ * stderr as one line each. */
+void
+UpdateImageReader(itk::ProcessObject * reader, const std::string & path);
+
 /** Reads an ITK image with itk::ImageFileReader, converting the pixels to
- * TImage's type. Throws InputError (one line: "cannot read the image: ...")
- * if ITK cannot read the file. */
+ * TImage's type, after ReadImageHeader's checks (or with `header`, its
+ * result for `path`, when the caller has it). Throws InputError (one line)
+ * for a bad or incomplete file. */
 template <typename TImage>
 typename TImage::Pointer
-ReadImageFile(const std::string & path)
+ReadImageFile(const std::string & path, itk::ImageIOBase * header = nullptr)
 {
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(path);
-  try
-  {
-    reader->Update();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw InputError(path, std::string("cannot read the image: ") + e.GetDescription());
-  }
+  reader->SetImageIO(header != nullptr ? itk::ImageIOBase::Pointer(header) : ReadImageHeader(path));
+  UpdateImageReader(reader, path);
   typename TImage::Pointer image = reader->GetOutput();
   image->DisconnectPipeline();
   return image;
@@ -40,7 +61,8 @@ ReadImageFile(const std::string & path)
  * - image: any itk::Image (origin, spacing and direction are kept);
  * - path: output file;
  * - compress: use the format's compression (gzip for NRRD).
- * Throws InputError (one line) if ITK cannot write the file.
+ * Throws the one-line error of ThrowWriteError (EnvironmentError for a full
+ * disk, a missing folder or no permission) if ITK cannot write the file.
  * Not called WriteImage: with an itk::Image argument, argument-dependent
  * lookup would prefer itk::WriteImage, which writes uncompressed. */
 template <typename TImage>
@@ -56,21 +78,14 @@ WriteImageFile(const TImage * image, const std::string & path, bool compress = t
   // well as the default level, several times faster (a 512^3 float map:
   // 2.4 MB either way).
   writer->SetCompressionLevel(1);
+  errno = 0;
   try
   {
     writer->Update();
   }
   catch (const itk::ExceptionObject & e)
   {
-    std::string message = e.GetDescription();
-    for (char & c : message)
-    {
-      if (c == '\n' || c == '\r')
-      {
-        c = ' ';
-      }
-    }
-    throw InputError(path, "cannot write image: " + message);
+    ThrowWriteError(path, errno, OneLineMessage(e.GetDescription()));
   }
 }
 } // namespace tubevote

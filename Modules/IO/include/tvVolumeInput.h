@@ -29,11 +29,12 @@ namespace tubevote
  *   float-image message, e.g. "--threshold X (and --inside below|above)".
  *
  * Throws InputError (one line naming the file) for a missing file, a
- * folder, an unreadable header, a non-3-D or multi-component image or an
- * empty foreground, and UsageError for a float image without threshold or
+ * folder, an unreadable header, a bad geometry or incomplete data
+ * (ReadImageHeader), a non-3-D or multi-component image or an empty
+ * foreground, and UsageError for a float image without threshold or
  * label: "<path>: a floating-point image needs <thresholdOption>".
  *
- * \sa MakeVolumeInput, ReadImageFile
+ * \sa MakeVolumeInput, ReadImageHeader, ReadImageFile
  */
 PipelineInput
 ReadVolumeInput(const std::string & path, const PipelineParameters & parameters, const std::string & thresholdOption);

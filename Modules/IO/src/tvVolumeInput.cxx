@@ -4,7 +4,6 @@
  *=========================================================================*/
 #include "tvVolumeInput.h"
 
-#include "itkImageIOFactory.h"
 #include "tvImageIO.h"
 #include "tvInputError.h"
 #include "tvUsageError.h"
@@ -21,9 +20,9 @@ namespace
  * freed on return. */
 template <typename TPixel>
 PipelineInput
-ReadAs(const std::string & path, const PipelineParameters & parameters)
+ReadAs(const std::string & path, itk::ImageIOBase * header, const PipelineParameters & parameters)
 {
-  const auto image = ReadImageFile<itk::Image<TPixel, 3>>(path);
+  const auto image = ReadImageFile<itk::Image<TPixel, 3>>(path, header);
   return MakeVolumeInput(image.GetPointer(), parameters, path);
 }
 } // namespace
@@ -40,20 +39,8 @@ ReadVolumeInput(const std::string & path, const PipelineParameters & parameters,
   {
     throw InputError(path, "is a folder, not a file");
   }
-  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
-  if (!io)
-  {
-    throw InputError(path, "not a readable image (unknown format or corrupt header)");
-  }
-  try
-  {
-    io->SetFileName(path);
-    io->ReadImageInformation();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw InputError(path, std::string("cannot read the image header: ") + e.GetDescription());
-  }
+  // The header, the geometry and the completeness of the data.
+  const auto io = ReadImageHeader(path);
   if (io->GetNumberOfDimensions() != 3)
   {
     throw InputError(path, "the image is " + std::to_string(io->GetNumberOfDimensions()) +
@@ -73,19 +60,19 @@ ReadVolumeInput(const std::string & path, const PipelineParameters & parameters,
   switch (component)
   {
     case itk::IOComponentEnum::UCHAR:
-      return ReadAs<uint8_t>(path, parameters);
+      return ReadAs<uint8_t>(path, io, parameters);
     case itk::IOComponentEnum::CHAR:
-      return ReadAs<int8_t>(path, parameters);
+      return ReadAs<int8_t>(path, io, parameters);
     case itk::IOComponentEnum::USHORT:
-      return ReadAs<uint16_t>(path, parameters);
+      return ReadAs<uint16_t>(path, io, parameters);
     case itk::IOComponentEnum::SHORT:
-      return ReadAs<int16_t>(path, parameters);
+      return ReadAs<int16_t>(path, io, parameters);
     case itk::IOComponentEnum::UINT:
-      return ReadAs<uint32_t>(path, parameters);
+      return ReadAs<uint32_t>(path, io, parameters);
     case itk::IOComponentEnum::INT:
-      return ReadAs<int32_t>(path, parameters);
+      return ReadAs<int32_t>(path, io, parameters);
     default: // float, double and 64-bit integers: as float
-      return ReadAs<float>(path, parameters);
+      return ReadAs<float>(path, io, parameters);
   }
 }
 } // namespace tubevote

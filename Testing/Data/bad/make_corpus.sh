@@ -88,3 +88,64 @@ nrrd float 3 '4 4 4' 256 '\000' > float_image.nrrd
 
 # A file where the output folder should be.
 printf 'not a folder\n' > output_is_a_file
+
+# Volumes whose data is not all there, or whose geometry is absurd
+# (Robustness.md, "Bad volumes"). The voxels: a 6 x 6 x 6 uchar mask.
+zeros() { head -c "$1" /dev/zero; }
+mha() { # header-lines (with \n) byte-count [ElementDataFile]
+  printf 'ObjectType = Image\nNDims = 3\nDimSize = 6 6 6\n%bElementType = MET_UCHAR\nElementDataFile = %s\n' "$1" "${3:-LOCAL}"
+  zeros "$2"
+}
+unit='ElementSpacing = 1 1 1\n'
+mha "$unit" 100 > truncated.mha
+mha "$unit" 300 > overlong.mha
+# Detached raw data, cut short.
+mha "$unit" 0 truncated_data.raw > truncated.mhd
+zeros 100 > truncated_data.raw
+# zlib data (a stored block of 216 zero bytes, Adler-32 0x00d80001), cut in
+# the middle, and with a wrong checksum.
+zlib216() {
+  printf '\170\001\001\330\000\047\377'
+  zeros 216
+  printf '\000\330\000\001'
+}
+{ mha "${unit}CompressedData = True\n" 0; zlib216 | head -c 120; } > truncated_zlib.mha
+{ mha "${unit}CompressedData = True\n" 0; zlib216 | head -c 223; printf '\000\330\000\002'; } > corrupt_zlib.mha
+
+# Geometry: zero, NaN and infinite spacing, a singular and a NaN direction,
+# an origin at 1e12 mm and at NaN (complete data, 216 bytes).
+mha 'ElementSpacing = 1 0 1\n' 216 > zero_spacing.mha
+mha 'ElementSpacing = 1 nan 1\n' 216 > nan_spacing.mha
+mha 'ElementSpacing = 1 inf 1\n' 216 > inf_spacing.mha
+mha 'TransformMatrix = 1 0 0 1 0 0 0 0 1\n' 216 > singular_direction.mha
+mha 'TransformMatrix = 1 0 0 0 nan 0 0 0 1\n' 216 > nan_direction.mha
+mha 'Offset = 0 1e12 0\n' 216 > huge_origin.mha
+mha 'Offset = 0 nan 0\n' 216 > nan_origin.mha
+
+# NIfTI-1, 6 x 6 x 6 uchar, vox_offset 352, pixdim 1: the 348-byte header,
+# the 4-byte extension flag, then the data.
+nifti_header() {
+  printf '\134\001\000\000'; zeros 36
+  printf '\003\000\006\000\006\000\006\000\001\000\001\000\001\000\001\000'; zeros 14
+  printf '\002\000\010\000\000\000'
+  printf '\000\000\200\077\000\000\200\077\000\000\200\077\000\000\200\077'; zeros 16
+  printf '\000\000\260\103'; zeros 232
+  printf 'n+1\000\000\000\000\000'
+}
+{ nifti_header; zeros 100; } > truncated.nii
+{ nifti_header; zeros 300; } > overlong.nii
+{ nifti_header; zeros 100; } | gzip -n -c > truncated.nii.gz
+{ nifti_header; zeros 216; } | gzip -n -c | head -c 40 > cut_stream.nii.gz
+{ nifti_header; zeros 216; } | gzip -n -c > corrupt.nii.gz
+# Flip a byte of the CRC-32 (the gzip trailer's first byte).
+size=$(wc -c < corrupt.nii.gz)
+{ head -c $((size - 8)) corrupt.nii.gz; printf '\377'; tail -c 7 corrupt.nii.gz; } > corrupt.tmp && mv corrupt.tmp corrupt.nii.gz
+
+# NRRD: raw data cut, detached raw and gzip data cut, a missing data file,
+# and sizes whose product overflows 64 bits.
+nrrd uchar 3 '6 6 6' 100 '\000' > truncated.nrrd
+printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 6 6 6\nencoding: raw\ndata file: truncated_nhdr.raw\n' > truncated.nhdr
+zeros 100 > truncated_nhdr.raw
+{ printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 6 6 6\nencoding: gzip\n\n'; zeros 216 | gzip -n -c | head -c 20; } > truncated_gzip.nrrd
+printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 6 6 6\nencoding: raw\ndata file: no_such_data.raw\n' > missing_data.nhdr
+nrrd uchar 3 '4294967296 4294967296 4294967296' 216 '\000' > size_overflow.nrrd
