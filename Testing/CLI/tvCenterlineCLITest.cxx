@@ -332,6 +332,31 @@ BadCases()
     { "TinyMemoryBudget", { "@cube.off", "--rmax", "1", "--max-memory", "1k" }, "budget" },
     { "SampleSpacingNotANumber", { "@cube.off", "--rmax", "1", "--sample-spacing", "nan" }, "--sample-spacing" },
     { "TinySampleSpacing", { "@cube.off", "--rmax", "1", "--sample-spacing", "1e-9", "--max-memory", "3k" }, "sample spacing" },
+    // Volumes whose data is not all there (issue 22): the keyword, then the
+    // file's name, must be in the line.
+    { "TruncatedMHA", { "@truncated.mha" }, "truncated.mha: truncated" },
+    { "OverlongMHA", { "@overlong.mha" }, "over-long" },
+    { "TruncatedMHDRaw", { "@truncated.mhd" }, "truncated_data.raw" },
+    { "TruncatedZlibMHA", { "@truncated_zlib.mha" }, "truncated compressed" },
+    { "CorruptZlibMHA", { "@corrupt_zlib.mha" }, "corrupt compressed" },
+    { "TruncatedNIfTI", { "@truncated.nii" }, "truncated.nii: truncated" },
+    { "OverlongNIfTI", { "@overlong.nii" }, "over-long" },
+    { "TruncatedNIfTIGz", { "@truncated.nii.gz" }, "truncated.nii.gz: truncated" },
+    { "CutStreamNIfTIGz", { "@cut_stream.nii.gz" }, "truncated compressed" },
+    { "CorruptNIfTIGz", { "@corrupt.nii.gz" }, "corrupt compressed" },
+    { "TruncatedNRRD", { "@truncated.nrrd" }, "truncated.nrrd: truncated" },
+    { "TruncatedNHDRRaw", { "@truncated.nhdr" }, "truncated_nhdr.raw" },
+    { "TruncatedGzipNRRD", { "@truncated_gzip.nrrd" }, "truncated compressed" },
+    { "MissingNHDRData", { "@missing_data.nhdr" }, "no_such_data.raw named in the header does not exist" },
+    { "SizeOverflowNRRD", { "@size_overflow.nrrd" }, "too large" },
+    // Geometry.
+    { "ZeroSpacing", { "@zero_spacing.mha" }, "spacing of axis 1 is 0" },
+    { "NaNSpacing", { "@nan_spacing.mha" }, "ElementSpacing has 'nan'" },
+    { "InfSpacing", { "@inf_spacing.mha" }, "ElementSpacing has 'inf'" },
+    { "SingularDirection", { "@singular_direction.mha" }, "singular" },
+    { "NaNDirection", { "@nan_direction.mha" }, "TransformMatrix has 'nan'" },
+    { "HugeOrigin", { "@huge_origin.mha" }, "origin" },
+    { "NaNOrigin", { "@nan_origin.mha" }, "Offset has 'nan'" },
   };
   return cases;
 }
@@ -394,8 +419,8 @@ TEST(BadInputCorpus, EveryCorpusFileIsUsed)
   for (const auto & e : fs::directory_iterator(TUBEVOTE_BAD_CORPUS_DIR))
   {
     const std::string name = e.path().filename().string();
-    if (name == "make_corpus.sh")
-      continue;
+    if (name == "make_corpus.sh" || name == "truncated_data.raw" || name == "truncated_nhdr.raw")
+      continue; // the detached data of truncated.mhd and truncated.nhdr
     EXPECT_NE(used.find("@" + name), std::string::npos) << name << " is in the corpus but no case uses it";
   }
 }
@@ -423,6 +448,66 @@ TEST(BadInputCorpus, NoCommand)
   const auto lines = Lines(r.err);
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines.back().rfind("tubevote: error: ", 0), 0u) << r;
+}
+
+// ========================================================= environment
+// A full disk, a folder without write permission: exit 3 (not 2, bad
+// input), one line naming the cause and the file, nothing left behind.
+
+/** Expects exit 3, one stderr line holding `words`, empty stdout. */
+void
+ExpectEnvironmentFailure(const CommandResult & r, const std::string & words)
+{
+  EXPECT_FALSE(r.timedOut) << r;
+  EXPECT_EQ(r.signal, 0) << r;
+  EXPECT_EQ(r.exitCode, 3) << r;
+  const auto lines = Lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r;
+  EXPECT_EQ(lines[0].rfind("tubevote: error: ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(words), std::string::npos) << "'" << words << "' not in: " << lines[0];
+  EXPECT_EQ(lines[0].find("0x"), std::string::npos) << lines[0];
+  EXPECT_TRUE(r.out.empty()) << r;
+}
+
+TEST(EnvironmentFailure, DiskFullExitsThree)
+{
+  // A 4 KiB tmpfs, mounted in a user and mount namespace of the test's own
+  // (no root needed, nothing mounted outside): the output folder and its
+  // probe fit, the outputs do not. The script reports files left behind on
+  // stderr, where the one-line rule catches them.
+  if (RunCommand({ "unshare", "-r", "-m", "true" }).exitCode != 0)
+    GTEST_SKIP() << "unshare -r -m is not permitted here";
+  const fs::path      mount = FreshDir("tmpfs");
+  const std::string   script = "mount -t tmpfs -o size=4k tmpfs \"$1\" || exit 99; "
+                               "\"$2\" centerline \"$3\" --rmax 1 -o \"$1/out\" --quiet; rc=$?; "
+                               "[ -z \"$(ls -A \"$1/out\" 2>/dev/null)\" ] || echo 'files left behind' >&2; exit $rc";
+  const CommandResult r = RunCommand({ "unshare", "-r", "-m", "sh", "-c", script, "sh", mount.string(),
+                                       TUBEVOTE_EXECUTABLE, Corpus("cube.off").string() });
+  ASSERT_NE(r.exitCode, 99) << r;
+  ExpectEnvironmentFailure(r, "disk full (no space left on the device)");
+  EXPECT_NE(r.err.find(mount.string() + "/out/"), std::string::npos) << "the file is not named: " << r;
+}
+
+TEST(EnvironmentFailure, PermissionDeniedExitsThree)
+{
+  // A folder the run may not write in: as root (who may write anywhere) the
+  // run is made user nobody's with setpriv.
+  const fs::path parent = FreshDir("readonly");
+  fs::permissions(parent, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                            fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  std::vector<std::string> command = { TUBEVOTE_EXECUTABLE, "centerline", Corpus("cube.off").string(), "--rmax", "1",
+                                       "-o", (parent / "out").string(), "--quiet" };
+  if (::geteuid() == 0)
+  {
+    if (RunCommand({ "setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "true" }).exitCode != 0)
+      GTEST_SKIP() << "root, and setpriv cannot drop to nobody";
+    command.insert(command.begin(), { "setpriv", "--reuid=65534", "--regid=65534", "--clear-groups" });
+  }
+  const CommandResult r = RunCommand(command);
+  fs::permissions(parent, fs::perms::owner_all);
+  ExpectEnvironmentFailure(r, "permission denied");
+  EXPECT_NE(r.err.find((parent / "out").string()), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(parent / "out")) << r;
 }
 
 // =============================================================== good runs

@@ -11,6 +11,7 @@
 #include "tvWriteError.h"
 
 #include <cerrno>
+#include <filesystem>
 
 #include <string>
 
@@ -86,6 +87,14 @@ WriteImageFile(const TImage * image, const std::string & path, bool compress = t
   catch (const itk::ExceptionObject & e)
   {
     ThrowWriteError(path, errno, OneLineMessage(e.GetDescription()));
+  }
+  // ITK's NRRD writer does not check fwrite: a full disk can pass silently.
+  // The file must be a regular file holding at least the raw voxels.
+  std::error_code ec;
+  const auto      voxels = image->GetBufferedRegion().GetNumberOfPixels() * sizeof(typename TImage::PixelType);
+  if (!std::filesystem::is_regular_file(path, ec) || (!compress && std::filesystem::file_size(path, ec) < voxels))
+  {
+    ThrowWriteError(path, errno, "the image file is incomplete");
   }
 }
 } // namespace tubevote

@@ -83,7 +83,8 @@ ThrowWriteError(const std::string & path, int error, const std::string & what)
     case EROFS:
       throw EnvironmentError(path, "read-only file system: write to a writable folder (--output-dir)");
     case ENOTDIR:
-      throw InputError(path, "a part of the path is a file, not a folder: choose another output path");
+      throw InputError(path, (what.empty() ? std::string() : what + ": ") +
+                               "a part of the path is a file, not a folder: choose another output path");
     default:
       break;
   }

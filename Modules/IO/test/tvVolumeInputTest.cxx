@@ -15,6 +15,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 using tubevote::testing::ExpectInputError;
 using tubevote::testing::TempDir;
@@ -151,4 +154,116 @@ TEST(VolumeInput, RefusesWhatIsNoScalar3DVolume)
   const std::string empty = dir / "empty.nrrd";
   tubevote::WriteImageFile(MakeBoxImage<uint8_t>(0, 0).GetPointer(), empty);
   ExpectInputError([&] { tubevote::ReadVolumeInput(empty, none, CLISpelling); }, { empty, "the foreground is empty" });
+}
+
+// ---------------------------------------------------------------------------
+// Incomplete data and bad geometry (issue 22): every format cut, padded and
+// (compressed) damaged must throw one InputError naming the file before a
+// voxel is read.
+namespace
+{
+/** The bytes of `path`. */
+std::string
+ReadBytes(const std::string & path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/** `path` rewritten as its first `size` bytes, or padded with zeros. */
+void
+Resize(const std::string & path, std::size_t size)
+{
+  std::string bytes = ReadBytes(path);
+  bytes.resize(size, '\0');
+  WriteFile(path, bytes);
+}
+} // namespace
+
+TEST(VolumeInput, RefusesTruncatedAndOverlongRawData)
+{
+  TempDir dir;
+  for (const std::string name : { "mask.mha", "mask.nii", "mask.nrrd" })
+  {
+    const std::string path = dir / name;
+    tubevote::WriteImageFile(MakeBoxImage<uint8_t>(1, 0).GetPointer(), path, false);
+    const std::size_t size = std::filesystem::file_size(path);
+    EXPECT_NO_THROW(tubevote::ReadImageHeader(path)) << name;
+    for (const std::size_t cut : { size - 1, size - 240, size - 470 })
+    {
+      Resize(path, cut);
+      ExpectInputError([&] { tubevote::ReadImageHeader(path); }, { path, "truncated" });
+      ExpectInputError([&] { tubevote::ReadVolumeInput(path, {}, CLISpelling); }, { path, "truncated" });
+    }
+    Resize(path, size + 7);
+    ExpectInputError([&] { tubevote::ReadImageHeader(path); }, { path, "over-long", "480" });
+  }
+}
+
+TEST(VolumeInput, RefusesCutAndDamagedCompressedData)
+{
+  TempDir dir;
+  for (const std::string name : { "mask.mha", "mask.nii.gz", "mask.nrrd" })
+  {
+    const std::string path = dir / name;
+    tubevote::WriteImageFile(MakeBoxImage<uint8_t>(1, 0).GetPointer(), path, true);
+    const std::string whole = ReadBytes(path);
+    EXPECT_NO_THROW(tubevote::ReadImageHeader(path)) << name;
+    for (const std::size_t cut : { whole.size() - 1, whole.size() - 9, whole.size() / 2 })
+    {
+      WriteFile(path, whole.substr(0, cut));
+      ExpectInputError([&] { tubevote::ReadImageHeader(path); }, { path });
+    }
+    std::string damaged = whole;
+    // The stream's checksum: zlib's Adler-32 ends a MetaImage stream, gzip's
+    // CRC-32 comes before the length.
+    damaged[damaged.size() - (name == "mask.mha" ? 2 : 6)] ^= 0x55;
+    WriteFile(path, damaged);
+    ExpectInputError([&] { tubevote::ReadImageHeader(path); }, { path, "corrupt compressed data" });
+  }
+}
+
+TEST(VolumeInput, RefusesBadGeometry)
+{
+  TempDir           dir;
+  const std::string head = "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n";
+  const std::string tail = "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, '\0');
+  const struct
+  {
+    const char * line;
+    const char * words;
+  } cases[] = {
+    { "ElementSpacing = 1 0 1\n", "spacing of axis 1 is 0" },
+    { "ElementSpacing = nan 1 1\n", "ElementSpacing has 'nan'" },
+    { "ElementSpacing = 1 1 -inf\n", "ElementSpacing has '-inf'" },
+    { "TransformMatrix = 1 0 0 2 0 0 0 0 1\n", "singular" },
+    { "TransformMatrix = 1 0 0 0 inf 0 0 0 1\n", "TransformMatrix has 'inf'" },
+    { "Offset = 0 0 2e9\n", "origin" },
+    { "Offset = nan 0 0\n", "Offset has 'nan'" },
+  };
+  for (const auto & c : cases)
+  {
+    const std::string path = dir / "bad.mha";
+    WriteFile(path, head + c.line + tail);
+    ExpectInputError([&] { tubevote::ReadImageFile<itk::Image<uint8_t, 3>>(path); }, { path, c.words });
+  }
+}
+
+TEST(VolumeInput, NegativeSpacingIsFoldedIntoTheDirection)
+{
+  // The choice of Robustness.md: ITK's reader makes the spacing positive and
+  // flips the direction's column, so every voxel keeps its physical place.
+  TempDir           dir;
+  const std::string path = dir / "flipped.mha";
+  WriteFile(path, "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementSpacing = -2 1 0.5\n"
+                  "Offset = 10 0 0\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                    std::string(8, '\1'));
+  const auto image = tubevote::ReadImageFile<itk::Image<uint8_t, 3>>(path);
+  EXPECT_DOUBLE_EQ(image->GetSpacing()[0], 2.0);
+  EXPECT_DOUBLE_EQ(image->GetDirection()(0, 0), -1.0);
+  itk::Point<double, 3> p;
+  image->TransformIndexToPhysicalPoint({ { 1, 1, 1 } }, p);
+  EXPECT_DOUBLE_EQ(p[0], 10.0 - 2.0);
+  EXPECT_DOUBLE_EQ(p[1], 1.0);
+  EXPECT_DOUBLE_EQ(p[2], 0.5);
 }
