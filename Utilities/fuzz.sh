@@ -4,7 +4,7 @@
 # build-fuzz/ and runs it for SECONDS on the seed corpus in
 # Testing/Fuzz/corpus/TARGET. New inputs go to build-fuzz/corpus/TARGET,
 # crashes to build-fuzz/findings/TARGET/. Targets: tvFuzzMeshReader,
-# tvFuzzPointCloudReader, tvFuzzPipeline.
+# tvFuzzPointCloudReader, tvFuzzPipeline, tvFuzzVolumeReader.
 set -euo pipefail
 if [ $# -ne 2 ]; then
   echo "usage: Utilities/fuzz.sh TARGET SECONDS" >&2
