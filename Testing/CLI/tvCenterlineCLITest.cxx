@@ -280,6 +280,24 @@ ReadMap(const fs::path & path)
   return reader->GetOutput();
 }
 
+/** A failed run: no timeout or signal, exit `code`, empty stdout, and one
+ * stderr line "tubevote: error: ..." holding `keyword` (case-insensitive)
+ * and no object address. */
+void
+ExpectOneLineFailure(const CommandResult & r, int code, const std::string & keyword)
+{
+  EXPECT_FALSE(r.timedOut) << r;
+  EXPECT_EQ(r.signal, 0) << r;
+  EXPECT_EQ(r.exitCode, code) << r;
+  const auto lines = Lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r;
+  EXPECT_EQ(lines[0].rfind("tubevote: error: ", 0), 0u) << lines[0];
+  EXPECT_NE(Lower(lines[0]).find(Lower(keyword)), std::string::npos)
+    << "keyword '" << keyword << "' not in: " << lines[0];
+  EXPECT_EQ(lines[0].find("(0x"), std::string::npos) << lines[0];
+  EXPECT_TRUE(r.out.empty()) << r;
+}
+
 // =============================================================== bad input
 struct BadCase
 {
@@ -391,15 +409,7 @@ TEST_P(BadInput, ExitsTwoWithOneLine)
   std::vector<std::string> a = Expand(c.arguments, out);
   a.push_back("--quiet");
   const CommandResult r = RunTubeVote(a, CommandOptions{ 30.0 });
-  EXPECT_FALSE(r.timedOut) << r;
-  EXPECT_EQ(r.signal, 0) << r;
-  EXPECT_EQ(r.exitCode, 2) << r;
-  const auto lines = Lines(r.err);
-  ASSERT_EQ(lines.size(), 1u) << r;
-  EXPECT_EQ(lines[0].rfind("tubevote: error: ", 0), 0u) << lines[0];
-  EXPECT_NE(Lower(lines[0]).find(Lower(c.keyword)), std::string::npos)
-    << "keyword '" << c.keyword << "' not in: " << lines[0];
-  EXPECT_TRUE(r.out.empty()) << r;
+  ExpectOneLineFailure(r, 2, c.keyword);
   EXPECT_LT(r.seconds, 5.0) << r;
   EXPECT_TRUE(Temporaries(out).empty());
   if (fs::exists(out))
@@ -454,21 +464,6 @@ TEST(BadInputCorpus, NoCommand)
 // A full disk, a folder without write permission: exit 3 (not 2, bad
 // input), one line naming the cause and the file, nothing left behind.
 
-/** Expects exit 3, one stderr line holding `words`, empty stdout. */
-void
-ExpectEnvironmentFailure(const CommandResult & r, const std::string & words)
-{
-  EXPECT_FALSE(r.timedOut) << r;
-  EXPECT_EQ(r.signal, 0) << r;
-  EXPECT_EQ(r.exitCode, 3) << r;
-  const auto lines = Lines(r.err);
-  ASSERT_EQ(lines.size(), 1u) << r;
-  EXPECT_EQ(lines[0].rfind("tubevote: error: ", 0), 0u) << lines[0];
-  EXPECT_NE(lines[0].find(words), std::string::npos) << "'" << words << "' not in: " << lines[0];
-  EXPECT_EQ(lines[0].find("0x"), std::string::npos) << lines[0];
-  EXPECT_TRUE(r.out.empty()) << r;
-}
-
 TEST(EnvironmentFailure, DiskFullExitsThree)
 {
   // A 4 KiB tmpfs, mounted in a user and mount namespace of the test's own
@@ -484,7 +479,7 @@ TEST(EnvironmentFailure, DiskFullExitsThree)
   const CommandResult r = RunCommand({ "unshare", "-r", "-m", "sh", "-c", script, "sh", mount.string(),
                                        TUBEVOTE_EXECUTABLE, Corpus("cube.off").string() });
   ASSERT_NE(r.exitCode, 99) << r;
-  ExpectEnvironmentFailure(r, "disk full (no space left on the device)");
+  ExpectOneLineFailure(r, 3, "disk full (no space left on the device)");
   EXPECT_NE(r.err.find(mount.string() + "/out/"), std::string::npos) << "the file is not named: " << r;
 }
 
@@ -505,7 +500,7 @@ TEST(EnvironmentFailure, PermissionDeniedExitsThree)
   }
   const CommandResult r = RunCommand(command);
   fs::permissions(parent, fs::perms::owner_all);
-  ExpectEnvironmentFailure(r, "permission denied");
+  ExpectOneLineFailure(r, 3, "permission denied");
   EXPECT_NE(r.err.find((parent / "out").string()), std::string::npos) << r;
   EXPECT_FALSE(fs::exists(parent / "out")) << r;
 }

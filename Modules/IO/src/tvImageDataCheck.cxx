@@ -110,6 +110,17 @@ Lower(std::string text)
   return text;
 }
 
+/** The line of `text` that starts at `position` (without its '\n'); moves
+ * `position` to the next line. */
+std::string
+NextLine(const std::string & text, std::size_t & position)
+{
+  const std::size_t end = text.find('\n', position);
+  const std::string line = text.substr(position, end == std::string::npos ? std::string::npos : end - position);
+  position = end == std::string::npos ? text.size() : end + 1;
+  return line;
+}
+
 /** A detached data file named in the header of `path`, relative to it. */
 std::string
 Beside(const std::string & path, const std::string & name)
@@ -135,9 +146,7 @@ LocateMetaImageData(const std::string & path)
   std::size_t position = 0;
   while (position < head.size())
   {
-    const std::size_t end = head.find('\n', position);
-    const std::string line = head.substr(position, end == std::string::npos ? std::string::npos : end - position);
-    position = end == std::string::npos ? head.size() : end + 1;
+    const std::string line = NextLine(head, position);
     const std::size_t equal = line.find('=');
     if (equal == std::string::npos)
     {
@@ -190,9 +199,7 @@ LocateNrrdData(const std::string & path)
   bool        detached = false;
   while (position < head.size())
   {
-    const std::size_t end = head.find('\n', position);
-    const std::string line = head.substr(position, end == std::string::npos ? std::string::npos : end - position);
-    position = end == std::string::npos ? head.size() : end + 1;
+    const std::string line = NextLine(head, position);
     if (Trim(line).empty())
     {
       break;
