@@ -44,7 +44,8 @@ namespace itk
  *
  * Parameters (mm where they are lengths): GridStep, the vote's voxel size
  * (required); MinimumVoteSpread (default 0.15); MinimumNumberOfRays (default
- * 2); TubeScale (default 1.2); PathRatio (default 3).
+ * 2); TubeScale (default 1.2); PathRatio (default 3); MinimumSheetLength
+ * (default 2, in radii of u).
  *
  * The decision of each vertex reads only the input graph, so the result
  * does not depend on the vertex order or on the number of threads. The
