@@ -690,6 +690,7 @@ Summary(const Run & run)
   d["sheet_vertices_removed"] = s.sheetVerticesRemoved;
   d["foreground_bridges"] = s.foregroundBridges;
   d["surface_bridges"] = s.surfaceBridges;
+  d["surface_centered_vertices"] = s.surfaceCenteredVertices;
   d["recovered_branches"] = s.recoveredBranches;
   d["mesh_inside_mask"] = s.meshInsideMask;
   d["vertices_moved"] = s.verticesMoved;

@@ -134,8 +134,11 @@ TEST(RealData, CerebralTreeMatchesVMTKCenterlines)
   ASSERT_TRUE(graph);
   const Comparison c = CompareWith(*graph, reference, CompareOptions());
   std::cout << "cerebral (" << seconds << " s): " << c << std::endl;
-  EXPECT_GE(c.Recall, 0.90);
-  EXPECT_GE(c.Precision, 0.85);
+  // Measured 0.975 / 0.974 with the surface centring (0.958 / 0.957 before);
+  // issue 19's floor is F1 0.98 (not met: an outlet's hairpin bend becomes
+  // a short fork, Validation.md).
+  EXPECT_GE(c.Recall, 0.97);
+  EXPECT_GE(c.Precision, 0.97);
   EXPECT_LE(c.RadiusError, 0.15);
 }
 
@@ -208,6 +211,9 @@ TEST(RealData, NeuronMeshMatchesSkeleton)
   std::cout << "neuron (" << seconds << " s): " << c << std::endl;
   EXPECT_GE(c.Recall, 0.80);
   EXPECT_GE(c.Precision, 0.80);
+  // One surface piece, one neuron: its fragments are joined (issue 19's
+  // floor is 10; measured 4, 108 before CenterlineGraphSurfaceBridgingFilter).
+  EXPECT_LE(c.Components, 10u);
 }
 
 // 6. Chaste airway tree: synthetic mask (volume path) vs the SWC tree.

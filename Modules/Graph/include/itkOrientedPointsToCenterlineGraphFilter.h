@@ -15,6 +15,7 @@
 #include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkCenterlineGraphSheetPruningFilter.h"
 #include "itkCenterlineGraphSurfaceBridgingFilter.h"
+#include "itkCenterlineGraphSurfaceCenteringFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
 #include "itkNormalAccumulationImageFilter.h"
 #include "itkProcessObject.h"
@@ -37,7 +38,10 @@ namespace itk
  * points' surface labels through GetSurfaceBridgingFilter());
  * CenterlineGraphRayRefinementFilter (when Refinement is on, the default;
  * its GridStep is set from the accumulation grid); and, with Cleanup,
- * [CenterlineGraphForegroundCenteringFilter] ->
+ * [CenterlineGraphForegroundCenteringFilter], or without a mask and with
+ * SurfaceCentering on, CenterlineGraphSurfaceCenteringFilter (vertices the
+ * surface surrounds moved to the centre of their largest inscribed circle)
+ * ->
  * CenterlineGraphJunctionPlacementFilter (up to 4 junction radii with a
  * mask, 0.5 without). The steps in brackets run only when a foreground
  * mask is set (SetForegroundMask: the segmented volume the points came
@@ -90,6 +94,7 @@ public:
   using RefinementFilterType = CenterlineGraphRayRefinementFilter<TPointSet>;
   using SheetPruningFilterType = CenterlineGraphSheetPruningFilter<TPointSet>;
   using SurfaceBridgingFilterType = CenterlineGraphSurfaceBridgingFilter<TPointSet>;
+  using SurfaceCenteringFilterType = CenterlineGraphSurfaceCenteringFilter<TPointSet>;
   using GraphType = CenterlineGraph;
   using RayMaximumObjectType = typename ConfidenceFilterType::RayMaximumObjectType;
 
@@ -133,6 +138,11 @@ public:
   /** Run the clean-up step. Default on. */
   itkSetMacro(Cleanup, bool);
   itkGetConstMacro(Cleanup, bool);
+  /** With clean-up and no mask: centre the vertices on the largest circle
+   * inscribed in their cross-section of the input points (for points that
+   * sample a surface, e.g. a mesh's faces). Default off. */
+  itkSetMacro(SurfaceCentering, bool);
+  itkGetConstMacro(SurfaceCentering, bool);
   itkBooleanMacro(Cleanup);
 
   /** Move the vertices across their branches to the rays' least-squares
@@ -186,6 +196,11 @@ public:
   GetSheetPruningFilter()
   {
     return m_SheetPruningFilter;
+  }
+  SurfaceCenteringFilterType *
+  GetSurfaceCenteringFilter()
+  {
+    return m_SurfaceCenteringFilter;
   }
   SurfaceBridgingFilterType *
   GetSurfaceBridgingFilter()
@@ -258,12 +273,14 @@ private:
   typename ForegroundBridgingFilterType::Pointer m_ForegroundBridgingFilter{ ForegroundBridgingFilterType::New() };
   typename CleanupFilterType::Pointer      m_CleanupFilter{ CleanupFilterType::New() };
   typename SurfaceBridgingFilterType::Pointer m_SurfaceBridgingFilter{ SurfaceBridgingFilterType::New() };
+  typename SurfaceCenteringFilterType::Pointer m_SurfaceCenteringFilter{ SurfaceCenteringFilterType::New() };
   typename EndpointExtensionFilterType::Pointer m_EndpointExtensionFilter{ EndpointExtensionFilterType::New() };
   typename BranchRecoveryFilterType::Pointer m_BranchRecoveryFilter{ BranchRecoveryFilterType::New() };
   typename ForegroundCenteringFilterType::Pointer m_ForegroundCenteringFilter{ ForegroundCenteringFilterType::New() };
   typename JunctionPlacementFilterType::Pointer m_JunctionPlacementFilter{ JunctionPlacementFilterType::New() };
   typename RefinementFilterType::Pointer   m_RefinementFilter{ RefinementFilterType::New() };
   bool                                     m_Cleanup{ true };
+  bool                                     m_SurfaceCentering{ false };
   bool                                     m_Refinement{ true };
 };
 } // namespace itk

@@ -78,6 +78,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_ForegroundBridgingFilter->GetMTime());
   t = std::max(t, m_CleanupFilter->GetMTime());
   t = std::max(t, m_SurfaceBridgingFilter->GetMTime());
+  t = std::max(t, m_SurfaceCenteringFilter->GetMTime());
   t = std::max(t, m_EndpointExtensionFilter->GetMTime());
   t = std::max(t, m_BranchRecoveryFilter->GetMTime());
   t = std::max(t, m_ForegroundCenteringFilter->GetMTime());
@@ -211,6 +212,16 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_JunctionPlacementFilter->Update();
     extracted = m_JunctionPlacementFilter->GetOutput();
   }
+  if (m_Cleanup && m_SurfaceCentering && !this->GetForegroundMask())
+  {
+    const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
+    m_SurfaceCenteringFilter->SetGridStep(*std::max_element(spacing.Begin(), spacing.End()));
+    m_SurfaceCenteringFilter->SetInput(extracted);
+    m_SurfaceCenteringFilter->SetPointSet(points);
+    m_SurfaceCenteringFilter->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    m_SurfaceCenteringFilter->Update();
+    extracted = m_SurfaceCenteringFilter->GetOutput();
+  }
   this->GetOutput()->DeepCopy(extracted);
   this->ProcessObject::GetOutput(1)->Graft(m_AccumulationFilter->GetOutput());
   this->ProcessObject::GetOutput(2)->Graft(m_ConfidenceFilter->GetConfidenceOutput());
@@ -236,6 +247,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::PrintSelf(std::ostream & os, I
   m_ForegroundBridgingFilter->Print(os, indent.GetNextIndent());
   os << indent << "CleanupFilter:" << std::endl;
   m_CleanupFilter->Print(os, indent.GetNextIndent());
+  os << indent << "SurfaceCentering: " << (m_SurfaceCentering ? "On" : "Off") << std::endl;
   os << indent << "SurfaceBridgingFilter:" << std::endl;
   m_SurfaceBridgingFilter->Print(os, indent.GetNextIndent());
   os << indent << "EndpointExtensionFilter:" << std::endl;

@@ -67,6 +67,7 @@ MakeRunMetadata(const PipelineResult & run, const PipelineParameters & parameter
     { "sheetVerticesRemoved", static_cast<double>(summary.sheetVerticesRemoved) },
     { "foregroundBridges", static_cast<double>(summary.foregroundBridges) },
     { "surfaceBridges", static_cast<double>(summary.surfaceBridges) },
+    { "surfaceCenteredVertices", static_cast<double>(summary.surfaceCenteredVertices) },
     { "recoveredBranches", static_cast<double>(summary.recoveredBranches) },
     { "meshInsideMask", summary.meshInsideMask ? 1.0 : 0.0 },
     { "outputComponents", static_cast<double>(run.graph->GetNumberOfComponents()) }

@@ -160,6 +160,7 @@ struct PipelineSummary
   bool              foregroundMask{ false };        ///< the graph was joined along the input's foreground
   std::size_t       sheetVerticesRemoved{ 0 };      ///< vertices on the waist where two tubes touch (clean-up)
   std::size_t       foregroundBridges{ 0 };
+  std::size_t       surfaceCenteredVertices{ 0 }; ///< meshes without an inside: vertices moved to their inscribed circle's centre
   std::size_t       surfaceBridges{ 0 };            ///< meshes without an inside: components joined because one surface piece votes for them
   std::size_t       recoveredBranches{ 0 };         ///< branches traced from the uncovered surface (with the mask)
   bool              meshInsideMask{ false };        ///< the mask is the inside of a closed mesh

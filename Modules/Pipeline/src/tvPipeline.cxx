@@ -439,8 +439,10 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   }
   else if (kind == PipelineInputKind::Mesh && in.surfacePieces.size() == points->GetNumberOfPoints())
   {
-    // Without an inside, those that one piece of the surface votes for.
+    // Without an inside, those that one piece of the surface votes for,
+    // and the vertices it surrounds go to their inscribed circle's centre.
     vote->GetSurfaceBridgingFilter()->SetSurfaceLabels(in.surfacePieces);
+    vote->SetSurfaceCentering(true);
   }
   auto * cleanup = vote->GetCleanupFilter();
   cleanup->SetSpurLengthFactor(p.spurFactor);
@@ -506,6 +508,8 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   s.sheetVerticesRemoved = p.cleanup ? vote->GetSheetPruningFilter()->GetNumberOfRemovedVertices() : 0;
   s.foregroundBridges = s.foregroundMask ? vote->GetForegroundBridgingFilter()->GetNumberOfBridges() : 0;
   s.surfaceBridges = p.cleanup && !in.mask ? vote->GetSurfaceBridgingFilter()->GetNumberOfBridges() : 0;
+  s.surfaceCenteredVertices =
+    p.cleanup && !in.mask && vote->GetSurfaceCentering() ? vote->GetSurfaceCenteringFilter()->GetNumberOfMovedVertices() : 0;
   s.recoveredBranches = s.foregroundMask ? vote->GetBranchRecoveryFilter()->GetNumberOfRecoveredBranches() : 0;
   s.meshInsideMask = s.foregroundMask && kind == PipelineInputKind::Mesh;
   s.verticesMoved = refinement->GetNumberOfMovedVertices();

@@ -1,0 +1,303 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkCenterlineGraphSurfaceCenteringFilter_hxx
+#define itkCenterlineGraphSurfaceCenteringFilter_hxx
+
+#include "itkMultiThreaderBase.h"
+#include "itkNanoflannPointAdaptor.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace itk
+{
+template <typename TPointSet>
+CenterlineGraphSurfaceCenteringFilter<TPointSet>::CenterlineGraphSurfaceCenteringFilter()
+{
+  this->SetNumberOfRequiredInputs(2);
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphSurfaceCenteringFilter<TPointSet>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  if (!(m_GridStep > 0.0) || !std::isfinite(m_GridStep))
+  {
+    itkExceptionMacro("GridStep must be a positive length (mm), got " << m_GridStep << ".");
+  }
+  if (!(m_SearchRadiusFactor > 0.0) || !std::isfinite(m_SearchRadiusFactor))
+  {
+    itkExceptionMacro("SearchRadiusFactor must be finite and > 0, got " << m_SearchRadiusFactor << ".");
+  }
+  if (!(m_SlabFactor >= 0.0) || !std::isfinite(m_SlabFactor))
+  {
+    itkExceptionMacro("SlabFactor must be finite and >= 0, got " << m_SlabFactor << ".");
+  }
+  if (m_MinimumNumberOfPoints < 3)
+  {
+    itkExceptionMacro("MinimumNumberOfPoints must be at least 3, got " << m_MinimumNumberOfPoints << ".");
+  }
+  if (!(m_MinimumDisplacementFactor >= 0.0) || !(m_MinimumDisplacementFactor <= m_MaximumDisplacementFactor))
+  {
+    itkExceptionMacro("MinimumDisplacementFactor must be in [0, MaximumDisplacementFactor], got "
+                      << m_MinimumDisplacementFactor << ".");
+  }
+  if (!(m_MaximumDisplacementFactor >= 0.0) || !std::isfinite(m_MaximumDisplacementFactor))
+  {
+    itkExceptionMacro("MaximumDisplacementFactor must be finite and >= 0, got " << m_MaximumDisplacementFactor
+                                                                                << ".");
+  }
+}
+
+namespace TubeVoteDetail
+{
+/** The point of the plane (2-D coordinates q) farthest from all of q,
+ * searched from the origin: an 8-direction pattern search whose step
+ * halves from `start` to `stop` (the farthest point of a convex cross-
+ * section is unique; the search climbs min |c - q_i|, which is concave
+ * there). Returns the centre and its clearance. */
+inline std::pair<std::array<double, 2>, double>
+LargestInscribedCircle(const std::vector<std::array<double, 2>> & q, double start, double stop)
+{
+  // The third smallest distance: one or two points of a noisy scan that
+  // bulge inward do not move the circle.
+  const auto clearance = [&q](const std::array<double, 2> & c) {
+    double d[3] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity() };
+    for (const auto & p : q)
+    {
+      double e = (p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]);
+      for (auto & slot : d)
+      {
+        if (e < slot)
+        {
+          std::swap(e, slot);
+        }
+      }
+    }
+    return std::sqrt(d[2]);
+  };
+  static constexpr double Diagonal = 0.70710678118654752;
+  static constexpr double Directions[8][2] = { { 1, 0 },         { -1, 0 },        { 0, 1 },
+                                               { 0, -1 },        { Diagonal, Diagonal }, { -Diagonal, Diagonal },
+                                               { Diagonal, -Diagonal }, { -Diagonal, -Diagonal } };
+  std::array<double, 2> c{ { 0.0, 0.0 } };
+  double                best = clearance(c);
+  // At most 1000 probes of 8 (the climb is short: a fraction of a radius).
+  for (double step = start, probes = 0; step >= stop && probes < 1000; ++probes)
+  {
+    bool improved = false;
+    for (const auto & d : Directions)
+    {
+      const std::array<double, 2> next{ { c[0] + step * d[0], c[1] + step * d[1] } };
+      const double                value = clearance(next);
+      if (value > best)
+      {
+        c = next;
+        best = value;
+        improved = true;
+      }
+    }
+    if (!improved)
+    {
+      step *= 0.5;
+    }
+  }
+  return { c, best };
+}
+} // namespace TubeVoteDetail
+
+template <typename TPointSet>
+void
+CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
+{
+  this->CopyInputToOutput();
+  GraphType *          output = this->GetOutput();
+  const PointSetType * points = this->GetPointSet();
+  const auto           vertices = output->GetVertices(); // the input's positions
+  const std::size_t    n = vertices.size();
+  const SizeValueType  numberOfPoints = points->GetNumberOfPoints();
+  m_NumberOfMovedVertices = 0;
+  m_MedianDisplacement = 0.0;
+  if (n == 0 || numberOfPoints < m_MinimumNumberOfPoints)
+  {
+    this->UpdateProgress(1.0f);
+    return;
+  }
+  std::vector<double> coordinates(3 * numberOfPoints);
+  for (SizeValueType i = 0; i < numberOfPoints; ++i)
+  {
+    const auto p = points->GetPoint(i);
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      coordinates[3 * i + k] = p[k];
+    }
+  }
+  TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &coordinates };
+  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+  const auto adjacency = output->GetAdjacency();
+
+  // One slot per vertex: its move (0: stays).
+  std::vector<std::array<double, 3>> move(n, std::array<double, 3>{ { 0.0, 0.0, 0.0 } });
+  std::vector<unsigned char>         moved(n, 0);
+  MultiThreaderBase *                threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  threader->ParallelizeArray(
+    0,
+    n,
+    [&](SizeValueType v) {
+      const auto & neighbours = adjacency[v];
+      const double r = vertices[v].Radius;
+      if ((neighbours.size() != 1 && neighbours.size() != 2) || !(r > 0.0))
+      {
+        return;
+      }
+      const auto & x = vertices[v].Position;
+      const auto & from = vertices[neighbours[0]].Position;
+      const auto & to = neighbours.size() == 2 ? vertices[neighbours[1]].Position : x;
+      std::array<double, 3> t{ { to[0] - from[0], to[1] - from[1], to[2] - from[2] } };
+      const double          tn = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+      if (!(tn > 0.0))
+      {
+        return;
+      }
+      for (auto & c : t)
+      {
+        c /= tn;
+      }
+      // A frame of the cross-section's plane.
+      std::array<double, 3> e1 = std::abs(t[0]) < 0.9 ? std::array<double, 3>{ { 0.0, -t[2], t[1] } }
+                                                     : std::array<double, 3>{ { -t[2], 0.0, t[0] } };
+      const double e1n = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      for (auto & c : e1)
+      {
+        c /= e1n;
+      }
+      const std::array<double, 3> e2{ { t[1] * e1[2] - t[2] * e1[1], t[2] * e1[0] - t[0] * e1[2],
+                                        t[0] * e1[1] - t[1] * e1[0] } };
+
+      const double                                reach = m_SearchRadiusFactor * r;
+      const double                                slab = std::max(m_SlabFactor * r, m_GridStep);
+      std::vector<std::pair<std::size_t, double>> matches;
+      const nanoflann::SearchParams               params(32, 0.0F, false);
+      const double                                centre[3] = { x[0], x[1], x[2] };
+      tree.radiusSearch(centre, reach * reach, matches, params);
+      std::vector<std::array<double, 2>> section;
+      unsigned int                       sectors = 0; // bit s: sector s holds a point
+      for (const auto & match : matches)
+      {
+        const double d[3] = { coordinates[3 * match.first] - x[0], coordinates[3 * match.first + 1] - x[1],
+                              coordinates[3 * match.first + 2] - x[2] };
+        if (std::abs(d[0] * t[0] + d[1] * t[1] + d[2] * t[2]) > slab)
+        {
+          continue;
+        }
+        const std::array<double, 2> q{ { d[0] * e1[0] + d[1] * e1[1] + d[2] * e1[2],
+                                         d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2] } };
+        section.push_back(q);
+        const double angle = std::atan2(q[1], q[0]); // [-pi, pi]
+        const auto   s = std::min(11, static_cast<int>(std::floor((angle + M_PI) / (2.0 * M_PI) * 12.0)));
+        sectors |= 1u << s;
+      }
+      if (section.size() < m_MinimumNumberOfPoints || sectors != 0xFFFu)
+      {
+        return;
+      }
+      // The result does not depend on the order of the points (a min).
+      const auto [c, clearance] = TubeVoteDetail::LargestInscribedCircle(section, 0.5 * r, 0.01 * r);
+      (void)clearance;
+      const double shift = std::hypot(c[0], c[1]);
+      if (shift > m_MaximumDisplacementFactor * r || shift < m_MinimumDisplacementFactor * r)
+      {
+        return;
+      }
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        move[v][k] = c[0] * e1[k] + c[1] * e2[k];
+      }
+      moved[v] = 1;
+    },
+    nullptr);
+
+  // Jacobi sweeps: each move averaged with its moved neighbours' (a noisy
+  // scan's bumps shift single circles; the axis is smooth).
+  for (unsigned int sweep = 0; sweep < m_SmoothingIterations; ++sweep)
+  {
+    std::vector<std::array<double, 3>> next = move;
+    for (std::size_t v = 0; v < n; ++v)
+    {
+      if (!moved[v])
+      {
+        continue;
+      }
+      std::array<double, 3> sum = move[v];
+      double                count = 1.0;
+      for (const auto w : adjacency[v])
+      {
+        if (moved[w])
+        {
+          for (unsigned int k = 0; k < 3; ++k)
+          {
+            sum[k] += move[w][k];
+          }
+          count += 1.0;
+        }
+      }
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        next[v][k] = sum[k] / count;
+      }
+    }
+    move.swap(next);
+  }
+
+  std::vector<double> displacement;
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    if (!moved[v])
+    {
+      continue;
+    }
+    GraphType::Vertex vertex = vertices[v];
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      vertex.Position[k] += move[v][k];
+    }
+    output->SetVertex(v, vertex);
+    displacement.push_back(std::sqrt(move[v][0] * move[v][0] + move[v][1] * move[v][1] + move[v][2] * move[v][2]));
+  }
+  m_NumberOfMovedVertices = displacement.size();
+  if (!displacement.empty())
+  {
+    auto middle = displacement.begin() + static_cast<std::ptrdiff_t>(displacement.size() / 2);
+    std::nth_element(displacement.begin(), middle, displacement.end());
+    m_MedianDisplacement = *middle;
+  }
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TPointSet>
+void
+CenterlineGraphSurfaceCenteringFilter<TPointSet>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "GridStep: " << m_GridStep << '\n';
+  os << indent << "SearchRadiusFactor: " << m_SearchRadiusFactor << '\n';
+  os << indent << "SlabFactor: " << m_SlabFactor << '\n';
+  os << indent << "MinimumNumberOfPoints: " << m_MinimumNumberOfPoints << '\n';
+  os << indent << "MinimumDisplacementFactor: " << m_MinimumDisplacementFactor << '\n';
+  os << indent << "MaximumDisplacementFactor: " << m_MaximumDisplacementFactor << '\n';
+  os << indent << "SmoothingIterations: " << m_SmoothingIterations << '\n';
+  os << indent << "NumberOfMovedVertices: " << m_NumberOfMovedVertices << '\n';
+  os << indent << "MedianDisplacement: " << m_MedianDisplacement << '\n';
+}
+} // namespace itk
+
+#endif
