@@ -28,12 +28,13 @@ namespace itk
  *  2. its cross-section: the surface points (the oriented points, e.g.
  *     face centroids) within SearchRadiusFactor x r of v and within
  *     max(SlabFactor x r, GridStep) of the plane through v normal to t,
- *     projected onto that plane;
+ *     projected onto that plane; of these, per 5-degree bin around v, the
+ *     one nearest to v (the wall a circle about v meets first);
  *  3. when at least MinimumNumberOfPoints of them surround v (each of the 12
  *     sectors of 30 degrees around v holds one: a one-sided scan or a
  *     junction's open side does not), v moves within the plane to the
  *     point farthest from all of them (a pattern search from v, steps from
- *     r / 2 down to r / 100; the clearance is the third smallest distance,
+ *     r / 4 down to r / 100; the clearance is the third smallest distance,
  *     so that one or two inward bumps of a noisy scan do not move the
  *     circle), if that is between MinimumDisplacementFactor x r and
  *     MaximumDisplacementFactor x r away; otherwise v stays;
@@ -47,7 +48,7 @@ namespace itk
  * On the cerebral tree against VMTK (open, 0.28 mm grid): precision 0.957
  * -> 0.975, recall 0.958 -> 0.974 (Validation.md).
  *
- * Defaults: GridStep 0 (required, mm); SearchRadiusFactor 2.5; SlabFactor
+ * Defaults: GridStep 0 (required, mm); SearchRadiusFactor 2; SlabFactor
  * 0.3; MinimumNumberOfPoints 8; MinimumDisplacementFactor 0.1;
  * MaximumDisplacementFactor 1; SmoothingIterations 2.
  *
@@ -85,7 +86,7 @@ public:
   /** Voxel size of the vote, mm (required, > 0): the thinnest slab. */
   itkSetMacro(GridStep, double);
   itkGetConstMacro(GridStep, double);
-  /** Surface points within this many radii of v are searched. Default 2.5. */
+  /** Surface points within this many radii of v are searched. Default 2. */
   itkSetMacro(SearchRadiusFactor, double);
   itkGetConstMacro(SearchRadiusFactor, double);
   /** Half-thickness of the cross-section, in radii (at least GridStep).
@@ -127,7 +128,7 @@ protected:
 
 private:
   double        m_GridStep{ 0.0 };
-  double        m_SearchRadiusFactor{ 2.5 };
+  double        m_SearchRadiusFactor{ 2.0 };
   double        m_SlabFactor{ 0.3 };
   unsigned int  m_MinimumNumberOfPoints{ 8 };
   double        m_MinimumDisplacementFactor{ 0.1 };

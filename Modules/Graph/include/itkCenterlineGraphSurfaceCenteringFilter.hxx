@@ -140,7 +140,7 @@ CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
     }
   }
   TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &coordinates };
-  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(32));
   tree.buildIndex();
   const auto adjacency = output->GetAdjacency();
 
@@ -189,8 +189,15 @@ CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
       const nanoflann::SearchParams               params(32, 0.0F, false);
       const double                                centre[3] = { x[0], x[1], x[2] };
       tree.radiusSearch(centre, reach * reach, matches, params);
-      std::vector<std::array<double, 2>> section;
-      unsigned int                       sectors = 0; // bit s: sector s holds a point
+      // Per 5-degree bin, the point nearest to v: the wall the circle meets
+      // (a thick tube's slab holds hundreds of points; 72 keep the search
+      // cheap). Empty bins hold an infinite point.
+      constexpr int                      Bins = 72;
+      std::array<std::array<double, 2>, Bins> nearest;
+      std::array<double, Bins>                nearestNorm;
+      nearestNorm.fill(std::numeric_limits<double>::infinity());
+      unsigned int                       count = 0;
+      unsigned int                       sectors = 0; // bit s: sector s (of 12) holds a point
       for (const auto & match : matches)
       {
         const double d[3] = { coordinates[3 * match.first] - x[0], coordinates[3 * match.first + 1] - x[1],
@@ -201,17 +208,31 @@ CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
         }
         const std::array<double, 2> q{ { d[0] * e1[0] + d[1] * e1[1] + d[2] * e1[2],
                                          d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2] } };
-        section.push_back(q);
         const double angle = std::atan2(q[1], q[0]); // [-pi, pi]
-        const auto   s = std::min(11, static_cast<int>(std::floor((angle + M_PI) / (2.0 * M_PI) * 12.0)));
-        sectors |= 1u << s;
+        const int    bin = std::min(Bins - 1, static_cast<int>(std::floor((angle + M_PI) / (2.0 * M_PI) * Bins)));
+        sectors |= 1u << (bin / (Bins / 12));
+        ++count;
+        const double norm = q[0] * q[0] + q[1] * q[1];
+        if (norm < nearestNorm[bin] || (norm == nearestNorm[bin] && q < nearest[bin]))
+        {
+          nearestNorm[bin] = norm;
+          nearest[bin] = q;
+        }
       }
-      if (section.size() < m_MinimumNumberOfPoints || sectors != 0xFFFu)
+      if (count < m_MinimumNumberOfPoints || sectors != 0xFFFu)
       {
         return;
       }
+      std::vector<std::array<double, 2>> section;
+      for (int b = 0; b < Bins; ++b)
+      {
+        if (std::isfinite(nearestNorm[b]))
+        {
+          section.push_back(nearest[b]);
+        }
+      }
       // The result does not depend on the order of the points (a min).
-      const auto [c, clearance] = TubeVoteDetail::LargestInscribedCircle(section, 0.5 * r, 0.01 * r);
+      const auto [c, clearance] = TubeVoteDetail::LargestInscribedCircle(section, 0.25 * r, 0.01 * r);
       (void)clearance;
       const double shift = std::hypot(c[0], c[1]);
       if (shift > m_MaximumDisplacementFactor * r || shift < m_MinimumDisplacementFactor * r)
