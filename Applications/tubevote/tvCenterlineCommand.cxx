@@ -32,6 +32,7 @@
 #include "tvRender.h"
 #include "tvVolumeInput.h"
 #include "tvReturnParameters.h"
+#include "tvRunRecord.h"
 #include "tvWriteError.h"
 
 #include <cerrno>
@@ -185,12 +186,15 @@ SetVolumeParameters(const CenterlineOptions & o, PipelineParameters & p)
     p.label = std::stod(o.label);
 }
 
-/** Output files, grouped per folder, each folder one OutputTransaction. */
+/** Output files, grouped per folder, each folder one OutputTransaction:
+ * the output folder's commits the whole folder (OutputScope::Folder), the
+ * folders of explicit paths elsewhere each file. */
 class Outputs
 {
 public:
-  explicit Outputs(std::string directory)
+  Outputs(std::string directory, std::string runId)
     : m_Directory(std::move(directory))
+    , m_RunId(std::move(runId))
   {}
   /** Temporary path for `name` in the output folder, or for an explicit
    * path when `explicitPath` is set. */
@@ -202,7 +206,11 @@ public:
     auto &            tx = m_Transactions[folder];
     if (!tx)
     {
-      tx = std::make_unique<OutputTransaction>(folder);
+      const bool outputFolder = fs::path(folder).lexically_normal() == fs::path(m_Directory).lexically_normal();
+      tx = std::make_unique<OutputTransaction>(folder, outputFolder ? OutputScope::Folder : OutputScope::Files,
+                                               m_RunId);
+      if (!tx->GetStagingDirectory().empty())
+        RegisterTemporaryFile(tx->GetStagingDirectory()); // removed once empty
     }
     const std::string tmp = tx->TemporaryPath(target.filename().string());
     RegisterTemporaryFile(tmp);
@@ -226,6 +234,7 @@ public:
 
 private:
   std::string                                               m_Directory;
+  std::string                                               m_RunId;
   std::map<std::string, std::unique_ptr<OutputTransaction>> m_Transactions;
   std::vector<std::string>                                  m_Final;
 };
@@ -442,10 +451,13 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
     std::max(MapOnGridPeakBytes(mapGrid, { o.outputAccumulation, o.outputConfidence, o.outputRadius }),
              MapOnGridPeakBytes(in.grid.GetPointer(), { o.labelmapOut }));
 
-  Outputs out(outputDir);
+  // The run's id names its staging folder and is in every file it writes
+  // (tvRunRecord.h); the input's checksum goes with it into centerline.json.
+  const std::string runId = MakeRunId();
+  Outputs           out(outputDir, runId);
   // `nonzero`: where the map can be nonzero, if known (the voted region).
   auto writeMap = [&](auto * image, const std::string & path, const itk::ImageRegion<3> * nonzero = nullptr) {
-    WriteMapOnGrid(image, mapGrid, path, nonzero);
+    WriteMapOnGrid(image, mapGrid, path, nonzero, runId);
   };
   // The pipeline reports its steps to the progress display, and the maps
   // once they are final (PipelineMapsEvent): they are written on their own
@@ -501,7 +513,8 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   const itk::CenterlineGraph * result = run.graph;
   // The folder's files (tvRunOutputs.h, shared with the Python binding):
   // the paths are taken here, on the main thread, in this order.
-  const GraphFileMetadata meta = MakeRunMetadata(run, parameters, fs::path(input).filename().string());
+  GraphFileMetadata meta = MakeRunMetadata(run, parameters, fs::path(input).filename().string());
+  meta.run = MakeRunRecord(runId, input);
   RunOutputPaths          paths;
   paths.thickness = out.Path("thickness.vtp");
   paths.graphVTP.push_back(out.Path("centerline.vtp"));

@@ -28,6 +28,10 @@ OnInterrupt(int)
   {
     ::unlink(g_Paths[i]);
   }
+  for (int i = 0; i < n && i < MaximumFiles; ++i)
+  {
+    ::rmdir(g_Paths[i]); // a staging folder, once its files are gone
+  }
   const char message[] = "\ntubevote: interrupted\n";
   (void)!::write(STDERR_FILENO, message, sizeof(message) - 1);
   ::_exit(130);

@@ -14,7 +14,8 @@ namespace tubevote
 void
 InstallInterruptHandler();
 
-/** A temporary output file to remove if the run is interrupted. */
+/** A temporary output file to remove if the run is interrupted, or a
+ * staging folder to remove once its registered files are gone. */
 void
 RegisterTemporaryFile(const std::string & path);
 

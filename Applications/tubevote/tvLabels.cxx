@@ -18,6 +18,7 @@
 #include "tvForegroundRule.h"
 #include "tvInputError.h"
 #include "tvOutputTransaction.h"
+#include "tvRunRecord.h"
 #include "tvReturnParameters.h"
 #include "tvWriteError.h"
 
@@ -193,11 +194,12 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
 
   const auto branches = itk::MeasureBranches(merged, referenceAxis);
   {
-    OutputTransaction tx(outputDir);
+    OutputTransaction tx(outputDir, OutputScope::Folder);
+    meta.run = MakeRunRecord(tx.GetRunId(), input);
     WriteCenterlineGraphJSON(*merged, tx.TemporaryPath("centerline.json"), meta);
-    WriteCenterlineGraphVTP(*merged, tx.TemporaryPath("centerline.vtp"));
-    WriteCenterlineGraphMarkups(*merged, tx.TemporaryPath("centerline.mrk.json"), "LPS");
-    WriteCenterlineGraphSWC(*merged, tx.TemporaryPath("centerline.swc"));
+    WriteCenterlineGraphVTP(*merged, tx.TemporaryPath("centerline.vtp"), meta.run.id);
+    WriteCenterlineGraphMarkups(*merged, tx.TemporaryPath("centerline.mrk.json"), "LPS", meta.run.id);
+    WriteCenterlineGraphSWC(*merged, tx.TemporaryPath("centerline.swc"), "mm", meta.run.id);
     WriteBranchTableCSV(branches, tx.TemporaryPath("branches.csv"));
     WriteComponentTableCSV(itk::SummarizeComponents(merged), tx.TemporaryPath("components.csv"));
     tx.Commit();

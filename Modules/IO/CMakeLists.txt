@@ -14,6 +14,8 @@ target_include_directories(TubeVoteIO PUBLIC
   $<INSTALL_INTERFACE:include/TubeVote>)
 target_link_libraries(TubeVoteIO PUBLIC TubeVotePipeline TubeVoteGraph TubeVoteSources ${ITK_LIBRARIES}
   PRIVATE ${TubeVote_VTK_IO_LIBRARIES} nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# tvRunRecord.cxx: the version in each run's record.
+target_compile_definitions(TubeVoteIO PRIVATE TUBEVOTE_VERSION_STRING="${PROJECT_VERSION}")
 vtk_module_autoinit(TARGETS TubeVoteIO MODULES ${TubeVote_VTK_IO_LIBRARIES})
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test)
   add_subdirectory(test)

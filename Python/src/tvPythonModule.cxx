@@ -20,6 +20,7 @@
 #include "tvIsotropicResampling.h"
 #include "tvMeshIO.h"
 #include "tvOutputTransaction.h"
+#include "tvRunRecord.h"
 #include "tvPipeline.h"
 #include "tvPointCloudIO.h"
 #include "tvRunOutputs.h"
@@ -704,8 +705,8 @@ Summary(const Run & run)
   return d;
 }
 
-/** The CLI's output folder (WriteRunFiles, WriteRunMaps), written to
- * temporary names and renamed when all are written (OutputTransaction). */
+/** The CLI's output folder (WriteRunFiles, WriteRunMaps), staged and put in
+ * place at once (OutputTransaction, OutputScope::Folder). */
 void
 Write(const Run & run, const std::string & folder, const std::string & inputName, bool maps)
 {
@@ -714,7 +715,7 @@ Write(const Run & run, const std::string & folder, const std::string & inputName
     py::gil_scoped_release release;
     try
     {
-      OutputTransaction tx(folder);
+      OutputTransaction tx(folder, OutputScope::Folder);
       RunOutputPaths    paths;
       paths.thickness = tx.TemporaryPath("thickness.vtp");
       paths.graphVTP.push_back(tx.TemporaryPath("centerline.vtp"));
@@ -729,9 +730,12 @@ Write(const Run & run, const std::string & folder, const std::string & inputName
         const VolumeImageType::Pointer voteGrid = VoteGrid(run.input, run.parameters);
         const itk::ImageBase<3> *      grid = voteGrid.GetPointer();
         WriteRunMaps(run.result.maps, grid, tx.TemporaryPath("accumulation.nrrd"),
-                     tx.TemporaryPath("confidence.nrrd"), tx.TemporaryPath("radius.nrrd"));
+                     tx.TemporaryPath("confidence.nrrd"), tx.TemporaryPath("radius.nrrd"), tx.GetRunId());
       }
-      WriteRunFiles(run.input, run.result, MakeRunMetadata(run.result, run.parameters, inputName), paths);
+      GraphFileMetadata metadata = MakeRunMetadata(run.result, run.parameters, inputName);
+      metadata.run = MakeRunRecord(tx.GetRunId(), ""); // the input may be arrays: no checksum
+      metadata.run.inputName = inputName;
+      WriteRunFiles(run.input, run.result, metadata, paths);
       tx.Commit();
     }
     catch (...)

@@ -6,6 +6,7 @@
 #define tvCenterlineGraphIO_h
 
 #include "itkCenterlineGraph.h"
+#include "tvRunRecord.h"
 
 #include <string>
 #include <utility>
@@ -31,6 +32,9 @@ struct GraphFileMetadata
   /** What the extraction kept and dropped, and its limits (counts, mm),
    * written in this order under "extraction"; read back. */
   std::vector<std::pair<std::string, double>> extraction;
+  /** Which run wrote the file (tvRunRecord.h), written under "run" when
+   * its id is not empty; read back. */
+  RunRecord run;
 };
 
 /** VTK XML polydata (.vtp).
@@ -39,9 +43,12 @@ struct GraphFileMetadata
  * One polyline cell per branch (graph.GetBranches() order) and one vertex
  * cell per isolated vertex. Point data: Radius, Accumulation, Confidence
  * (double), Label (int). Cell data: BranchId (int; -1 on isolated vertices).
- * Throws InputError when the file cannot be written. */
+ * Field data: TubeVoteRunId (a string array of one value) when \a runId is
+ * not empty (tvRunRecord.h). Throws InputError when the file cannot be
+ * written. */
 void
-WriteCenterlineGraphVTP(const itk::CenterlineGraph & graph, const std::string & path);
+WriteCenterlineGraphVTP(const itk::CenterlineGraph & graph, const std::string & path,
+                        const std::string & runId = std::string());
 
 /** centerline.json: {"format", "units", "coordinateSystem", "vertices":
  * [{"id","position","radius","accumulation","confidence","label"}],
@@ -73,11 +80,14 @@ ReadCenterlineGraphJSON(const std::string & path, GraphFileMetadata * metadata =
  * point. Isolated vertices are not written.
  * - graph, path: as above;
  * - coordinateSystem: "LPS" (positions as in the graph) or "RAS" (x and y
- *   negated); anything else throws InputError. */
+ *   negated); anything else throws InputError;
+ * - runId: when not empty, a top-level "tubevote": {"runId": ...} object
+ *   (Slicer reads "@schema" and "markups" only). */
 void
 WriteCenterlineGraphMarkups(const itk::CenterlineGraph & graph,
                             const std::string &          path,
-                            const std::string &          coordinateSystem = "LPS");
+                            const std::string &          coordinateSystem = "LPS",
+                            const std::string &          runId = std::string());
 
 /** SWC ("id type x y z radius parent", ids from 1, parent -1 for a root).
  * One tree per connected component, rooted at its vertex of largest radius
@@ -86,10 +96,11 @@ WriteCenterlineGraphMarkups(const itk::CenterlineGraph & graph,
  * close a cycle are dropped and listed in a header line
  * "# cycles broken: N (edges dropped: i-j, ...)" with 0-based graph ids.
  * Type is 0 ("undefined" in the SWC standard: vessels are not neurites).
- * - graph, path: as above; units: written in the header ("mm"). */
+ * - graph, path: as above; units: written in the header ("mm");
+ * - runId: when not empty, a header line "# run: <id>". */
 void
 WriteCenterlineGraphSWC(const itk::CenterlineGraph & graph, const std::string & path,
-                        const std::string & units = "mm");
+                        const std::string & units = "mm", const std::string & runId = std::string());
 
 /** One SWC sample line. */
 struct SWCRow

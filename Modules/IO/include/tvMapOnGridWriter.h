@@ -50,19 +50,21 @@ PasteIntoGrid(const TImage * crop, const itk::ImageBase<3> * grid)
  * - path: .nrrd (gzip, WriteNrrdOnGrid) or any other format ITK writes
  *   (WriteImageFile; with a grid, of PasteIntoGrid's image);
  * - nonzero: as WriteNrrdOnGrid's, where the map can be nonzero if known
- *   (the voted region); NRRD only, the file is the same without it.
+ *   (the voted region); NRRD only, the file is the same without it;
+ * - runId: NRRD only, the key "tubevote_run_id" when not empty.
  * Throws InputError (one line) when the file cannot be written. */
 template <typename TPixel>
 void
 WriteMapOnGrid(const itk::Image<TPixel, 3> * map,
                const itk::ImageBase<3> *     grid,
                const std::string &           path,
-               const itk::ImageRegion<3> *   nonzero = nullptr)
+               const itk::ImageRegion<3> *   nonzero = nullptr,
+               const std::string &           runId = std::string())
 {
   using ImageType = itk::Image<TPixel, 3>;
   if (IsNrrdPath(path))
   {
-    WriteNrrdOnGrid(map, grid ? grid : map, path, nonzero);
+    WriteNrrdOnGrid(map, grid ? grid : map, path, nonzero, runId);
     return;
   }
   typename ImageType::Pointer full;

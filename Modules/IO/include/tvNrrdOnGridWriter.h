@@ -32,6 +32,7 @@ struct NrrdOnGrid
   std::array<std::size_t, 2>           BoxPitch{}; // bytes between rows, between slices; 0: packed
   std::size_t                          BytesPerPixel{ 0 };
   std::string                          TypeName; // NRRD "type:", e.g. "float"
+  std::string                          RunId;    // the key/value "tubevote_run_id:=" when not empty
 };
 
 /** Writes \a image to \a path as the gzip NRRD file ITK's NrrdImageIO would
@@ -95,13 +96,15 @@ NrrdTypeName()
  * space) outside which every pixel is zero, e.g. the voted region of
  * itk::AccumulationConfidenceImageFilter. Only that part of the buffer is
  * read, which for a sparse map of lazily mapped pages saves faulting in the
- * zero pages elsewhere; the file is the same. */
+ * zero pages elsewhere; the file is the same. \a runId, when not empty,
+ * is written as the key/value pair "tubevote_run_id" (tvRunRecord.h). */
 template <typename TPixel>
 void
 WriteNrrdOnGrid(const itk::Image<TPixel, 3> * box,
                 const itk::ImageBase<3> *     grid,
                 const std::string &           path,
-                const itk::ImageRegion<3> *   nonzero = nullptr)
+                const itk::ImageRegion<3> *   nonzero = nullptr,
+                const std::string &           runId = std::string())
 {
   NrrdOnGrid nrrd;
   itk::Index<3> start;
@@ -142,6 +145,7 @@ WriteNrrdOnGrid(const itk::Image<TPixel, 3> * box,
   nrrd.BoxPitch = { { rowPitch, slicePitch } };
   nrrd.BytesPerPixel = sizeof(TPixel);
   nrrd.TypeName = NrrdTypeName<TPixel>();
+  nrrd.RunId = runId;
   WriteNrrdOnGrid(nrrd, path);
 }
 } // namespace tubevote

@@ -10,35 +10,60 @@
 
 namespace tubevote
 {
+/** What a transaction commits atomically: each file (explicit output paths,
+ * e.g. Slicer's), or the whole output folder. */
+enum class OutputScope
+{
+  Files,
+  Folder
+};
+
 /** \class OutputTransaction
  * \brief All-or-nothing output of a run: a failed run never leaves half
  * written files and never clobbers the results of a previous good run.
  *
  * \code
- *   OutputTransaction tx(outputDir);                    // creates outputDir
+ *   OutputTransaction tx(outputDir, OutputScope::Folder, MakeRunId());
  *   WriteCenterlineGraphJSON(graph, tx.TemporaryPath("centerline.json"));
  *   WriteCenterlineGraphVTP(graph, tx.TemporaryPath("centerline.vtp"));
- *   tx.Commit();                                        // renames both
+ *   tx.Commit();                                        // both, or neither
  * \endcode
  *
- * Writers write to a hidden temporary file in the output folder,
- * ".tvtmp-<pid>.<name>" (same folder, so the final rename never crosses file
- * systems; the real extension is kept last so extension-driven writers such
- * as itk::ImageFileWriter still pick the right format). Commit() first
- * checks that every temporary exists, then renames each onto its final
- * name; each rename is atomic (POSIX rename), the set of renames is not.
- * Without Commit() (an exception, an early return) the destructor deletes
- * the temporaries and leaves the previous files untouched.
+ * OutputScope::Folder: the folder is always one run's. Files are written
+ * into a hidden sibling staging folder, "<parent>/.<folder>.tvstage-<run
+ * id>". Commit() takes an advisory lock (flock on "<folder>/.tubevote.lock",
+ * so concurrent commits into one folder are serialised and the last one
+ * wins), writes the run's manifest ".tubevote-run" (the run id and its file
+ * names) into the staging folder, hard-links every other entry of the
+ * folder into it (the user's own files are kept; the previous run's files,
+ * named by the previous manifest, and the names being replaced are not),
+ * and swaps the two folders in one step, renameat2(RENAME_EXCHANGE) (Linux
+ * >= 3.15); the old folder is then removed. A SIGKILL at any point leaves
+ * either the old folder or the new one. Staging folders of dead runs are
+ * removed by the next commit into the folder (a folder is dead when its
+ * flock is free and its pid is gone); readers ignore hidden names.
  *
- * Not copyable. One transaction per output folder at a time.
+ * Per-file fallback (each rename atomic, the set not; the lock still
+ * serialises commits and the manifest lists the union while the renames
+ * run): when the staging folder cannot be made next to the folder (parent
+ * not writable, another file system), the folder is the working directory
+ * or holds entries that cannot be hard-linked (sub-folders), or the file
+ * system refuses the exchange. OutputScope::Files: always per file, with
+ * temporaries ".tvtmp-<pid>.<name>" in the folder, no lock and no manifest.
+ *
+ * Without Commit() (an exception, an early return) the destructor deletes
+ * the temporaries and leaves the previous files untouched. Not copyable.
+ * \sa MakeRunId
  * \ingroup TubeVoteIO
  */
 class OutputTransaction
 {
 public:
   /** \a outputDirectory: created (with parents) if missing. Throws
-   * InputError if it cannot be created or is not writable. */
-  explicit OutputTransaction(const std::string & outputDirectory);
+   * InputError (EnvironmentError) if it cannot be created or is not
+   * writable. \a runId: names the staging folder (default: MakeRunId()). */
+  explicit OutputTransaction(const std::string & outputDirectory, OutputScope scope = OutputScope::Files,
+                             const std::string & runId = std::string());
   ~OutputTransaction();
   OutputTransaction(const OutputTransaction &) = delete;
   OutputTransaction &
@@ -54,9 +79,10 @@ public:
   std::string
   FinalPath(const std::string & fileName) const;
 
-  /** Renames every temporary onto its final name. Throws InputError (and
-   * removes the remaining temporaries) if a temporary was never written or
-   * a rename fails. Calling it twice is an error. */
+  /** Puts every temporary in place (see the class comment). Throws
+   * InputError (and removes the temporaries) if a temporary was never
+   * written or a rename fails; then the folder is as before. Calling it
+   * twice is an error. */
   void
   Commit();
 
@@ -68,6 +94,17 @@ public:
   GetOutputDirectory() const
   {
     return m_OutputDirectory;
+  }
+  const std::string &
+  GetRunId() const
+  {
+    return m_RunId;
+  }
+  /** The staging folder, empty when the commit is per file. */
+  const std::string &
+  GetStagingDirectory() const
+  {
+    return m_Staging;
   }
   bool
   IsCommitted() const
@@ -82,7 +119,20 @@ private:
     std::string Temporary;
     std::string Final;
   };
+  void
+  MakeStagingDirectory();
+  bool
+  ExchangeWithStaging(const std::vector<std::string> & previousRun);
+  void
+  RenameEachFile(const std::vector<std::string> & previousRun);
+  void
+  RemoveStagingDirectory();
+
   std::string        m_OutputDirectory;
+  OutputScope        m_Scope;
+  std::string        m_RunId;
+  std::string        m_Staging;
+  int                m_StagingLock{ -1 };
   std::vector<Entry> m_Entries;
   bool               m_Committed{ false };
 };

@@ -48,10 +48,12 @@ WriteRunFiles(const PipelineInput & input, const PipelineResult & run, const Gra
 /** The three maps of a run on `grid` (WriteMapOnGrid, tvMapOnGridWriter.h:
  * gzip NRRD for .nrrd paths, any other format ITK writes otherwise): a
  * volume's input grid (the maps are on its foreground box) or, for meshes
- * and clouds, nullptr (each map's own grid). Empty paths are skipped. */
+ * and clouds, nullptr (each map's own grid). Empty paths are skipped.
+ * `runId`: the NRRD key "tubevote_run_id" when not empty (tvRunRecord.h). */
 void
 WriteRunMaps(const PipelineMaps & maps, const itk::ImageBase<3> * grid, const std::string & accumulationPath,
-             const std::string & confidencePath, const std::string & radiusPath);
+             const std::string & confidencePath, const std::string & radiusPath,
+             const std::string & runId = std::string());
 } // namespace tubevote
 
 #endif

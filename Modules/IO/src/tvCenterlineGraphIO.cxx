@@ -16,11 +16,13 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <cerrno>
@@ -80,7 +82,7 @@ NumberField(const Json & object, const char * key, const std::string & path, con
 
 // ---------------------------------------------------------------------------
 void
-WriteCenterlineGraphVTP(const GraphType & graph, const std::string & path)
+WriteCenterlineGraphVTP(const GraphType & graph, const std::string & path, const std::string & runId)
 {
   const std::size_t n = graph.GetNumberOfVertices();
   auto              points = vtkSmartPointer<vtkPoints>::New();
@@ -145,6 +147,13 @@ WriteCenterlineGraphVTP(const GraphType & graph, const std::string & path)
   polyData->GetPointData()->AddArray(label);
   polyData->GetPointData()->SetActiveScalars("Radius");
   polyData->GetCellData()->AddArray(branchId);
+  if (!runId.empty())
+  {
+    auto run = vtkSmartPointer<vtkStringArray>::New();
+    run->SetName("TubeVoteRunId");
+    run->InsertNextValue(runId);
+    polyData->GetFieldData()->AddArray(run);
+  }
 
   detail::VTKErrorCapture capture;
   auto                    writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
@@ -213,6 +222,16 @@ WriteCenterlineGraphJSON(const GraphType & graph, const std::string & path, cons
     parameters[p.first] = p.second;
   }
   root["parameters"] = std::move(parameters);
+  if (!metadata.run.id.empty())
+  {
+    Json run;
+    run["id"] = metadata.run.id;
+    run["tubevoteVersion"] = metadata.run.version;
+    run["input"] = metadata.run.inputName;
+    run["inputBytes"] = metadata.run.inputBytes;
+    run["inputCRC32"] = metadata.run.inputCRC32;
+    root["run"] = std::move(run);
+  }
   if (!metadata.extraction.empty())
   {
     Json extraction = Json::object();
@@ -340,13 +359,27 @@ ReadCenterlineGraphJSON(const std::string & path, GraphFileMetadata * metadata)
         }
       }
     }
+    if (root.contains("run") && root["run"].is_object())
+    {
+      const Json & run = root["run"];
+      auto         text = [&run](const char * key) {
+        return run.contains(key) && run[key].is_string() ? run[key].get<std::string>() : std::string();
+      };
+      metadata->run.id = text("id");
+      metadata->run.version = text("tubevoteVersion");
+      metadata->run.inputName = text("input");
+      metadata->run.inputCRC32 = text("inputCRC32");
+      if (run.contains("inputBytes") && run["inputBytes"].is_number_unsigned())
+        metadata->run.inputBytes = run["inputBytes"].get<std::uint64_t>();
+    }
   }
   return graph;
 }
 
 // ---------------------------------------------------------------------------
 void
-WriteCenterlineGraphMarkups(const GraphType & graph, const std::string & path, const std::string & coordinateSystem)
+WriteCenterlineGraphMarkups(const GraphType & graph, const std::string & path, const std::string & coordinateSystem,
+                            const std::string & runId)
 {
   double sign = 1.0;
   if (coordinateSystem == "RAS")
@@ -401,12 +434,15 @@ WriteCenterlineGraphMarkups(const GraphType & graph, const std::string & path, c
     markups.push_back(std::move(markup));
   }
   root["markups"] = std::move(markups);
+  if (!runId.empty())
+    root["tubevote"] = { { "runId", runId } };
   detail::WriteWholeFile(path, root.dump(4) + "\n");
 }
 
 // ---------------------------------------------------------------------------
 void
-WriteCenterlineGraphSWC(const GraphType & graph, const std::string & path, const std::string & units)
+WriteCenterlineGraphSWC(const GraphType & graph, const std::string & path, const std::string & units,
+                        const std::string & runId)
 {
   const std::size_t n = graph.GetNumberOfVertices();
   const auto        adjacency = graph.GetAdjacency();
@@ -468,6 +504,8 @@ WriteCenterlineGraphSWC(const GraphType & graph, const std::string & path, const
   out << "# vertices: " << n << ", edges: " << graph.GetNumberOfEdges() << ", trees: " << numberOfComponents
       << " (one per connected component, rooted at its vertex of largest radius)\n";
   out << "# type: 0 (undefined)\n";
+  if (!runId.empty())
+    out << "# run: " << runId << "\n";
   if (!dropped.empty())
   {
     out << "# cycles broken: " << dropped.size() << " (edges dropped:";

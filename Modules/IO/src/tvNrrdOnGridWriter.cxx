@@ -312,7 +312,10 @@ Header(const NrrdOnGrid & nrrd)
     << "endian: " << (first == 1 ? "little" : "big") << "\n"
     << "encoding: gzip\n"
     << "space origin: (" << Number(nrrd.Origin[0]) << "," << Number(nrrd.Origin[1]) << "," << Number(nrrd.Origin[2])
-    << ")\n\n";
+    << ")\n";
+  if (!nrrd.RunId.empty())
+    h << "tubevote_run_id:=" << nrrd.RunId << "\n"; // a NRRD key/value pair (tvRunRecord.h)
+  h << "\n";
   return h.str();
 }
 

@@ -87,18 +87,18 @@ WriteRunFiles(const PipelineInput & input, const PipelineResult & run, const Gra
     else
       WriteThicknessVTP(*run.points, run.thickness, paths.thickness);
     for (const auto & path : paths.graphVTP)
-      WriteCenterlineGraphVTP(graph, path);
+      WriteCenterlineGraphVTP(graph, path, metadata.run.id);
   });
   try
   {
     WriteCenterlineGraphJSON(graph, paths.json, metadata);
     if (!paths.markups.empty())
-      WriteCenterlineGraphMarkups(graph, paths.markups.front(), "LPS");
-    WriteCenterlineGraphSWC(graph, paths.swc);
+      WriteCenterlineGraphMarkups(graph, paths.markups.front(), "LPS", metadata.run.id);
+    WriteCenterlineGraphSWC(graph, paths.swc, "mm", metadata.run.id);
     WriteBranchTableCSV(run.branches, paths.branches);
     WriteComponentTableCSV(run.components, paths.components);
     for (std::size_t k = 1; k < paths.markups.size(); ++k)
-      WriteCenterlineGraphMarkups(graph, paths.markups[k], "LPS");
+      WriteCenterlineGraphMarkups(graph, paths.markups[k], "LPS", metadata.run.id);
   }
   catch (...)
   {
@@ -110,13 +110,13 @@ WriteRunFiles(const PipelineInput & input, const PipelineResult & run, const Gra
 
 void
 WriteRunMaps(const PipelineMaps & maps, const itk::ImageBase<3> * grid, const std::string & accumulationPath,
-             const std::string & confidencePath, const std::string & radiusPath)
+             const std::string & confidencePath, const std::string & radiusPath, const std::string & runId)
 {
   if (!accumulationPath.empty() && maps.accumulation)
-    WriteMapOnGrid(maps.accumulation.GetPointer(), grid, accumulationPath, nullptr);
+    WriteMapOnGrid(maps.accumulation.GetPointer(), grid, accumulationPath, nullptr, runId);
   if (!confidencePath.empty() && maps.confidence)
-    WriteMapOnGrid(maps.confidence.GetPointer(), grid, confidencePath, &maps.votedRegion);
+    WriteMapOnGrid(maps.confidence.GetPointer(), grid, confidencePath, &maps.votedRegion, runId);
   if (!radiusPath.empty() && maps.radius)
-    WriteMapOnGrid(maps.radius.GetPointer(), grid, radiusPath, &maps.votedRegion);
+    WriteMapOnGrid(maps.radius.GetPointer(), grid, radiusPath, &maps.votedRegion, runId);
 }
 } // namespace tubevote

@@ -1,0 +1,53 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef tvRunRecord_h
+#define tvRunRecord_h
+
+#include <cstdint>
+#include <string>
+
+namespace tubevote
+{
+/** \brief Which run wrote a set of files: centerline.json's "run" section.
+ *
+ * Every file of an output folder carries the run's id where its format
+ * allows (centerline.json "run", the VTP field data "TubeVoteRunId", the
+ * markups' top-level "tubevote" object, an SWC comment line, the NRRD key
+ * "tubevote_run_id"); the CSV files carry none (a comment line would break
+ * CSV readers): they are the run's because the folder is always one run's
+ * (OutputTransaction).
+ * - id: MakeRunId(); empty: no "run" section is written;
+ * - version: TubeVote's version (TUBEVOTE_VERSION_STRING);
+ * - inputName, inputBytes, inputCRC32: the input file and its zlib CRC-32
+ *   (8 hex digits), empty for an input that is no file (Python arrays).
+ * \sa MakeRunRecord, OutputTransaction
+ * \ingroup TubeVoteIO */
+struct RunRecord
+{
+  std::string   id;
+  std::string   version;
+  std::string   inputName;
+  std::uint64_t inputBytes{ 0 };
+  std::string   inputCRC32;
+};
+
+/** A new run id, "<UTC time>-<pid>-<16 random hex digits>", e.g.
+ * "20261218T153012Z-4242-9f1c2b7a00d3e5f6": unique across concurrent runs
+ * and usable in a file name. */
+std::string
+MakeRunId();
+
+/** The record of a run of `id` on the file `inputPath` (its name, size and
+ * CRC-32; an empty path records no input). Throws InputError when the file
+ * cannot be read. */
+RunRecord
+MakeRunRecord(const std::string & id, const std::string & inputPath);
+
+/** TubeVote's version, "major.minor.patch". */
+const char *
+TubeVoteVersion();
+} // namespace tubevote
+
+#endif
