@@ -50,3 +50,20 @@ gtest_discover_tests(tvPipelineCLITest
   TEST_PREFIX "CLI."
   DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 300 LABELS "cli")
+
+# Issue 22, points 4 and 6 (ii): the output folder is one run's after
+# concurrent, killed and failed runs; 20 parallel runs give one run's graph.
+add_executable(tvOutputFolderCLITest tvOutputFolderCLITest.cxx)
+target_link_libraries(tvOutputFolderCLITest PRIVATE TubeVoteIO TubeVoteCommandRunner nlohmann_json::nlohmann_json
+  ${VTK_LIBRARIES} ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
+target_compile_definitions(tvOutputFolderCLITest PRIVATE
+  TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"
+  TUBEVOTE_VERSION_STRING="${PROJECT_VERSION}"
+  TUBEVOTE_SAMPLE_MESH="${PROJECT_SOURCE_DIR}/Examples/Data/partial-scan-tree.off"
+  TUBEVOTE_BAD_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../Data/bad"
+  TUBEVOTE_FOLDER_CLI_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/folder-work")
+add_dependencies(tvOutputFolderCLITest tubevote)
+gtest_discover_tests(tvOutputFolderCLITest
+  TEST_PREFIX "CLI."
+  DISCOVERY_TIMEOUT 120
+  PROPERTIES TIMEOUT 300 LABELS "cli")

@@ -29,6 +29,9 @@ struct CommandOptions
   /** If set, interruptAfter counts from the moment stderr first contains
    * this text (so that the program is really running, past its start-up). */
   std::string interruptMarker;
+  /** The signal interruptAfter sends: SIGINT (2) by default; SIGKILL (9)
+   * kills the program where it stands. */
+  int interruptSignal{ 2 };
   /** Called just before SIGINT is sent (e.g. to look at the files then). */
   std::function<void()> beforeInterrupt;
   /** Folder the program runs in; empty: this process's. */

@@ -178,7 +178,7 @@ RunCommand(const std::vector<std::string> & command, const CommandOptions & opti
     {
       if (options.beforeInterrupt)
         options.beforeInterrupt();
-      ::kill(-pid, SIGINT);
+      ::kill(-pid, options.interruptSignal);
       interrupted = true;
       interruptTime = Clock::now();
     }
