@@ -210,7 +210,10 @@ public:
       tx = std::make_unique<OutputTransaction>(folder, outputFolder ? OutputScope::Folder : OutputScope::Files,
                                                m_RunId);
       if (!tx->GetStagingDirectory().empty())
+      {
+        RegisterTemporaryFile(tx->GetStagingManifest());
         RegisterTemporaryFile(tx->GetStagingDirectory()); // removed once empty
+      }
     }
     const std::string tmp = tx->TemporaryPath(target.filename().string());
     RegisterTemporaryFile(tmp);

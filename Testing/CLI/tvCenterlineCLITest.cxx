@@ -110,11 +110,22 @@ Snapshot(const fs::path & dir)
   return files;
 }
 
-/** Names of leftover temporaries (".tvtmp-*") under `dir`. */
+/** Names of leftover temporaries under `dir` (".tvtmp-*") and of its
+ * staging folders next to it (".<dir>.tvstage-*", and their files). */
 std::vector<std::string>
 Temporaries(const fs::path & dir)
 {
   std::vector<std::string> found;
+  const fs::path           parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+  const std::string        staging = "." + dir.filename().string() + ".tvstage-";
+  for (const auto & e : fs::directory_iterator(parent))
+  {
+    if (e.path().filename().string().rfind(staging, 0) != 0)
+      continue;
+    found.push_back(e.path().string());
+    for (const auto & f : fs::recursive_directory_iterator(e.path()))
+      found.push_back(f.path().string());
+  }
   if (!fs::exists(dir))
     return found;
   for (const auto & e : fs::recursive_directory_iterator(dir))

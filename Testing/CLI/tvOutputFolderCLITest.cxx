@@ -28,6 +28,10 @@
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 using tubevote::testing::CommandOptions;
 using tubevote::testing::CommandResult;
@@ -177,7 +181,13 @@ TEST(OutputFolder, KilledRunsLeaveOneRunOrNone)
       for (auto & t : killed)
         t.join();
       killed.clear();
-      ExpectOneRunsFolder(out); // at any point between the kills
+      // At any point between the kills, read as a careful reader does:
+      // under a shared lock, so that no commit swaps the folder meanwhile.
+      const int lock = ::open((out / ".tubevote.lock").c_str(), O_RDONLY | O_CLOEXEC);
+      ASSERT_GE(lock, 0);
+      ASSERT_EQ(::flock(lock, LOCK_SH), 0);
+      ExpectOneRunsFolder(out);
+      ::close(lock);
     }
   }
   other.join();

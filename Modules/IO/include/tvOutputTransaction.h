@@ -100,12 +100,15 @@ public:
   {
     return m_RunId;
   }
-  /** The staging folder, empty when the commit is per file. */
+  /** The staging folder, empty when the commit is per file. It holds the
+   * temporaries and the file GetStagingManifest() names. */
   const std::string &
   GetStagingDirectory() const
   {
     return m_Staging;
   }
+  std::string
+  GetStagingManifest() const;
   bool
   IsCommitted() const
   {

@@ -301,6 +301,12 @@ OutputTransaction::TemporaryPath(const std::string & fileName)
 }
 
 std::string
+OutputTransaction::GetStagingManifest() const
+{
+  return m_Staging.empty() ? std::string() : (fs::path(m_Staging) / ManifestName).string();
+}
+
+std::string
 OutputTransaction::FinalPath(const std::string & fileName) const
 {
   return (fs::path(m_OutputDirectory) / fileName).string();
@@ -351,13 +357,13 @@ OutputTransaction::ExchangeWithStaging(const std::vector<std::string> & previous
     runFiles.push_back(e.FileName);
   }
   std::error_code ec;
-  const auto      others = OtherEntries(folder, runFiles);
-  for (const auto & name : others)
+  for (const auto & entry : fs::directory_iterator(folder, ec))
   {
-    const auto status = fs::symlink_status(folder / name, ec);
+    const auto status = entry.symlink_status(ec);
     if (!fs::is_regular_file(status) && !fs::is_symlink(status))
-      return false; // a sub-folder: it cannot be hard-linked along
+      return false; // a sub-folder: it cannot be hard-linked along, nor replaced by a file
   }
+  const auto others = OtherEntries(folder, runFiles);
   WriteManifest(staging / ManifestName, m_RunId, names);
   for (const auto & name : others)
   {
