@@ -211,7 +211,8 @@ public:
                                                m_RunId);
       if (!tx->GetStagingDirectory().empty())
       {
-        RegisterTemporaryFile(tx->GetStagingManifest());
+        for (const auto & file : tx->GetStagingFiles())
+          RegisterTemporaryFile(file);
         RegisterTemporaryFile(tx->GetStagingDirectory()); // removed once empty
       }
     }
@@ -267,6 +268,8 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--rmax", o.rmax, "Largest tube radius r_max, mm (required for meshes and point clouds; "
                                  "volumes: default 1.2 x largest inscribed ball)");
   c.add_option("--output-dir,--outputDir,-o", o.outputDir, "Output folder (default: ./<input stem>_tubevote)");
+  c.add_option("--run-id", o.runId, "Name of the run in every output file, e.g. a workflow's job id: letters, digits, "
+                                   "'.', '_', '-' (default: <UTC time>-<pid>-<16 random hex digits>)");
   c.add_option("--grid-step", o.gridStep, "Grid step, mm (default: mean edge length of a mesh, mean "
                                           "nearest-neighbour spacing of a cloud, coarser on a noisy cloud without normals; volumes use "
                                           "their own grid)");
@@ -339,6 +342,7 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   // zero pages: no serial memset of Allocate(true), and the first-touch
   // faults are spread over the threads that write, 2 MiB at a time.
   const itk::ScopedLazyZeroImageContainers lazyZeroImages;
+  CheckRunId(o.runId);
   if (o.label == "all")
   {
     return RunCenterlineAllLabels(o); // tvLabels.cxx: one run per label, merged
@@ -456,7 +460,7 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
 
   // The run's id names its staging folder and is in every file it writes
   // (tvRunRecord.h); the input's checksum goes with it into centerline.json.
-  const std::string runId = MakeRunId();
+  const std::string runId = o.runId.empty() ? MakeRunId() : o.runId;
   Outputs           out(outputDir, runId);
   // `nonzero`: where the map can be nonzero, if known (the voted region).
   auto writeMap = [&](auto * image, const std::string & path, const itk::ImageRegion<3> * nonzero = nullptr) {

@@ -26,6 +26,7 @@ struct CenterlineOptions
   std::string inputModel;  // Slicer: --input-model
   double      rmax{ 0.0 };
   std::string outputDir;
+  std::string runId; ///< --run-id: the run's name in every output file (default: MakeRunId())
   double      gridStep{ 0.0 };
   double      confidenceThreshold{ 0.5 };
   unsigned    minimumAccumulation{ 3 };

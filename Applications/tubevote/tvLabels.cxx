@@ -194,7 +194,7 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
 
   const auto branches = itk::MeasureBranches(merged, referenceAxis);
   {
-    OutputTransaction tx(outputDir, OutputScope::Folder);
+    OutputTransaction tx(outputDir, OutputScope::Folder, o.runId);
     meta.run = MakeRunRecord(tx.GetRunId(), input);
     WriteCenterlineGraphJSON(*merged, tx.TemporaryPath("centerline.json"), meta);
     WriteCenterlineGraphVTP(*merged, tx.TemporaryPath("centerline.vtp"), meta.run.id);

@@ -708,14 +708,16 @@ Summary(const Run & run)
 /** The CLI's output folder (WriteRunFiles, WriteRunMaps), staged and put in
  * place at once (OutputTransaction, OutputScope::Folder). */
 void
-Write(const Run & run, const std::string & folder, const std::string & inputName, bool maps)
+Write(const Run & run, const std::string & folder, const std::string & inputName, bool maps, const std::string & runId,
+      const std::string & inputPath)
 {
   std::exception_ptr error;
   {
     py::gil_scoped_release release;
     try
     {
-      OutputTransaction tx(folder, OutputScope::Folder);
+      CheckRunId(runId);
+      OutputTransaction tx(folder, OutputScope::Folder, runId);
       RunOutputPaths    paths;
       paths.thickness = tx.TemporaryPath("thickness.vtp");
       paths.graphVTP.push_back(tx.TemporaryPath("centerline.vtp"));
@@ -733,7 +735,7 @@ Write(const Run & run, const std::string & folder, const std::string & inputName
                      tx.TemporaryPath("confidence.nrrd"), tx.TemporaryPath("radius.nrrd"), tx.GetRunId());
       }
       GraphFileMetadata metadata = MakeRunMetadata(run.result, run.parameters, inputName);
-      metadata.run = MakeRunRecord(tx.GetRunId(), ""); // the input may be arrays: no checksum
+      metadata.run = MakeRunRecord(tx.GetRunId(), inputPath); // arrays: no path, no checksum
       metadata.run.inputName = inputName;
       WriteRunFiles(run.input, run.result, metadata, paths);
       tx.Commit();
@@ -819,7 +821,8 @@ PYBIND11_MODULE(_core, m)
     .def_property_readonly("accumulation", [](const Run & r) { return MapView<uint32_t>(r.result.maps.accumulation); })
     .def_property_readonly("confidence", [](const Run & r) { return MapView<float>(r.result.maps.confidence); })
     .def_property_readonly("radius", [](const Run & r) { return MapView<float>(r.result.maps.radius); })
-    .def("write", &Write, py::arg("folder"), py::arg("input_name"), py::arg("maps"));
+    .def("write", &Write, py::arg("folder"), py::arg("input_name"), py::arg("maps"), py::arg("run_id"),
+         py::arg("input_path"));
   m.def("centerline_volume", &CenterlineVolume, py::arg("mask"), py::arg("spacing"), py::arg("origin"),
         py::arg("direction"), py::arg("name"), py::arg("params"));
   m.def("centerline_mesh", &CenterlineMesh, py::arg("vertices"), py::arg("faces"), py::arg("name"),

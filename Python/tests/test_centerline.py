@@ -163,11 +163,12 @@ FILES = ["centerline.vtp", "centerline.json", "centerline.mrk.json", "centerline
 
 def _compare_with_cli(tubevote_exe, tmp_path, path, cli_args, params):
     cli_out = tmp_path / "cli"
-    r = run_cli(tubevote_exe, path, "-o", cli_out, *cli_args)
+    # One run id for both: every file carries it (centerline.json's "run").
+    r = run_cli(tubevote_exe, path, "-o", cli_out, "--run-id", "same-run", *cli_args)
     assert r.returncode == 0, r.stderr
     c = tubevote.centerline_file(path, **params)
     py_out = tmp_path / "py"
-    c.write(py_out)
+    c.write(py_out, run_id="same-run")
     # The same graph (vertices, edges) as the command line, and the same files, byte for byte.
     with open(cli_out / "centerline.json") as f:
         cli_json = json.load(f)

@@ -107,9 +107,10 @@ class Centerline:
     - ``to_networkx()``: the graph as a networkx.Graph; ``write(folder)``: the CLI's output folder.
     """
 
-    def __init__(self, run, input_name):
+    def __init__(self, run, input_name, input_path=""):
         self._run = run
         self._input_name = input_name
+        self._input_path = input_path
         self.vertices = run.vertices
         self.radii = run.radii
         self.labels = run.vertex_labels
@@ -172,13 +173,16 @@ class Centerline:
             g.add_edge(int(a), int(b), length=float(_np.linalg.norm(self.vertices[a] - self.vertices[b])))
         return g
 
-    def write(self, folder, maps=True):
+    def write(self, folder, maps=True, run_id=None):
         """Writes the CLI's output folder: centerline.vtp/.json/.mrk.json/.swc, branches.csv,
         components.csv, thickness.vtp and, when the run kept them and ``maps``, the three maps as
         NRRD. The same writers as the CLI (tvRunOutputs.h); all files appear at once (written to
-        temporary names, then renamed)."""
+        a staging folder next to it, then swapped in: the folder is always one run's). ``run_id``
+        names the run in every file (as the CLI's ``--run-id``; default: generated); the input
+        file's CRC-32 is recorded for ``centerline_file`` runs."""
         _os.makedirs(folder, exist_ok=True)
-        self._run.write(str(folder), self._input_name, bool(maps) and self.accumulation is not None)
+        self._run.write(str(folder), self._input_name, bool(maps) and self.accumulation is not None,
+                        run_id or "", self._input_path)
         return folder
 
 
@@ -258,4 +262,4 @@ def centerline_file(path, **params):
     .obj .vtk .vtp), a point cloud (.ply without faces, .xyz .txt .pts .asc) or a volume (.nrrd
     .nhdr .nii .nii.gz .mha .mhd). Meshes and clouds need rmax."""
     path = _os.fspath(path)
-    return Centerline(_core.centerline_file(path, _parameters(params)), _os.path.basename(path))
+    return Centerline(_core.centerline_file(path, _parameters(params)), _os.path.basename(path), path)

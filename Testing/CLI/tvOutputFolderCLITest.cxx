@@ -18,6 +18,7 @@
 #include <vtkStringArray.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -167,6 +168,7 @@ TEST(OutputFolder, KilledRunsLeaveOneRunOrNone)
   CommandResult goingOn;
   std::thread   other([&]() { goingOn = RunCommand(Centerline(out, 0.45), CommandOptions{ 120.0 }); });
   std::vector<std::thread> killed;
+  std::atomic<int>         kills{ 0 };
   for (int k = 0; k < 10; ++k)
   {
     CommandOptions options{ 120.0 };
@@ -175,6 +177,7 @@ TEST(OutputFolder, KilledRunsLeaveOneRunOrNone)
     killed.emplace_back([&, options, k]() {
       const auto r = RunCommand(Centerline(out, 0.55 + 0.01 * k), options);
       EXPECT_TRUE(r.signal == SIGKILL || r.exitCode == 0) << r;
+      kills += r.signal == SIGKILL;
     });
     if (k % 2 == 1)
     {
@@ -192,6 +195,7 @@ TEST(OutputFolder, KilledRunsLeaveOneRunOrNone)
   }
   other.join();
   ASSERT_EQ(goingOn.exitCode, 0) << goingOn;
+  EXPECT_GE(kills.load(), 5) << "the delays did not fall inside the runs";
   ExpectOneRunsFolder(out);
   // The next commit removes what the killed runs left.
   ASSERT_EQ(RunCommand(Centerline(out, 0.5), CommandOptions{ 120.0 }).exitCode, 0);

@@ -30,8 +30,9 @@ enum class OutputScope
  * \endcode
  *
  * OutputScope::Folder: the folder is always one run's. Files are written
- * into a hidden sibling staging folder, "<parent>/.<folder>.tvstage-<run
- * id>". Commit() takes an advisory lock (flock on "<folder>/.tubevote.lock",
+ * into a hidden sibling staging folder, "<parent>/.<folder>.tvstage-<id>"
+ * (MakeRunId(): it names this process; a marker file says it is not yet
+ * complete). Commit() takes an advisory lock (flock on "<folder>/.tubevote.lock",
  * so concurrent commits into one folder are serialised and the last one
  * wins), writes the run's manifest ".tubevote-run" (the run id and its file
  * names) into the staging folder, hard-links every other entry of the
@@ -61,7 +62,7 @@ class OutputTransaction
 public:
   /** \a outputDirectory: created (with parents) if missing. Throws
    * InputError (EnvironmentError) if it cannot be created or is not
-   * writable. \a runId: names the staging folder (default: MakeRunId()). */
+   * writable. \a runId: the manifest's run id (default: MakeRunId()). */
   explicit OutputTransaction(const std::string & outputDirectory, OutputScope scope = OutputScope::Files,
                              const std::string & runId = std::string());
   ~OutputTransaction();
@@ -101,14 +102,14 @@ public:
     return m_RunId;
   }
   /** The staging folder, empty when the commit is per file. It holds the
-   * temporaries and the file GetStagingManifest() names. */
+   * temporaries and the files GetStagingFiles() names. */
   const std::string &
   GetStagingDirectory() const
   {
     return m_Staging;
   }
-  std::string
-  GetStagingManifest() const;
+  std::vector<std::string>
+  GetStagingFiles() const;
   bool
   IsCommitted() const
   {

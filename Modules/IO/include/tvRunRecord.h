@@ -45,6 +45,12 @@ MakeRunId();
 RunRecord
 MakeRunRecord(const std::string & id, const std::string & inputPath);
 
+/** Throws UsageError unless \a id is empty (a generated id) or 1 to 128
+ * letters, digits, '.', '_' or '-': a given run id (the CLI's --run-id) is
+ * written into file headers and JSON as it is. */
+void
+CheckRunId(const std::string & id);
+
 /** TubeVote's version, "major.minor.patch". */
 const char *
 TubeVoteVersion();

@@ -32,6 +32,7 @@ namespace
 const char * const LockName = ".tubevote.lock";
 const char * const ManifestName = ".tubevote-run";
 const char * const StagingTag = ".tvstage-";
+const char * const StagingMarker = ".tubevote-staging"; // until the exchange: not yet the folder
 
 /** The folder's commit lock, held while it lives (flock; released by the
  * kernel if the process dies). Retries when the lock file was replaced
@@ -149,9 +150,9 @@ RecoverOldFolder(const fs::path & old, const fs::path & folder)
   fs::remove_all(old, ec);
 }
 
-/** Staging folders of dead runs next to `folder`: an unswapped one (its
- * manifest holds its own id) is removed, an old folder swapped out by a
- * run that died before removing it gives back what `folder` lacks. */
+/** Staging folders of dead runs next to `folder`: an unswapped one (with
+ * its marker) is removed, an old folder swapped out by a run that died
+ * before removing it gives back what `folder` lacks. */
 void
 RemoveDeadStagingDirectories(const fs::path & folder, const std::string & own)
 {
@@ -175,9 +176,7 @@ RemoveDeadStagingDirectories(const fs::path & folder, const std::string & own)
   }
   for (const auto & path : dead)
   {
-    std::vector<std::string> names;
-    const std::string        prefixAndId = path.filename().string();
-    if (ReadManifest(path, names) == prefixAndId.substr(prefix.size()))
+    if (fs::exists(path / StagingMarker, ec))
       fs::remove_all(path, ec);
     else
       RecoverOldFolder(path, folder);
@@ -242,7 +241,8 @@ OutputTransaction::MakeStagingDirectory()
   if (::stat(folder.c_str(), &folderStat) != 0 || ::stat(folder.parent_path().c_str(), &parentStat) != 0 ||
       folderStat.st_dev != parentStat.st_dev)
     return; // a mount point: the staging folder would be on another file system
-  const fs::path staging = folder.parent_path() / ("." + folder.filename().string() + StagingTag + m_RunId);
+  // Named by a fresh id (with this pid) even when the run's id was given.
+  const fs::path staging = folder.parent_path() / ("." + folder.filename().string() + StagingTag + MakeRunId());
   if (::mkdir(staging.c_str(), 0700) != 0)
     return; // the parent is not writable: per file
   m_StagingLock = ::open(staging.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -255,8 +255,9 @@ OutputTransaction::MakeStagingDirectory()
     return;
   }
   m_Staging = staging.string();
-  // Marks the folder as unswapped staging (RemoveDeadStagingDirectories).
-  WriteManifest(staging / ManifestName, m_RunId, {});
+  errno = 0;
+  if (!std::ofstream(staging / StagingMarker))
+    ThrowWriteError(m_Staging, errno, "cannot write into the staging folder");
 }
 
 OutputTransaction::~OutputTransaction()
@@ -279,7 +280,7 @@ OutputTransaction::TemporaryPath(const std::string & fileName)
   {
     throw InputError(FinalPath(fileName), "output transaction already committed");
   }
-  if (fileName == LockName || fileName == ManifestName)
+  if (fileName == LockName || fileName == ManifestName || fileName == StagingMarker)
   {
     throw InputError(FinalPath(fileName), "is the output folder's own file");
   }
@@ -300,10 +301,12 @@ OutputTransaction::TemporaryPath(const std::string & fileName)
   return e.Temporary;
 }
 
-std::string
-OutputTransaction::GetStagingManifest() const
+std::vector<std::string>
+OutputTransaction::GetStagingFiles() const
 {
-  return m_Staging.empty() ? std::string() : (fs::path(m_Staging) / ManifestName).string();
+  if (m_Staging.empty())
+    return {};
+  return { (fs::path(m_Staging) / StagingMarker).string(), (fs::path(m_Staging) / ManifestName).string() };
 }
 
 std::string
@@ -375,6 +378,7 @@ OutputTransaction::ExchangeWithStaging(const std::vector<std::string> & previous
   struct stat folderStat;
   if (::stat(folder.c_str(), &folderStat) == 0)
     ::fchmod(m_StagingLock, folderStat.st_mode & 07777);
+  fs::remove(staging / StagingMarker, ec); // from here on, a complete folder
   if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, folder.c_str(), RENAME_EXCHANGE) != 0)
     return false; // EINVAL, ENOSYS: not on this file system
   // `staging` now names the old folder: files the user added meanwhile

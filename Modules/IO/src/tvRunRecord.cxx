@@ -5,7 +5,10 @@
 #include "tvRunRecord.h"
 
 #include "tvInputError.h"
+#include "tvUsageError.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -64,6 +67,16 @@ MakeRunRecord(const std::string & id, const std::string & inputPath)
   std::snprintf(hex, sizeof(hex), "%08lx", static_cast<unsigned long>(crc));
   record.inputCRC32 = hex;
   return record;
+}
+
+void
+CheckRunId(const std::string & id)
+{
+  const bool plain = std::all_of(id.begin(), id.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '.' || c == '_' || c == '-';
+  });
+  if (!plain || id.size() > 128 || id == "." || id == "..")
+    throw UsageError("run id (--run-id, run_id): use 1 to 128 letters, digits, '.', '_' or '-', got '" + id + "'");
 }
 
 const char *

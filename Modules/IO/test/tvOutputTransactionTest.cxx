@@ -9,6 +9,8 @@
 #include "tvOutputTransaction.h"
 
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using tubevote::testing::ExpectInputError;
 using tubevote::testing::TempDir;
@@ -123,4 +125,139 @@ TEST(OutputTransaction, UnwritableFolder)
     ExpectInputError([&] { tubevote::OutputTransaction tx(dir / "readonly"); }, { "readonly", "not writable" });
     ::chmod((dir / "readonly").c_str(), 0755);
   }
+}
+
+// ---------------------------------------------------- OutputScope::Folder
+namespace
+{
+/** The names a folder-scope commit writes besides the run's files. */
+std::vector<std::string>
+WithFolderFiles(std::vector<std::string> names)
+{
+  names.push_back(".tubevote-run");
+  names.push_back(".tubevote.lock");
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/** Writes `path`, making its folder. */
+void
+Put(const std::filesystem::path & path, const std::string & content)
+{
+  std::filesystem::create_directories(path.parent_path());
+  WriteFile(path.string(), content);
+}
+
+/** A pid that is no longer in use (a child that has exited). */
+long
+DeadPid()
+{
+  const pid_t child = ::fork();
+  if (child == 0)
+    ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return static_cast<long>(child);
+}
+} // namespace
+
+TEST(OutputTransaction, FolderScopeStagesNextToTheFolderAndSwapsItIn)
+{
+  TempDir        dir;
+  const auto     out = dir.Path() / "out";
+  Put(out / "centerline.json", "old");
+  Put(out / "notes.txt", "user");
+  {
+    tubevote::OutputTransaction tx(out.string(), tubevote::OutputScope::Folder, "20260101T000000Z-1-ab");
+    ASSERT_FALSE(tx.GetStagingDirectory().empty());
+    const std::filesystem::path staging(tx.GetStagingDirectory());
+    EXPECT_EQ(staging.parent_path(), dir.Path());
+    EXPECT_EQ(staging.filename().string().rfind(".out.tvstage-", 0), 0u);
+    WriteFile(tx.TemporaryPath("centerline.json"), "new");
+    WriteFile(tx.TemporaryPath("branches.csv"), "csv");
+    EXPECT_EQ(ReadText((out / "centerline.json").string()), "old"); // nothing in place yet
+    tx.Commit();
+  }
+  EXPECT_EQ(ListFolder(out), WithFolderFiles({ "branches.csv", "centerline.json", "notes.txt" }));
+  EXPECT_EQ(ReadText((out / "centerline.json").string()), "new");
+  EXPECT_EQ(ReadText((out / "notes.txt").string()), "user"); // the user's file is kept
+  EXPECT_EQ(ReadText((out / ".tubevote-run").string()), "tubevote-run 20260101T000000Z-1-ab\ncenterline.json\nbranches.csv\n");
+  EXPECT_EQ(ListFolder(dir.Path()), (std::vector<std::string>{ "out" })); // no staging left
+  // The next run writes one file: the previous run's other file goes.
+  {
+    tubevote::OutputTransaction tx(out.string(), tubevote::OutputScope::Folder);
+    WriteFile(tx.TemporaryPath("centerline.json"), "newer");
+    tx.Commit();
+  }
+  EXPECT_EQ(ListFolder(out), WithFolderFiles({ "centerline.json", "notes.txt" }));
+}
+
+TEST(OutputTransaction, FolderScopeWithoutCommitLeavesTheFolderAndNoStaging)
+{
+  TempDir    dir;
+  const auto out = dir.Path() / "out";
+  Put(out / "centerline.json", "old");
+  {
+    tubevote::OutputTransaction tx(out.string(), tubevote::OutputScope::Folder);
+    WriteFile(tx.TemporaryPath("centerline.json"), "new");
+  }
+  EXPECT_EQ(ListFolder(out), (std::vector<std::string>{ "centerline.json" }));
+  EXPECT_EQ(ReadText((out / "centerline.json").string()), "old");
+  EXPECT_EQ(ListFolder(dir.Path()), (std::vector<std::string>{ "out" }));
+}
+
+TEST(OutputTransaction, FolderScopeWithASubFolderRenamesEachFile)
+{
+  TempDir    dir;
+  const auto out = dir.Path() / "out";
+  std::filesystem::create_directories(out / "mine");
+  Put(out / "mine" / "a.txt", "a");
+  {
+    tubevote::OutputTransaction tx(out.string(), tubevote::OutputScope::Folder);
+    WriteFile(tx.TemporaryPath("centerline.json"), "new");
+    tx.Commit();
+  }
+  EXPECT_EQ(ListFolder(out), WithFolderFiles({ "centerline.json", "mine" }));
+  EXPECT_EQ(ReadText((out / "mine" / "a.txt").string()), "a");
+  EXPECT_EQ(ListFolder(dir.Path()), (std::vector<std::string>{ "out" }));
+  // A folder where a file goes: refused, nothing changed.
+  std::filesystem::create_directories(out / "branches.csv");
+  tubevote::OutputTransaction tx(out.string(), tubevote::OutputScope::Folder);
+  WriteFile(tx.TemporaryPath("centerline.json"), "newer");
+  WriteFile(tx.TemporaryPath("branches.csv"), "csv");
+  ExpectInputError([&] { tx.Commit(); }, { "branches.csv", "not a file" });
+  EXPECT_EQ(ReadText((out / "centerline.json").string()), "new");
+  EXPECT_TRUE(std::filesystem::is_directory(out / "branches.csv"));
+  EXPECT_EQ(ListFolder(dir.Path()), (std::vector<std::string>{ "out" }));
+}
+
+TEST(OutputTransaction, NextCommitRemovesTheStagingFolderOfADeadRun)
+{
+  TempDir    dir;
+  const auto out = dir.Path() / "out";
+  Put(out / "centerline.json", "old");
+  const std::string deadId = "20260101T000000Z-" + std::to_string(DeadPid()) + "-00";
+  // Killed before its exchange: still marked as staging.
+  const auto unswapped = dir.Path() / (".out.tvstage-" + deadId);
+  Put(unswapped / ".tubevote-staging", "");
+  Put(unswapped / ".tubevote-run", "tubevote-run " + deadId + "\ncenterline.json\n");
+  Put(unswapped / "centerline.json", "half");
+  // Killed after its swap, before removing the old folder: a user file
+  // added meanwhile comes back.
+  const std::string deadId2 = "20260101T000001Z-" + std::to_string(DeadPid()) + "-01";
+  const auto        swapped = dir.Path() / (".out.tvstage-" + deadId2);
+  Put(swapped / ".tubevote-run", "tubevote-run earlier\ncenterline.json\n");
+  Put(swapped / "centerline.json", "older");
+  Put(swapped / "late.txt", "user");
+  // A live run's staging folder (this process) stays.
+  tubevote::OutputTransaction live(out.string(), tubevote::OutputScope::Folder);
+  {
+    tubevote::OutputTransaction tx(out.string(), tubevote::OutputScope::Folder);
+    WriteFile(tx.TemporaryPath("centerline.json"), "new");
+    tx.Commit();
+  }
+  EXPECT_EQ(ListFolder(out), WithFolderFiles({ "centerline.json", "late.txt" }));
+  EXPECT_EQ(ReadText((out / "centerline.json").string()), "new");
+  EXPECT_EQ(ListFolder(dir.Path()),
+            (std::vector<std::string>{ std::filesystem::path(live.GetStagingDirectory()).filename().string(), "out" }));
 }

@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iomanip>
+#include <iostream>
 
 #include <unistd.h>
 
@@ -34,9 +36,10 @@ ResidentBytes()
 
 TEST(PipelineSoak, ThousandRunsHoldResidentMemoryFlat)
 {
-  testing::MeshOptions options;
+  tubevote::testing::MeshOptions options;
   options.EdgeLength = 0.5;
-  const auto mesh = testing::ToITKMesh(testing::MakeTubeMesh(testing::TubeTree::MakeCylinder(8.0, 1.0), options));
+  const auto mesh = tubevote::testing::ToITKMesh(
+    tubevote::testing::MakeTubeMesh(tubevote::testing::TubeTree::MakeCylinder(8.0, 1.0), options));
   PipelineParameters p;
   p.rmax = 1.5;
   const PipelineInput input = MakeMeshInput(mesh, "cylinder.off");
@@ -52,7 +55,8 @@ TEST(PipelineSoak, ThousandRunsHoldResidentMemoryFlat)
       afterWarmUp = ResidentBytes();
   }
   const double atEnd = ResidentBytes();
-  std::cout << "resident after 50 runs: " << afterWarmUp << " bytes, after 1000: " << atEnd << " bytes ("
+  std::cout << std::fixed << std::setprecision(2) << "resident after 50 runs: " << afterWarmUp / 1e6
+            << " MB, after 1000: " << atEnd / 1e6 << " MB ("
             << 100.0 * (atEnd - afterWarmUp) / afterWarmUp << " %)\n";
   EXPECT_LE(atEnd, 1.05 * afterWarmUp);
 }
