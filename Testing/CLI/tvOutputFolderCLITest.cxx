@@ -112,6 +112,7 @@ ExpectOneRunsFolder(const fs::path & out)
   EXPECT_EQ(json["run"]["input"], fs::path(TUBEVOTE_SAMPLE_MESH).filename().string());
   EXPECT_EQ(json["run"]["inputCRC32"].get<std::string>().size(), 8u);
   EXPECT_EQ(VTPRunId(out / "centerline.vtp"), id);
+  EXPECT_EQ(VTPRunId(out / "thickness.vtp"), id);
   EXPECT_EQ(nlohmann::json::parse(ReadText(out / "centerline.mrk.json")).at("tubevote").at("runId"), id);
   EXPECT_NE(ReadText(out / "centerline.swc").find("\n# run: " + id + "\n"), std::string::npos);
   for (const char * map : { "accumulation.nrrd", "confidence.nrrd", "radius.nrrd" })

@@ -13,7 +13,8 @@ namespace tubevote
 /** \brief Which run wrote a set of files: centerline.json's "run" section.
  *
  * Every file of an output folder carries the run's id where its format
- * allows (centerline.json "run", the VTP field data "TubeVoteRunId", the
+ * allows (centerline.json "run", the field data "TubeVoteRunId" of
+ * centerline.vtp and thickness.vtp, the
  * markups' top-level "tubevote" object, an SWC comment line, the NRRD key
  * "tubevote_run_id"); the CSV files carry none (a comment line would break
  * CSV readers): they are the run's because the folder is always one run's

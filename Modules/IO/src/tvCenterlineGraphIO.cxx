@@ -9,6 +9,7 @@
 
 #include "tvFileUtilities.h"
 #include "tvInputError.h"
+#include "tvRunIdFieldData.h"
 #include "tvVTKErrorCapture.h"
 
 #include <nlohmann/json.hpp>
@@ -16,13 +17,11 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
-#include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
-#include <vtkStringArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <cerrno>
@@ -147,13 +146,7 @@ WriteCenterlineGraphVTP(const GraphType & graph, const std::string & path, const
   polyData->GetPointData()->AddArray(label);
   polyData->GetPointData()->SetActiveScalars("Radius");
   polyData->GetCellData()->AddArray(branchId);
-  if (!runId.empty())
-  {
-    auto run = vtkSmartPointer<vtkStringArray>::New();
-    run->SetName("TubeVoteRunId");
-    run->InsertNextValue(runId);
-    polyData->GetFieldData()->AddArray(run);
-  }
+  detail::AddRunIdFieldData(polyData, runId);
 
   detail::VTKErrorCapture capture;
   auto                    writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();

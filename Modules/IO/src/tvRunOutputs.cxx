@@ -83,9 +83,9 @@ WriteRunFiles(const PipelineInput & input, const PipelineResult & run, const Gra
   // thread while the text files are written here.
   auto vtkTask = std::async(std::launch::async, [&]() {
     if (input.kind == PipelineInputKind::Mesh)
-      WriteThicknessVTP(*input.mesh, run.thickness, paths.thickness);
+      WriteThicknessVTP(*input.mesh, run.thickness, paths.thickness, metadata.run.id);
     else
-      WriteThicknessVTP(*run.points, run.thickness, paths.thickness);
+      WriteThicknessVTP(*run.points, run.thickness, paths.thickness, metadata.run.id);
     for (const auto & path : paths.graphVTP)
       WriteCenterlineGraphVTP(graph, path, metadata.run.id);
   });

@@ -5,6 +5,7 @@
 #include "tvThicknessIO.h"
 
 #include "tvInputError.h"
+#include "tvRunIdFieldData.h"
 #include "tvVTKErrorCapture.h"
 
 #include <vtkCellArray.h>
@@ -45,8 +46,9 @@ ToVTKPoints(const TPointsContainer * container)
 }
 
 void
-WritePolyData(vtkPolyData * polyData, const std::string & path)
+WritePolyData(vtkPolyData * polyData, const std::string & path, const std::string & runId)
 {
+  detail::AddRunIdFieldData(polyData, runId);
   detail::VTKErrorCapture capture;
   auto                    writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
   capture.Watch(writer);
@@ -69,7 +71,8 @@ WritePolyData(vtkPolyData * polyData, const std::string & path)
 } // namespace
 
 void
-WriteThicknessVTP(const TriangleMeshType & mesh, const std::vector<float> & perFaceThickness, const std::string & path)
+WriteThicknessVTP(const TriangleMeshType & mesh, const std::vector<float> & perFaceThickness, const std::string & path,
+                  const std::string & runId)
 {
   const std::size_t numberOfCells = mesh.GetNumberOfCells();
   if (perFaceThickness.size() != numberOfCells)
@@ -108,12 +111,12 @@ WriteThicknessVTP(const TriangleMeshType & mesh, const std::vector<float> & perF
   polyData->SetPolys(polys);
   polyData->GetCellData()->AddArray(thickness);
   polyData->GetCellData()->SetActiveScalars("Thickness");
-  WritePolyData(polyData, path);
+  WritePolyData(polyData, path, runId);
 }
 
 void
 WriteThicknessVTP(const itk::OrientedPointSet3 & pointSet, const std::vector<float> & perPointThickness,
-                  const std::string & path)
+                  const std::string & path, const std::string & runId)
 {
   const std::size_t n = pointSet.GetNumberOfPoints();
   if (perPointThickness.size() != n)
@@ -151,7 +154,7 @@ WriteThicknessVTP(const itk::OrientedPointSet3 & pointSet, const std::vector<flo
     }
     polyData->GetPointData()->SetNormals(normals);
   }
-  WritePolyData(polyData, path);
+  WritePolyData(polyData, path, runId);
 }
 
 } // namespace tubevote
