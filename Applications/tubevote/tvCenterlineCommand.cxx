@@ -196,6 +196,16 @@ public:
     : m_Directory(std::move(directory))
     , m_RunId(std::move(runId))
   {}
+  /** True if `folder` is the output folder ("out", "out/" and "./out" are). */
+  bool
+  IsOutputFolder(const std::string & folder) const
+  {
+    auto normal = [](const std::string & path) {
+      fs::path p = fs::absolute(path).lexically_normal();
+      return p.filename().empty() ? p.parent_path() : p;
+    };
+    return normal(folder) == normal(m_Directory);
+  }
   /** Temporary path for `name` in the output folder, or for an explicit
    * path when `explicitPath` is set. */
   std::string
@@ -206,8 +216,7 @@ public:
     auto &            tx = m_Transactions[folder];
     if (!tx)
     {
-      const bool outputFolder = fs::path(folder).lexically_normal() == fs::path(m_Directory).lexically_normal();
-      tx = std::make_unique<OutputTransaction>(folder, outputFolder ? OutputScope::Folder : OutputScope::Files,
+      tx = std::make_unique<OutputTransaction>(folder, IsOutputFolder(folder) ? OutputScope::Folder : OutputScope::Files,
                                                m_RunId);
       if (!tx->GetStagingDirectory().empty())
       {

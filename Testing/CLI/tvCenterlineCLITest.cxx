@@ -97,6 +97,16 @@ ReadBytes(const fs::path & path)
   return s.str();
 }
 
+/** centerline.json without its "run" section (each run has an id of its
+ * own): what two runs of one input and parameters have in common. */
+std::string
+ReadGraphJSON(const fs::path & path)
+{
+  auto json = nlohmann::json::parse(ReadBytes(path));
+  json.erase("run");
+  return json.dump(2);
+}
+
 /** Every regular file under `dir` (relative name -> bytes). */
 std::map<std::string, std::string>
 Snapshot(const fs::path & dir)
@@ -876,7 +886,16 @@ TEST(Orientation, WindingTurnsAConsistentMeshAsAWhole)
   const fs::path given = FreshDir("given");
   const GoodRun  h = RunGood(mesh, given, { "--rmax", "3", "--orientation", "inward", "--quiet" });
   ASSERT_TRUE(h.graph);
-  EXPECT_EQ(ReadBytes(out / "centerline.swc"), ReadBytes(given / "centerline.swc"));
+  // The same trees; only the "# run:" lines differ.
+  auto trees = [](const fs::path & swc) {
+    std::string kept, line;
+    std::istringstream in(ReadBytes(swc));
+    while (std::getline(in, line))
+      if (line.rfind("# run: ", 0) != 0)
+        kept += line + "\n";
+    return kept;
+  };
+  EXPECT_EQ(trees(out / "centerline.swc"), trees(given / "centerline.swc"));
 }
 
 // ====================================================== no partial output
@@ -927,7 +946,7 @@ TEST(Determinism, SameJSONAcrossRunsAndThreadCounts)
   {
     const fs::path out = FreshDir(std::string("threads") + threads + "_" + std::to_string(json.size()));
     RunGood(YBranchNoisyMesh(), out, { "--rmax", "3", "--threads", threads, "--quiet" });
-    json.push_back(ReadBytes(out / "centerline.json"));
+    json.push_back(ReadGraphJSON(out / "centerline.json"));
   }
   ASSERT_FALSE(json[0].empty());
   EXPECT_TRUE(json[1] == json[0]) << "two runs with --threads 2 differ";
@@ -1064,7 +1083,7 @@ TEST(VesselTreeCLI, MurrayTreeMeshDoesNotDependOnTheThreads)
   {
     const fs::path out = dir / (std::string("out") + threads);
     RunGood(input.string(), out, { "--rmax", "2", "--threads", threads, "--quiet" });
-    json.push_back(ReadBytes(out / "centerline.json"));
+    json.push_back(ReadGraphJSON(out / "centerline.json"));
   }
   ASSERT_FALSE(json[0].empty());
   EXPECT_TRUE(json[0] == json[1]) << "--threads 1 and --threads 2 differ";
