@@ -15,6 +15,7 @@
 #include "tvEnvironmentError.h"
 #include "tvInputError.h"
 #include "tvInterrupt.h"
+#include "tvOutputTransaction.h"
 #include "tvVersion.h"
 
 #include "itkMacro.h"
@@ -34,7 +35,8 @@ namespace
 int
 Fail(int code, const std::string & message)
 {
-  std::cerr << "tubevote: error: " << tubevote::OneLineMessage(message) << std::endl;
+  // Files being written are named as the files they were to become.
+  std::cerr << "tubevote: error: " << tubevote::OneLineMessage(tubevote::NameStagedFilesAsFinal(message)) << std::endl;
   return code;
 }
 } // namespace

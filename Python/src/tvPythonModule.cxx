@@ -57,7 +57,7 @@ std::string
 OneLine(const std::string & message)
 {
   std::string squeezed;
-  for (char c : message)
+  for (char c : NameStagedFilesAsFinal(message)) // a staged file by the name it was to have
   {
     if (c == '\n' || c == '\r' || c == '\t')
       c = ' ';

@@ -140,6 +140,11 @@ private:
   std::vector<Entry> m_Entries;
   bool               m_Committed{ false };
 };
+/** \a message with every path into a staging folder named as the file it
+ * becomes ("/a/.out.tvstage-<id>/centerline.json" -> "/a/out/centerline.json"):
+ * an error message names the file the user asked for. */
+std::string
+NameStagedFilesAsFinal(const std::string & message);
 } // namespace tubevote
 
 #endif

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <system_error>
 
@@ -452,6 +453,14 @@ OutputTransaction::Abort()
     fs::remove(e.Temporary, ec); // a missing temporary is fine
   }
   RemoveStagingDirectory();
+}
+
+std::string
+NameStagedFilesAsFinal(const std::string & message)
+{
+  // "/.<folder>.tvstage-<UTC time>-<pid>-<16 hex digits>/" (MakeRunId()).
+  static const std::regex staged(R"(/\.([^/]+)\.tvstage-[0-9]{8}T[0-9]{6}Z-[0-9]+-[0-9a-f]{16}/)");
+  return std::regex_replace(message, staged, "/$1/");
 }
 
 } // namespace tubevote

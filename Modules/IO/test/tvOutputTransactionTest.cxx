@@ -261,3 +261,16 @@ TEST(OutputTransaction, NextCommitRemovesTheStagingFolderOfADeadRun)
   EXPECT_EQ(ListFolder(dir.Path()),
             (std::vector<std::string>{ std::filesystem::path(live.GetStagingDirectory()).filename().string(), "out" }));
 }
+
+TEST(OutputTransaction, MessagesNameStagedFilesAsTheirFinalPaths)
+{
+  EXPECT_EQ(tubevote::NameStagedFilesAsFinal("/a/.out.tvstage-20261218T160311Z-22060-886c2eeb6647ef37/centerline.json: "
+                                             "disk full"),
+            "/a/out/centerline.json: disk full");
+  EXPECT_EQ(tubevote::NameStagedFilesAsFinal("/a/.out.tvstage-given/x: y"), "/a/.out.tvstage-given/x: y");
+  // The id a staging folder really has.
+  TempDir                     dir;
+  tubevote::OutputTransaction tx((dir.Path() / "out").string(), tubevote::OutputScope::Folder);
+  EXPECT_EQ(tubevote::NameStagedFilesAsFinal(tx.TemporaryPath("centerline.json")),
+            (dir.Path() / "out" / "centerline.json").string());
+}
