@@ -216,8 +216,8 @@ public:
     auto &            tx = m_Transactions[folder];
     if (!tx)
     {
-      tx = std::make_unique<OutputTransaction>(folder, IsOutputFolder(folder) ? OutputScope::Folder : OutputScope::Files,
-                                               m_RunId);
+      const OutputScope scope = IsOutputFolder(folder) ? OutputScope::Folder : OutputScope::Files;
+      tx = std::make_unique<OutputTransaction>(folder, scope, m_RunId);
       if (!tx->GetStagingDirectory().empty())
       {
         for (const auto & file : tx->GetStagingFiles())

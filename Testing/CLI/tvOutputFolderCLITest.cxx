@@ -230,7 +230,7 @@ TEST(Soak, TwentyParallelRunsGiveTheGraphOfOneRun)
 {
   const fs::path dir = Work("parallel");
   ASSERT_EQ(RunCommand(Centerline(dir / "reference", 0.5), CommandOptions{ 120.0 }).exitCode, 0);
-  const auto                 reference = tubevote::ReadCenterlineGraphJSON((dir / "reference" / "centerline.json").string());
+  const auto reference = tubevote::ReadCenterlineGraphJSON((dir / "reference" / "centerline.json").string());
   std::vector<CommandResult> results(20);
   std::vector<std::thread>   runs;
   for (std::size_t k = 0; k < results.size(); ++k)
@@ -242,7 +242,8 @@ TEST(Soak, TwentyParallelRunsGiveTheGraphOfOneRun)
   for (std::size_t k = 0; k < results.size(); ++k)
   {
     ASSERT_EQ(results[k].exitCode, 0) << results[k];
-    const auto graph = tubevote::ReadCenterlineGraphJSON((dir / ("run" + std::to_string(k)) / "centerline.json").string());
+    const fs::path folder = dir / ("run" + std::to_string(k));
+    const auto     graph = tubevote::ReadCenterlineGraphJSON((folder / "centerline.json").string());
     ASSERT_EQ(graph->GetNumberOfVertices(), reference->GetNumberOfVertices()) << "run " << k;
     ASSERT_EQ(graph->GetEdges(), reference->GetEdges()) << "run " << k;
     for (std::size_t i = 0; i < graph->GetNumberOfVertices(); ++i)

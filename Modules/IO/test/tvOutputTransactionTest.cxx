@@ -181,7 +181,8 @@ TEST(OutputTransaction, FolderScopeStagesNextToTheFolderAndSwapsItIn)
   EXPECT_EQ(ListFolder(out), WithFolderFiles({ "branches.csv", "centerline.json", "notes.txt" }));
   EXPECT_EQ(ReadText((out / "centerline.json").string()), "new");
   EXPECT_EQ(ReadText((out / "notes.txt").string()), "user"); // the user's file is kept
-  EXPECT_EQ(ReadText((out / ".tubevote-run").string()), "tubevote-run 20260101T000000Z-1-ab\ncenterline.json\nbranches.csv\n");
+  EXPECT_EQ(ReadText((out / ".tubevote-run").string()),
+            "tubevote-run 20260101T000000Z-1-ab\ncenterline.json\nbranches.csv\n");
   EXPECT_EQ(ListFolder(dir.Path()), (std::vector<std::string>{ "out" })); // no staging left
   // The next run writes one file: the previous run's other file goes.
   {
