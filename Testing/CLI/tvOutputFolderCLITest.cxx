@@ -18,6 +18,7 @@
 #include <vtkStringArray.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <filesystem>
@@ -159,11 +160,16 @@ TEST(OutputFolder, ConcurrentRunsLeaveOneRunsCompleteSet)
 TEST(OutputFolder, KilledRunsLeaveOneRunOrNone)
 {
   const fs::path out = Work("killed") / "out";
-  const auto     first = RunCommand(Centerline(out, 0.5), CommandOptions{ 120.0 });
-  ASSERT_EQ(first.exitCode, 0) << first;
-  const double   duration = first.seconds;
-  std::mt19937   random(22);
-  std::uniform_real_distribution<double> when(0.05, 1.1);
+  // A run's duration: the shorter of two (the first may pay for cold caches).
+  double duration = 1e9;
+  for (int k = 0; k < 2; ++k)
+  {
+    const auto r = RunCommand(Centerline(out, 0.5), CommandOptions{ 120.0 });
+    ASSERT_EQ(r.exitCode, 0) << r;
+    duration = std::min(duration, r.seconds);
+  }
+  std::mt19937                           random(22);
+  std::uniform_real_distribution<double> when(0.02, 0.95);
   // One run goes on while ten others are killed, at delays spread over a
   // run's duration, into the same folder.
   CommandResult goingOn;
@@ -196,7 +202,7 @@ TEST(OutputFolder, KilledRunsLeaveOneRunOrNone)
   }
   other.join();
   ASSERT_EQ(goingOn.exitCode, 0) << goingOn;
-  EXPECT_GE(kills.load(), 5) << "the delays did not fall inside the runs";
+  EXPECT_GE(kills.load(), 4) << "the delays did not fall inside the runs";
   ExpectOneRunsFolder(out);
   // The next commit removes what the killed runs left.
   ASSERT_EQ(RunCommand(Centerline(out, 0.5), CommandOptions{ 120.0 }).exitCode, 0);

@@ -208,8 +208,9 @@ OutputTransaction::OutputTransaction(const std::string & outputDirectory, Output
       throw InputError(m_OutputDirectory, "output path exists and is not a folder");
     }
   }
-  else if (!fs::create_directories(m_OutputDirectory, ec) || ec)
+  else if ((!fs::create_directories(m_OutputDirectory, ec) || ec) && !fs::is_directory(m_OutputDirectory))
   {
+    // (A concurrent run may have made it meanwhile: then it is there.)
     ThrowWriteError(m_OutputDirectory, ec.value(), "cannot create the output folder");
   }
   // Probe writability now rather than after a long computation.
