@@ -184,11 +184,16 @@ RemoveDeadStagingDirectories(const fs::path & folder, const std::string & own)
   }
 }
 
-/** The folder as an absolute path without a trailing separator. */
+/** The folder as an absolute path without a trailing separator or
+ * symbolic links (a symlinked folder: its target is swapped, the link
+ * stays). */
 fs::path
 NormalFolder(const std::string & folder)
 {
-  fs::path path = fs::absolute(folder).lexically_normal();
+  std::error_code ec;
+  fs::path        path = fs::canonical(folder, ec);
+  if (ec)
+    path = fs::absolute(folder).lexically_normal();
   if (path.filename().empty())
     path = path.parent_path();
   return path;

@@ -275,3 +275,19 @@ TEST(OutputTransaction, MessagesNameStagedFilesAsTheirFinalPaths)
   EXPECT_EQ(tubevote::NameStagedFilesAsFinal(tx.TemporaryPath("centerline.json")),
             (dir.Path() / "out" / "centerline.json").string());
 }
+
+TEST(OutputTransaction, FolderScopeThroughASymlinkSwapsItsTarget)
+{
+  TempDir    dir;
+  const auto target = dir.Path() / "real";
+  Put(target / "centerline.json", "old");
+  std::filesystem::create_directory_symlink(target, dir.Path() / "link");
+  {
+    tubevote::OutputTransaction tx((dir.Path() / "link").string(), tubevote::OutputScope::Folder);
+    WriteFile(tx.TemporaryPath("centerline.json"), "new");
+    tx.Commit();
+  }
+  EXPECT_TRUE(std::filesystem::is_symlink(dir.Path() / "link"));
+  EXPECT_EQ(ReadText((dir.Path() / "link" / "centerline.json").string()), "new");
+  EXPECT_EQ(ListFolder(dir.Path()), (std::vector<std::string>{ "link", "real" }));
+}
