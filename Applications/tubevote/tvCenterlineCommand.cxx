@@ -32,6 +32,7 @@
 #include "tvRender.h"
 #include "tvVolumeInput.h"
 #include "tvReturnParameters.h"
+#include "tvRunRecord.h"
 #include "tvWriteError.h"
 
 #include <cerrno>
@@ -185,13 +186,26 @@ SetVolumeParameters(const CenterlineOptions & o, PipelineParameters & p)
     p.label = std::stod(o.label);
 }
 
-/** Output files, grouped per folder, each folder one OutputTransaction. */
+/** Output files, grouped per folder, each folder one OutputTransaction:
+ * the output folder's commits the whole folder (OutputScope::Folder), the
+ * folders of explicit paths elsewhere each file. */
 class Outputs
 {
 public:
-  explicit Outputs(std::string directory)
+  Outputs(std::string directory, std::string runId)
     : m_Directory(std::move(directory))
+    , m_RunId(std::move(runId))
   {}
+  /** True if `folder` is the output folder ("out", "out/" and "./out" are). */
+  bool
+  IsOutputFolder(const std::string & folder) const
+  {
+    auto normal = [](const std::string & path) {
+      fs::path p = fs::absolute(path).lexically_normal();
+      return p.filename().empty() ? p.parent_path() : p;
+    };
+    return normal(folder) == normal(m_Directory);
+  }
   /** Temporary path for `name` in the output folder, or for an explicit
    * path when `explicitPath` is set. */
   std::string
@@ -202,7 +216,14 @@ public:
     auto &            tx = m_Transactions[folder];
     if (!tx)
     {
-      tx = std::make_unique<OutputTransaction>(folder);
+      const OutputScope scope = IsOutputFolder(folder) ? OutputScope::Folder : OutputScope::Files;
+      tx = std::make_unique<OutputTransaction>(folder, scope, m_RunId);
+      if (!tx->GetStagingDirectory().empty())
+      {
+        for (const auto & file : tx->GetStagingFiles())
+          RegisterTemporaryFile(file);
+        RegisterTemporaryFile(tx->GetStagingDirectory()); // removed once empty
+      }
     }
     const std::string tmp = tx->TemporaryPath(target.filename().string());
     RegisterTemporaryFile(tmp);
@@ -226,6 +247,7 @@ public:
 
 private:
   std::string                                               m_Directory;
+  std::string                                               m_RunId;
   std::map<std::string, std::unique_ptr<OutputTransaction>> m_Transactions;
   std::vector<std::string>                                  m_Final;
 };
@@ -255,6 +277,8 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_option("--rmax", o.rmax, "Largest tube radius r_max, mm (required for meshes and point clouds; "
                                  "volumes: default 1.2 x largest inscribed ball)");
   c.add_option("--output-dir,--outputDir,-o", o.outputDir, "Output folder (default: ./<input stem>_tubevote)");
+  c.add_option("--run-id", o.runId, "Name of the run in every output file, e.g. a workflow's job id: letters, digits, "
+                                   "'.', '_', '-' (default: <UTC time>-<pid>-<16 random hex digits>)");
   c.add_option("--grid-step", o.gridStep, "Grid step, mm (default: mean edge length of a mesh, mean "
                                           "nearest-neighbour spacing of a cloud, coarser on a noisy cloud without normals; volumes use "
                                           "their own grid)");
@@ -327,6 +351,7 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   // zero pages: no serial memset of Allocate(true), and the first-touch
   // faults are spread over the threads that write, 2 MiB at a time.
   const itk::ScopedLazyZeroImageContainers lazyZeroImages;
+  CheckRunId(o.runId);
   if (o.label == "all")
   {
     return RunCenterlineAllLabels(o); // tvLabels.cxx: one run per label, merged
@@ -442,10 +467,13 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
     std::max(MapOnGridPeakBytes(mapGrid, { o.outputAccumulation, o.outputConfidence, o.outputRadius }),
              MapOnGridPeakBytes(in.grid.GetPointer(), { o.labelmapOut }));
 
-  Outputs out(outputDir);
+  // The run's id names its staging folder and is in every file it writes
+  // (tvRunRecord.h); the input's checksum goes with it into centerline.json.
+  const std::string runId = o.runId.empty() ? MakeRunId() : o.runId;
+  Outputs           out(outputDir, runId);
   // `nonzero`: where the map can be nonzero, if known (the voted region).
   auto writeMap = [&](auto * image, const std::string & path, const itk::ImageRegion<3> * nonzero = nullptr) {
-    WriteMapOnGrid(image, mapGrid, path, nonzero);
+    WriteMapOnGrid(image, mapGrid, path, nonzero, runId);
   };
   // The pipeline reports its steps to the progress display, and the maps
   // once they are final (PipelineMapsEvent): they are written on their own
@@ -501,7 +529,8 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   const itk::CenterlineGraph * result = run.graph;
   // The folder's files (tvRunOutputs.h, shared with the Python binding):
   // the paths are taken here, on the main thread, in this order.
-  const GraphFileMetadata meta = MakeRunMetadata(run, parameters, fs::path(input).filename().string());
+  GraphFileMetadata meta = MakeRunMetadata(run, parameters, fs::path(input).filename().string());
+  meta.run = MakeRunRecord(runId, input);
   RunOutputPaths          paths;
   paths.thickness = out.Path("thickness.vtp");
   paths.graphVTP.push_back(out.Path("centerline.vtp"));

@@ -20,6 +20,7 @@
 #include "tvIsotropicResampling.h"
 #include "tvMeshIO.h"
 #include "tvOutputTransaction.h"
+#include "tvRunRecord.h"
 #include "tvPipeline.h"
 #include "tvPointCloudIO.h"
 #include "tvRunOutputs.h"
@@ -56,7 +57,7 @@ std::string
 OneLine(const std::string & message)
 {
   std::string squeezed;
-  for (char c : message)
+  for (char c : NameStagedFilesAsFinal(message)) // a staged file by the name it was to have
   {
     if (c == '\n' || c == '\r' || c == '\t')
       c = ' ';
@@ -705,17 +706,19 @@ Summary(const Run & run)
   return d;
 }
 
-/** The CLI's output folder (WriteRunFiles, WriteRunMaps), written to
- * temporary names and renamed when all are written (OutputTransaction). */
+/** The CLI's output folder (WriteRunFiles, WriteRunMaps), staged and put in
+ * place at once (OutputTransaction, OutputScope::Folder). */
 void
-Write(const Run & run, const std::string & folder, const std::string & inputName, bool maps)
+Write(const Run & run, const std::string & folder, const std::string & inputName, bool maps, const std::string & runId,
+      const std::string & inputPath)
 {
   std::exception_ptr error;
   {
     py::gil_scoped_release release;
     try
     {
-      OutputTransaction tx(folder);
+      CheckRunId(runId);
+      OutputTransaction tx(folder, OutputScope::Folder, runId);
       RunOutputPaths    paths;
       paths.thickness = tx.TemporaryPath("thickness.vtp");
       paths.graphVTP.push_back(tx.TemporaryPath("centerline.vtp"));
@@ -730,9 +733,12 @@ Write(const Run & run, const std::string & folder, const std::string & inputName
         const VolumeImageType::Pointer voteGrid = VoteGrid(run.input, run.parameters);
         const itk::ImageBase<3> *      grid = voteGrid.GetPointer();
         WriteRunMaps(run.result.maps, grid, tx.TemporaryPath("accumulation.nrrd"),
-                     tx.TemporaryPath("confidence.nrrd"), tx.TemporaryPath("radius.nrrd"));
+                     tx.TemporaryPath("confidence.nrrd"), tx.TemporaryPath("radius.nrrd"), tx.GetRunId());
       }
-      WriteRunFiles(run.input, run.result, MakeRunMetadata(run.result, run.parameters, inputName), paths);
+      GraphFileMetadata metadata = MakeRunMetadata(run.result, run.parameters, inputName);
+      metadata.run = MakeRunRecord(tx.GetRunId(), inputPath); // arrays: no path, no checksum
+      metadata.run.inputName = inputName;
+      WriteRunFiles(run.input, run.result, metadata, paths);
       tx.Commit();
     }
     catch (...)
@@ -816,7 +822,8 @@ PYBIND11_MODULE(_core, m)
     .def_property_readonly("accumulation", [](const Run & r) { return MapView<uint32_t>(r.result.maps.accumulation); })
     .def_property_readonly("confidence", [](const Run & r) { return MapView<float>(r.result.maps.confidence); })
     .def_property_readonly("radius", [](const Run & r) { return MapView<float>(r.result.maps.radius); })
-    .def("write", &Write, py::arg("folder"), py::arg("input_name"), py::arg("maps"));
+    .def("write", &Write, py::arg("folder"), py::arg("input_name"), py::arg("maps"), py::arg("run_id"),
+         py::arg("input_path"));
   m.def("centerline_volume", &CenterlineVolume, py::arg("mask"), py::arg("spacing"), py::arg("origin"),
         py::arg("direction"), py::arg("name"), py::arg("params"));
   m.def("centerline_mesh", &CenterlineMesh, py::arg("vertices"), py::arg("faces"), py::arg("name"),
