@@ -34,8 +34,24 @@ ResidentBytes()
 }
 } // namespace
 
+// AddressSanitizer keeps freed blocks in its quarantine (256 MB by default)
+// and never returns them, so the resident set grows until the quarantine is
+// full whatever the program does: 126 -> 443 MB over these runs. There the
+// sanitizer's own leak check (LSan, at exit) is the test; this one measures
+// the Release build.
+#if defined(__SANITIZE_ADDRESS__)
+#  define TUBEVOTE_ASAN 1
+#elif defined(__has_feature)
+#  if __has_feature(address_sanitizer)
+#    define TUBEVOTE_ASAN 1
+#  endif
+#endif
+
 TEST(PipelineSoak, ThousandRunsHoldResidentMemoryFlat)
 {
+#ifdef TUBEVOTE_ASAN
+  GTEST_SKIP() << "AddressSanitizer's quarantine holds freed memory; LSan checks the leaks in this build";
+#endif
   tubevote::testing::MeshOptions options;
   options.EdgeLength = 0.5;
   const auto mesh = tubevote::testing::ToITKMesh(
