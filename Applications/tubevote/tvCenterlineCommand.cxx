@@ -549,7 +549,7 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   {
     // Each foreground voxel: 1 + its nearest branch (tvBranchLabelMap.h).
     const auto labels = MakeBranchLabelMap(in.volume, ForegroundRuleFromOptions(o), *result);
-    WriteMapOnGrid(labels.GetPointer(), in.grid.GetPointer(), out.Path("", o.labelmapOut));
+    WriteMapOnGrid(labels.GetPointer(), in.grid.GetPointer(), out.Path("", o.labelmapOut), nullptr, runId);
   }
   if (!mapsTask.valid())
     throw std::logic_error("the maps were not written: the confidence filter did not run");

@@ -10,12 +10,13 @@ if(NOT TubeVote_BUILD_TESTING OR NOT TARGET tubevote)
   return()
 endif()
 find_program(TubeVote_XMLLINT xmllint)
+find_package(nlohmann_json REQUIRED)
 foreach(name tvSlicerModuleTest tvVolumePathTest)
   add_executable(${name} ${name}.cxx)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${PROJECT_SOURCE_DIR}/Applications/tubevote)
   target_link_libraries(${name} PRIVATE TubeVoteIO TubeVoteTesting TubeVoteCommandRunner
-    ${VTK_LIBRARIES} ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
+    nlohmann_json::nlohmann_json ${VTK_LIBRARIES} ${ITK_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     TUBEVOTE_EXECUTABLE="$<TARGET_FILE:tubevote>"
     TUBEVOTE_SLICER_WRAPPER="${TubeVote_SLICER_MODULE_DIR}/TubeVoteCenterline"

@@ -17,6 +17,7 @@
 #include "tvVoxelize.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -392,6 +393,10 @@ TEST(VolumePath, BranchLabelMapOnTheYBranch)
   ASSERT_TRUE(fs::exists(labelsPath));
   const auto labels = ReadImage<LabelImage>(labelsPath);
   EXPECT_TRUE(SameGrid(labels.GetPointer(), mask.GetPointer()));
+  // The label map carries the run's id, as the other maps do.
+  const auto json = nlohmann::json::parse(ReadText(r.out / "centerline.json"));
+  const std::string id = json["run"]["id"].get<std::string>();
+  EXPECT_NE(ReadText(labelsPath).substr(0, 2048).find("\ntubevote_run_id:=" + id + "\n"), std::string::npos);
   const auto branches = r.graph->GetBranches();
   ASSERT_EQ(branches.size(), 3u);
 

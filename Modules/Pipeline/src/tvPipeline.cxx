@@ -319,9 +319,9 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
       throw InputError(input.name, "no point cloud given");
     in = CloudToPoints(input, p, steps);
   }
-  // A volume on an anisotropic grid votes on its isotropic counterpart.
-  PipelineInput resampled;
-  const PipelineInput & volume = kind == PipelineInputKind::Volume ? resampled : input;
+  // What votes: the input, or for a volume on an anisotropic grid its
+  // isotropic counterpart.
+  PipelineInput volume = input;
   if (kind == PipelineInputKind::Volume)
   {
     if (!input.volume || !input.grid)
@@ -330,13 +330,12 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
     if (grid != input.grid)
     {
       steps.Begin("resample to isotropic");
-      resampled = ResampleVolumeInput(input, MakeForegroundRule(p), *grid, budget);
+      volume = ResampleVolumeInput(input, MakeForegroundRule(p), *grid, budget);
       steps.End();
-      in = VolumeToPoints(resampled, ResampledVolumeParameters(p), steps);
+      in = VolumeToPoints(volume, ResampledVolumeParameters(p), steps);
     }
     else
     {
-      resampled = input;
       in = VolumeToPoints(input, p, steps);
     }
   }
