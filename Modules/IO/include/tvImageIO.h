@@ -10,7 +10,11 @@
 #include "tvInputError.h"
 #include "tvWriteError.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <limits>
+#include <type_traits>
 #include <filesystem>
 
 #include <string>
@@ -42,15 +46,56 @@ UpdateImageReader(itk::ProcessObject * reader, const std::string & path);
 
 /** Reads an ITK image with itk::ImageFileReader, converting the pixels to
  * TImage's type, after ReadImageHeader's checks (or with `header`, its
- * result for `path`, when the caller has it). Throws InputError (one line)
- * for a bad or incomplete file. */
+ * result for `path`, when the caller has it). Floating-point data read
+ * into a narrower pixel type saturates (NaN gives 0 in an integer type).
+ * Throws InputError (one line) for a bad or incomplete file. */
 template <typename TImage>
 typename TImage::Pointer
 ReadImageFile(const std::string & path, itk::ImageIOBase * header = nullptr)
 {
+  using PixelType = typename TImage::PixelType;
+  const itk::ImageIOBase::Pointer io = header != nullptr ? itk::ImageIOBase::Pointer(header) : ReadImageHeader(path);
+  if constexpr (std::is_arithmetic_v<PixelType>)
+  {
+    // ITK converts pixels with a plain cast, undefined for a floating-point
+    // value out of the target's range (a level set of 1e30 read as float or
+    // as a byte; found by tvFuzzVolumeReader): such files are read as
+    // double and saturated instead.
+    const auto component = io->GetComponentType();
+    const bool floating = component == itk::IOComponentEnum::FLOAT || component == itk::IOComponentEnum::DOUBLE;
+    const bool narrowing = floating && (std::is_integral_v<PixelType> ||
+                                        (component == itk::IOComponentEnum::DOUBLE && sizeof(PixelType) < sizeof(double)));
+    if (narrowing)
+    {
+      using WideImageType = itk::Image<double, TImage::ImageDimension>;
+      const auto wide = ReadImageFile<WideImageType>(path, io);
+      auto       image = TImage::New();
+      image->CopyInformation(wide);
+      image->SetRegions(wide->GetLargestPossibleRegion());
+      image->Allocate();
+      const double * in = wide->GetBufferPointer();
+      PixelType *    out = image->GetBufferPointer();
+      const std::size_t count = wide->GetLargestPossibleRegion().GetNumberOfPixels();
+      const double      lowest = static_cast<double>(std::numeric_limits<PixelType>::lowest());
+      const double      highest = static_cast<double>(std::numeric_limits<PixelType>::max());
+      for (std::size_t i = 0; i < count; ++i)
+      {
+        const double v = in[i];
+        if constexpr (std::is_integral_v<PixelType>)
+        {
+          out[i] = std::isnan(v) ? PixelType{ 0 } : v <= lowest ? std::numeric_limits<PixelType>::lowest() : v >= highest ? std::numeric_limits<PixelType>::max() : static_cast<PixelType>(v);
+        }
+        else
+        {
+          out[i] = std::isfinite(v) ? static_cast<PixelType>(std::clamp(v, lowest, highest)) : static_cast<PixelType>(v);
+        }
+      }
+      return image;
+    }
+  }
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(path);
-  reader->SetImageIO(header != nullptr ? itk::ImageIOBase::Pointer(header) : ReadImageHeader(path));
+  reader->SetImageIO(io);
   UpdateImageReader(reader, path);
   typename TImage::Pointer image = reader->GetOutput();
   image->DisconnectPipeline();

@@ -1,0 +1,117 @@
+/*=========================================================================
+ *  TubeVote: centerline detection by confidence vote in accumulation map.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+// The volume fuzzer's corpus replayed in the suite (Release and sanitizer
+// builds), with the fuzzer's own rule: each input reads or throws
+// InputError. And the finding it made: floating-point data converted to a
+// narrower pixel type saturates instead of ITK's undefined plain cast.
+
+#include "tvIOTestUtilities.h"
+#include "tvImageIO.h"
+#include "tvInputError.h"
+
+#include "itkImage.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <vector>
+
+using tubevote::testing::TempDir;
+
+namespace
+{
+template <typename TPixel>
+std::string
+WriteLine(const std::vector<TPixel> & values, const std::string & path)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  auto                         image = ImageType::New();
+  typename ImageType::SizeType size = { { values.size(), 1, 1 } };
+  image->SetRegions(typename ImageType::RegionType(size));
+  image->Allocate();
+  std::copy(values.begin(), values.end(), image->GetBufferPointer());
+  tubevote::WriteImageFile(image.GetPointer(), path, false);
+  return path;
+}
+} // namespace
+
+TEST(FuzzRegression, FloatDataOutOfRangeSaturatesInANarrowerPixelType)
+{
+  TempDir     dir;
+  const float inf = std::numeric_limits<float>::infinity();
+  const auto  path = WriteLine<float>({ 1e30f, -1e30f, std::nanf(""), 200.7f, -3.0f, inf, 7.0f }, dir / "f.nrrd");
+  const auto  bytes = tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(path);
+  const std::vector<int> expected{ 255, 0, 0, 200, 0, 255, 7 };
+  for (std::size_t i = 0; i < expected.size(); ++i)
+  {
+    EXPECT_EQ(static_cast<int>(bytes->GetBufferPointer()[i]), expected[i]) << "voxel " << i;
+  }
+  const auto shorts = tubevote::ReadImageFile<itk::Image<short, 3>>(path);
+  EXPECT_EQ(shorts->GetBufferPointer()[0], std::numeric_limits<short>::max());
+  EXPECT_EQ(shorts->GetBufferPointer()[4], -3);
+  EXPECT_EQ(shorts->GetLargestPossibleRegion().GetSize()[0], expected.size());
+
+  const double dinf = std::numeric_limits<double>::infinity();
+  const auto   wide = WriteLine<double>({ 1e300, -1e300, 0.25, dinf, -dinf }, dir / "d.nrrd");
+  const auto   floats = tubevote::ReadImageFile<itk::Image<float, 3>>(wide);
+  EXPECT_EQ(floats->GetBufferPointer()[0], std::numeric_limits<float>::max());
+  EXPECT_EQ(floats->GetBufferPointer()[1], std::numeric_limits<float>::lowest());
+  EXPECT_EQ(floats->GetBufferPointer()[2], 0.25f);
+  EXPECT_EQ(floats->GetBufferPointer()[3], inf);
+  EXPECT_EQ(floats->GetBufferPointer()[4], -inf);
+  // Same type: read as is.
+  const auto same = tubevote::ReadImageFile<itk::Image<double, 3>>(wide);
+  EXPECT_EQ(same->GetBufferPointer()[0], 1e300);
+}
+
+TEST(FuzzRegression, VolumeCorpusReadsOrThrowsInputError)
+{
+  namespace fs = std::filesystem;
+  const fs::path corpus = fs::path(__FILE__).parent_path() / "../../../Testing/Fuzz/corpus/tvFuzzVolumeReader";
+  ASSERT_TRUE(fs::is_directory(corpus)) << corpus;
+  static const char * extensions[] = { ".mha", ".nii", ".nii.gz", ".nrrd" };
+  TempDir             dir;
+  std::size_t         inputs = 0;
+  std::size_t         read = 0;
+  for (const auto & entry : fs::directory_iterator(corpus))
+  {
+    std::ifstream           in(entry.path(), std::ios::binary);
+    const std::vector<char> data{ std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>() };
+    if (data.empty())
+    {
+      continue;
+    }
+    ++inputs;
+    const std::string path = dir / ("input" + std::string(extensions[static_cast<unsigned char>(data[0]) % 4]));
+    {
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      out.write(data.data() + 1, static_cast<std::streamsize>(data.size() - 1));
+    }
+    try
+    {
+      const auto header = tubevote::ReadImageHeader(path);
+      if (header->GetImageSizeInBytes() <= (std::size_t{ 16 } << 20) && header->GetNumberOfDimensions() == 3)
+      {
+        tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(path, header);
+        ++read;
+      }
+    }
+    catch (const tubevote::InputError & e)
+    {
+      const std::string what = e.what();
+      EXPECT_EQ(what.find('\n'), std::string::npos) << entry.path().filename() << ": " << what;
+    }
+    catch (const std::exception & e)
+    {
+      ADD_FAILURE() << entry.path().filename() << ": not an InputError: " << e.what();
+    }
+  }
+  EXPECT_GE(inputs, 25u);
+  EXPECT_GE(read, 1u); // the corpus holds readable volumes too
+}
