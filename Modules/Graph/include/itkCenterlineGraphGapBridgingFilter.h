@@ -20,11 +20,16 @@ namespace itk
  * v - e is at most MaximumAngle. A candidate that is itself an endpoint whose
  * own direction points back at e within MaximumAngle is *mutual* (the two tube
  * ends face each other). Rule: e proposes its closest mutual candidate if it
- * has one, else its closest candidate (ties: lower vertex id). Proposals are
+ * has one, else its closest candidate endpoint if that is at most
+ * EndpointPreferenceFactor times as far as its closest candidate, else its
+ * closest candidate (ties: lower vertex id). Proposals are
  * accepted shortest first (ties: lower endpoint id, then lower target id); one
  * whose two ends are already in the same component (through an earlier bridge)
  * is dropped, and its endpoint proposes again among the remaining components,
- * until no proposal is left. The edge (e, v) is added; nothing moves.
+ * until no proposal is left. An end joined by a mutual bridge proposes no
+ * more; an end that another end's bridge merely reached still closes its own
+ * gap. The bridge (e, v) is added as one edge, or as a chain of vertices on
+ * the segment (SubdivideBridges); existing vertices do not move.
  *
  * Directions are taken from the input graph. Endpoints with radius 0 or a
  * zero-length direction do not propose. The search uses a uniform grid, so a
@@ -70,7 +75,26 @@ public:
   itkGetConstMacro(BridgeWithinComponent, bool);
   itkBooleanMacro(BridgeWithinComponent);
 
-  /** Number of edges added by the last Update(). */
+  /** A candidate endpoint (degree 1, facing anywhere) is proposed instead of
+   * the closest candidate when it is at most this many times as far
+   * (dimensionless, >= 1; 1 turns the preference off). Joining an end keeps
+   * the other piece a path where joining its inside would make a junction and
+   * a spur: at a tight bend whose apex was cut off, the apex piece's end is
+   * barely farther than its middle. Default: 1.25. */
+  itkSetMacro(EndpointPreferenceFactor, double);
+  itkGetConstMacro(EndpointPreferenceFactor, double);
+
+  /** Lay each bridge as a chain of vertices about the graph's median edge
+   * length apart (positions and radii interpolated along the straight line)
+   * rather than one edge, so that the steps after the bridging (smoothing,
+   * refinement, centring) bend it onto the tube one vertex at a time instead
+   * of one long edge pulling its ends across the lumen. Default: on. */
+  itkSetMacro(SubdivideBridges, bool);
+  itkGetConstMacro(SubdivideBridges, bool);
+  itkBooleanMacro(SubdivideBridges);
+
+  /** Number of bridges added by the last Update() (a subdivided bridge counts
+   * once). */
   itkGetConstMacro(NumberOfBridges, std::size_t);
 
 protected:
@@ -85,10 +109,16 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  /** Adds the accepted bridges {endpoint, target} to the output. */
+  void
+  AddBridges(const std::vector<std::pair<VertexIdType, VertexIdType>> & bridges);
+
   double       m_MaximumGapFactor{ 4.0 };
   double       m_MaximumAngle{ 45.0 };
   unsigned int m_DirectionSampleCount{ 3 };
   bool         m_BridgeWithinComponent{ false };
+  double       m_EndpointPreferenceFactor{ 1.25 };
+  bool         m_SubdivideBridges{ true };
   std::size_t  m_NumberOfBridges{ 0 };
 };
 } // namespace itk

@@ -14,7 +14,8 @@ namespace itk
  *
  * A terminal branch runs from an endpoint (degree 1) to a junction (degree
  * >= 3). It is a spur when its length is shorter than SpurLengthFactor times
- * the radius of its junction vertex, or than MinimumSpurLength. The spur's vertices are removed, except
+ * its junction's radius (the widest radius along it instead, if that is
+ * WideningFactor times the junction's or more), or than MinimumSpurLength. The spur's vertices are removed, except
  * the junction. At one junction the spurs go shortest first (ties: lower branch
  * index in CenterlineGraph::GetBranches() order), and never below degree 2, so a
  * component always keeps at least one branch (a junction with only short arms
@@ -28,6 +29,11 @@ namespace itk
  * to at most the wall, about one radius, and the junction vertex itself may sit
  * up to about one more radius off (it is a barycentre of a geodesic slab). A
  * real side branch has to leave the parent tube and then go on, so it is longer.
+ * A vessel does not widen towards its end; a terminal branch that does reaches
+ * into a cavity (the inside of a tight bend, where the rays of both of its
+ * arms meet), so its reach is measured against its widest radius. The
+ * widening must be clear (half as wide again by default) for a radius that
+ * merely wobbles along a short arm not to count.
  * A junction with radius 0 (unknown) prunes nothing.
  *
  * \sa CenterlineGraphJunctionMergingFilter, CenterlineGraph::GetBranches
@@ -46,10 +52,16 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(CenterlineGraphSpurPruningFilter, CenterlineGraphToCenterlineGraphFilter);
 
-  /** A terminal branch shorter than this factor times the junction radius is
-   * removed (dimensionless, >= 0). Default: 2.0. */
+  /** A terminal branch shorter than this factor times its junction's radius
+   * (or its widest, see WideningFactor) is removed (dimensionless, >= 0). Default: 2.0. */
   itkSetMacro(SpurLengthFactor, double);
   itkGetConstMacro(SpurLengthFactor, double);
+
+  /** A terminal branch whose widest radius is at least this many times its
+   * junction's is measured against its widest radius (dimensionless, >= 1).
+   * Default: 1.5. */
+  itkSetMacro(WideningFactor, double);
+  itkGetConstMacro(WideningFactor, double);
 
   /** A terminal branch shorter than this is removed whatever the junction's
    * radius (mm, >= 0): a floor in voxels, where radii of a voxel or less make
@@ -84,6 +96,7 @@ private:
   PruneOnce(GraphType * graph) const;
 
   double       m_SpurLengthFactor{ 2.0 };
+  double       m_WideningFactor{ 1.5 };
   double       m_MinimumSpurLength{ 0.0 };
   unsigned int m_MaximumNumberOfIterations{ 10 };
   std::size_t  m_NumberOfPrunedBranches{ 0 };

@@ -210,6 +210,10 @@ CenterlineGraphGapBridgingFilter::VerifyPreconditions() ITKv5_CONST
   {
     itkExceptionMacro("MaximumAngle must be in [0, 180] degrees, got " << m_MaximumAngle << ".");
   }
+  if (!(m_EndpointPreferenceFactor >= 1.0) || !std::isfinite(m_EndpointPreferenceFactor))
+  {
+    itkExceptionMacro("EndpointPreferenceFactor must be finite and >= 1, got " << m_EndpointPreferenceFactor << ".");
+  }
   if (m_DirectionSampleCount < 1)
   {
     itkExceptionMacro("DirectionSampleCount must be >= 1, got " << m_DirectionSampleCount << ".");
@@ -291,6 +295,7 @@ CenterlineGraphGapBridgingFilter::GenerateData()
     double distance;
     IdType endpoint;
     IdType target;
+    bool   mutual{ false }; // the target is an end facing back (not part of the order)
     bool
     operator<(const Proposal & o) const
     {
@@ -298,13 +303,18 @@ CenterlineGraphGapBridgingFilter::GenerateData()
     }
   };
 
-  std::vector<IdType> active = endpoints;
+  std::vector<std::pair<IdType, IdType>> bridges;
+  // Ends already joined: those that made a bridge and those that a facing
+  // end joined (a mutual pair is one bridge). An end that another end's
+  // bridge merely reached goes on to close its own gap.
+  std::vector<bool>                      joined(n, false);
+  std::vector<IdType>                    active = endpoints;
   while (!active.empty())
   {
     std::vector<Proposal> proposals;
     for (const IdType e : active)
     {
-      if (degree[e] != 1)
+      if (joined[e])
       {
         continue;
       }
@@ -317,6 +327,7 @@ CenterlineGraphGapBridgingFilter::GenerateData()
       }
       Proposal best{ 0.0, e, none };
       Proposal bestMutual{ 0.0, e, none };
+      Proposal bestEnd{ 0.0, e, none };
       grid.Visit(vertices[e].Position, radius, [&](IdType v) {
         if (v == e)
         {
@@ -337,15 +348,24 @@ CenterlineGraphGapBridgingFilter::GenerateData()
         {
           best = candidate;
         }
+        if (degree[v] == 1 && (bestEnd.target == none || candidate < bestEnd))
+        {
+          bestEnd = candidate;
+        }
         if (degree[v] == 1 && hasDirection[v] && within(direction[v], -offset, len) &&
             (bestMutual.target == none || candidate < bestMutual))
         {
           bestMutual = candidate;
+          bestMutual.mutual = true;
         }
       });
       if (bestMutual.target != none)
       {
         proposals.push_back(bestMutual);
+      }
+      else if (bestEnd.target != none && bestEnd.distance <= m_EndpointPreferenceFactor * best.distance)
+      {
+        proposals.push_back(bestEnd);
       }
       else if (best.target != none)
       {
@@ -360,7 +380,7 @@ CenterlineGraphGapBridgingFilter::GenerateData()
     {
       const IdType e = p.endpoint;
       const IdType v = p.target;
-      if (degree[e] != 1)
+      if (joined[e])
       {
         continue; // already bridged (as the target of a mutual pair)
       }
@@ -374,7 +394,9 @@ CenterlineGraphGapBridgingFilter::GenerateData()
         rejected.push_back(e);
         continue;
       }
-      output->AddEdge(e, v);
+      bridges.emplace_back(e, v);
+      joined[e] = true;
+      joined[v] = joined[v] || p.mutual;
       adjacency[e].push_back(v);
       adjacency[v].push_back(e);
       ++degree[e];
@@ -390,7 +412,50 @@ CenterlineGraphGapBridgingFilter::GenerateData()
     std::sort(rejected.begin(), rejected.end());
     active.swap(rejected);
   }
+  this->AddBridges(bridges);
   this->UpdateProgress(1.0f);
+}
+
+void
+CenterlineGraphGapBridgingFilter::AddBridges(const std::vector<std::pair<IdType, IdType>> & bridges)
+{
+  GraphType * output = this->GetOutput();
+  double      spacing = 0.0;
+  if (m_SubdivideBridges && !bridges.empty() && output->GetNumberOfEdges() > 0)
+  {
+    // The graph's own vertex spacing: the median edge length before the bridges.
+    std::vector<double> lengths;
+    lengths.reserve(output->GetNumberOfEdges());
+    for (const auto & edge : output->GetEdges())
+    {
+      lengths.push_back(output->GetVertices()[edge.first].Position.EuclideanDistanceTo(output->GetVertices()[edge.second].Position));
+    }
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    spacing = lengths[lengths.size() / 2];
+  }
+  for (const auto & bridge : bridges)
+  {
+    // Copies: AddVertex may move the vertex container.
+    const GraphType::Vertex a = output->GetVertices()[bridge.first];
+    const GraphType::Vertex b = output->GetVertices()[bridge.second];
+    const double            length = a.Position.EuclideanDistanceTo(b.Position);
+    const auto              pieces = spacing > 0.0 ? std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / spacing - 1e-9))) : 1;
+    IdType                  previous = bridge.first;
+    for (std::size_t k = 1; k < pieces; ++k)
+    {
+      const double      t = static_cast<double>(k) / static_cast<double>(pieces);
+      GraphType::Vertex w = t < 0.5 ? a : b;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        w.Position[d] = a.Position[d] + t * (b.Position[d] - a.Position[d]);
+      }
+      w.Radius = (1.0 - t) * a.Radius + t * b.Radius;
+      const IdType id = output->AddVertex(w);
+      output->AddEdge(previous, id);
+      previous = id;
+    }
+    output->AddEdge(previous, bridge.second);
+  }
 }
 
 void
@@ -401,6 +466,8 @@ CenterlineGraphGapBridgingFilter::PrintSelf(std::ostream & os, Indent indent) co
   os << indent << "MaximumAngle: " << m_MaximumAngle << std::endl;
   os << indent << "DirectionSampleCount: " << m_DirectionSampleCount << std::endl;
   os << indent << "BridgeWithinComponent: " << (m_BridgeWithinComponent ? "On" : "Off") << std::endl;
+  os << indent << "SubdivideBridges: " << (m_SubdivideBridges ? "On" : "Off") << std::endl;
+  os << indent << "EndpointPreferenceFactor: " << m_EndpointPreferenceFactor << std::endl;
   os << indent << "NumberOfBridges: " << m_NumberOfBridges << std::endl;
 }
 } // namespace itk

@@ -15,6 +15,10 @@ void
 CenterlineGraphSpurPruningFilter::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
+  if (!(m_WideningFactor >= 1.0) || !std::isfinite(m_WideningFactor))
+  {
+    itkExceptionMacro("WideningFactor must be finite and >= 1, got " << m_WideningFactor << ".");
+  }
   if (!(m_SpurLengthFactor >= 0.0) || !std::isfinite(m_SpurLengthFactor))
   {
     itkExceptionMacro("SpurLengthFactor must be finite and >= 0, got " << m_SpurLengthFactor << ".");
@@ -58,7 +62,21 @@ CenterlineGraphSpurPruningFilter::PruneOnce(GraphType * graph) const
       continue;
     }
     const double length = graph->GetPathLength(branch);
-    if (length < std::max(m_SpurLengthFactor * graph->GetVertex(junction).Radius, m_MinimumSpurLength))
+    // The junction's radius, or the widest along the branch if the branch
+    // widens by WideningFactor or more towards its free end, which a vessel
+    // does not: such a branch reaches into a cavity (the inside of a tight
+    // bend).
+    double radius = graph->GetVertex(junction).Radius;
+    double widest = radius;
+    for (const VertexIdType v : branch)
+    {
+      widest = std::max(widest, graph->GetVertex(v).Radius);
+    }
+    if (radius > 0.0 && widest >= m_WideningFactor * radius)
+    {
+      radius = widest;
+    }
+    if (length < std::max(m_SpurLengthFactor * radius, m_MinimumSpurLength))
     {
       spursAtJunction[junction].emplace_back(length, b);
     }
@@ -122,6 +140,7 @@ CenterlineGraphSpurPruningFilter::PrintSelf(std::ostream & os, Indent indent) co
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "SpurLengthFactor: " << m_SpurLengthFactor << std::endl;
+  os << indent << "WideningFactor: " << m_WideningFactor << std::endl;
   os << indent << "MinimumSpurLength: " << m_MinimumSpurLength << std::endl;
   os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations << std::endl;
   os << indent << "NumberOfPrunedBranches: " << m_NumberOfPrunedBranches << std::endl;

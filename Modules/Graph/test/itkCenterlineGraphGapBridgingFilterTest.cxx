@@ -46,6 +46,8 @@ AddChain(GraphType * g, double x0, double y0, double dx, double dy, int count)
 GraphType::Pointer
 RunFilter(const GraphType * input, FilterType * filter)
 {
+  // The rule's tests look at single bridge edges; the subdivision has its own.
+  filter->SubdivideBridgesOff();
   filter->SetInput(input);
   filter->Update();
   return filter->GetOutput();
@@ -248,4 +250,78 @@ TEST(CenterlineGraphGapBridgingFilter, BadParametersThrow)
   filter->SetMaximumAngle(45.0);
   filter->SetDirectionSampleCount(0);
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+}
+
+// A bridge is laid as a chain about the graph's median edge length apart:
+// two collinear chains of unit steps 3.5 apart get 3 inner vertices (4 edges
+// of 0.875), on the line, radii interpolated; one bridge counted.
+TEST(CenterlineGraphGapBridgingFilter, BridgeIsAChainAtTheGraphsVertexSpacing)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, 0, 1, 0, 11); // endpoint 10 at (10, 0)
+  AddChain(g, 13.5, 0, 1, 0, 11);
+  auto filter = FilterType::New();
+  filter->SetInput(g);
+  filter->Update();
+  const GraphType * out = filter->GetOutput();
+  EXPECT_EQ(filter->GetNumberOfBridges(), 1u);
+  ASSERT_EQ(out->GetNumberOfVertices(), 25u);
+  EXPECT_EQ(out->GetNumberOfEdges(), 24u);
+  EXPECT_EQ(out->GetNumberOfComponents(), 1u);
+  EXPECT_TRUE(out->GetJunctions().empty());
+  for (Id v = 22; v < 25; ++v)
+  {
+    EXPECT_NEAR(out->GetVertex(v).Position[0], 10.0 + 0.875 * static_cast<double>(v - 21), 1e-9);
+    EXPECT_NEAR(out->GetVertex(v).Position[1], 0.0, 1e-12);
+    EXPECT_NEAR(out->GetVertex(v).Radius, 1.0, 1e-12);
+  }
+  EXPECT_TRUE(out->HasEdge(10, 22));
+  EXPECT_TRUE(out->HasEdge(24, 11));
+}
+
+// The apex of a tight bend cut off as a small fork: the bridge from the
+// incoming tube goes to the fork's end that the cone reaches, 1.25 times as
+// far as its nearest (middle) vertex at most, so the bend stays one path;
+// with the preference off, the nearest vertex is joined and makes a junction.
+TEST(CenterlineGraphGapBridgingFilter, PrefersANearlyAsCloseEndOverAMiddleVertex)
+{
+  for (const double preference : { 1.25, 1.0 })
+  {
+    auto g = GraphType::New();
+    AddChain(g, 0, 0, 1, 0, 11);                 // 0..10, endpoint 10 at (10, 0) facing +x
+    const Id end = AddPoint(g, 13.3, 1.0);       // 11: the fork's end, 3.45 away (17 degrees)
+    const Id middle = AddPoint(g, 12.9, -0.6);   // 12: its middle, 2.96 away (12 degrees)
+    const Id other = AddPoint(g, 12.9, -3.0);    // 13: its other end, turning back
+    g->AddEdge(end, middle);
+    g->AddEdge(middle, other);
+    auto filter = FilterType::New();
+    filter->SetEndpointPreferenceFactor(preference);
+    const auto out = RunFilter(g, filter);
+    EXPECT_EQ(filter->GetNumberOfBridges(), 1u);
+    EXPECT_EQ(out->HasEdge(10, end), preference > 1.0);
+    EXPECT_EQ(out->HasEdge(10, middle), preference == 1.0);
+    EXPECT_EQ(out->GetJunctions().size(), preference > 1.0 ? 0u : 1u);
+  }
+  auto bad = FilterType::New();
+  bad->SetInput(GraphType::New());
+  bad->SetEndpointPreferenceFactor(0.9);
+  EXPECT_THROW(bad->Update(), itk::ExceptionObject);
+}
+
+// An end that another end's bridge reaches without facing it still closes
+// its own gap: A's end bridges to B's end (B runs up, away from A), and B's
+// end then bridges on to C (C faces neither; to C's end at (11.5, 2.5), 2.69
+// away, which the end preference takes over C's middle at 2.5).
+TEST(CenterlineGraphGapBridgingFilter, AnEndReachedByAnotherBridgeStillClosesItsOwnGap)
+{
+  auto g = GraphType::New();
+  AddChain(g, 0, -1, 1, 0, 11);                  // A: 0..10, end 10 at (10, -1) facing +x
+  const Id b0 = AddChain(g, 12.5, -3, 0, 1, 4);  // B: 11..14 up x = 12.5, end 14 at (12.5, 0) facing +y
+  const Id c0 = AddChain(g, 11.5, 2.5, 1, 0, 5); // C: 15..19 along y = 2.5; 16 at (12.5, 2.5)
+  auto filter = FilterType::New();
+  const auto out = RunFilter(g, filter);
+  EXPECT_TRUE(out->HasEdge(10, b0 + 3));
+  EXPECT_TRUE(out->HasEdge(b0 + 3, c0));
+  EXPECT_EQ(filter->GetNumberOfBridges(), 2u);
+  EXPECT_EQ(out->GetNumberOfComponents(), 1u);
 }

@@ -41,7 +41,8 @@ MakeChain()
   return g;
 }
 
-// Adds a side chain at vertex `at` going +y with `count` vertices spaced `step`.
+// Adds a side chain at vertex `at` going +y with `count` vertices spaced `step`,
+// of the radius of `at`.
 void
 AddSideChain(GraphType * g, Id at, int count, double step)
 {
@@ -50,7 +51,7 @@ AddSideChain(GraphType * g, Id at, int count, double step)
   const double y = g->GetVertex(at).Position[1];
   for (int k = 1; k <= count; ++k)
   {
-    const Id v = AddPoint(g, x, y + k * step);
+    const Id v = AddPoint(g, x, y + k * step, g->GetVertex(at).Radius);
     g->AddEdge(prev, v);
     prev = v;
   }
@@ -268,4 +269,33 @@ TEST(CenterlineGraphSpurPruningFilter, MinimumLengthIsAFloor)
   EXPECT_EQ(out->GetNumberOfVertices(), g->GetNumberOfVertices() - 3);
   filter->SetMinimumSpurLength(-1.0);
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+}
+
+// A terminal branch that widens towards its free end reaches into a cavity
+// (the inside of a tight bend): its reach is measured against its widest
+// radius. On a trunk of radius 0.5, a 2 mm arm of radius 0.5 stays (limit
+// 1 mm) while the same arm widening to 1.5 goes (limit 3 mm).
+TEST(CenterlineGraphSpurPruningFilter, ArmWideningTowardsItsEndIsMeasuredByItsWidestRadius)
+{
+  for (const double tipRadius : { 0.5, 1.5 })
+  {
+    auto g = GraphType::New();
+    for (int i = 0; i <= 20; ++i)
+    {
+      AddPoint(g, i, 0, 0.5);
+      if (i > 0)
+        g->AddEdge(i - 1, i);
+    }
+    Id prev = 10;
+    for (int k = 1; k <= 4; ++k)
+    {
+      const Id v = AddPoint(g, 10, 0.5 * k, 0.5 + (tipRadius - 0.5) * k / 4.0);
+      g->AddEdge(prev, v);
+      prev = v;
+    }
+    auto       filter = FilterType::New();
+    const auto out = RunFilter(g, filter);
+    EXPECT_EQ(out->GetJunctions().size(), tipRadius > 0.5 ? 0u : 1u) << "tip radius " << tipRadius;
+    EXPECT_EQ(out->GetNumberOfVertices(), tipRadius > 0.5 ? 21u : 25u) << "tip radius " << tipRadius;
+  }
 }
