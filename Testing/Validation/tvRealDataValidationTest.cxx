@@ -134,11 +134,12 @@ TEST(RealData, CerebralTreeMatchesVMTKCenterlines)
   ASSERT_TRUE(graph);
   const Comparison c = CompareWith(*graph, reference, CompareOptions());
   std::cout << "cerebral (" << seconds << " s): " << c << std::endl;
-  // Measured 0.975 / 0.974 with the surface centring (0.958 / 0.957 before);
-  // issue 19's floor is F1 0.98 (not met: an outlet's hairpin bend becomes
-  // a short fork, Validation.md).
-  EXPECT_GE(c.Recall, 0.97);
-  EXPECT_GE(c.Precision, 0.97);
+  // Measured 0.984 / 0.982 with the surface centring and the clean-up at
+  // tight bends (bridges as vertex chains, an end preferred, widening spurs
+  // measured by their widest radius); issue 19's floor is F1 0.98.
+  EXPECT_GE(c.Recall, 0.978);
+  EXPECT_GE(c.Precision, 0.978);
+  EXPECT_GE(2.0 * c.Precision * c.Recall / (c.Precision + c.Recall), 0.98);
   EXPECT_LE(c.RadiusError, 0.15);
 }
 

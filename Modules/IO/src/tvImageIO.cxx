@@ -42,6 +42,12 @@ ReadImageHeader(const std::string & path)
                                (printed.empty() ? OneLineMessage(e.GetDescription()) : printed));
     }
   }
+  if (io->GetComponentType() == itk::IOComponentEnum::UNKNOWNCOMPONENTTYPE || io->GetNumberOfComponents() == 0)
+  {
+    // MetaIO leaves an unrecognised ElementType unknown instead of failing;
+    // every size computed from it would throw later (tvFuzzVolumeReader).
+    throw InputError(path, "the header gives no known voxel type (e.g. MET_UCHAR, uint8, float): fix the element type");
+  }
   detail::CheckImageGeometry(path, *io);
   detail::CheckImageData(path, *io);
   return io;
