@@ -6,7 +6,6 @@
 #define itkCenterlineGraphSurfaceCenteringFilter_hxx
 
 #include "itkMultiThreaderBase.h"
-#include "itkNanoflannPointAdaptor.h"
 
 #include <algorithm>
 #include <array>
@@ -111,6 +110,140 @@ LargestInscribedCircle(const std::vector<std::array<double, 2>> & q, double star
   }
   return { c, best };
 }
+
+/** Points bucketed in a uniform grid of cubic cells (a counting sort by
+ * cell; within a cell, by point id), for the cross-section queries below:
+ * the points within `reach` of x and within `slab` of the plane through x
+ * normal to t. Hand-written because nanoflann answers balls only: a ball
+ * of 2 radii holds six times the points of the cross-section's slab, and
+ * its k-d tree cost more to build than the whole grid. Cells that can hold
+ * neither are skipped by their centre's distances. */
+class SlabPointGrid
+{
+public:
+  SlabPointGrid(const std::vector<double> & coordinates, double cellSize)
+    : m_Coordinates(coordinates)
+  {
+    const std::size_t n = coordinates.size() / 3;
+    std::array<double, 3> high;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      m_Origin[k] = std::numeric_limits<double>::infinity();
+      high[k] = -std::numeric_limits<double>::infinity();
+    }
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        m_Origin[k] = std::min(m_Origin[k], coordinates[3 * i + k]);
+        high[k] = std::max(high[k], coordinates[3 * i + k]);
+      }
+    }
+    // At most about two cells per point: a coarser grid over a sparse,
+    // wide surface (a neuron) rather than an array of empty cells.
+    m_CellSize = cellSize;
+    const auto cellsAt = [&](double size) {
+      double cells = 1.0;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        cells *= std::floor((high[k] - m_Origin[k]) / size) + 1.0;
+      }
+      return cells;
+    };
+    while (cellsAt(m_CellSize) > 2.0 * static_cast<double>(n) + 64.0)
+    {
+      m_CellSize *= 1.25;
+    }
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      m_Size[k] = static_cast<std::size_t>(std::floor((high[k] - m_Origin[k]) / m_CellSize)) + 1;
+    }
+    m_Start.assign(m_Size[0] * m_Size[1] * m_Size[2] + 1, 0);
+    std::vector<std::size_t> cellOf(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      std::size_t c = 0;
+      for (int k = 2; k >= 0; --k)
+      {
+        const auto ik = std::min(m_Size[k] - 1, static_cast<std::size_t>((coordinates[3 * i + k] - m_Origin[k]) / m_CellSize));
+        c = c * m_Size[k] + ik;
+      }
+      cellOf[i] = c;
+      ++m_Start[c + 1];
+    }
+    for (std::size_t c = 1; c < m_Start.size(); ++c)
+    {
+      m_Start[c] += m_Start[c - 1];
+    }
+    m_Points.resize(n);
+    std::vector<std::size_t> next(m_Start.begin(), m_Start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      m_Points[next[cellOf[i]]++] = i;
+    }
+  }
+
+  /** Calls visit(i, d) for each point i with |d| < reach and |d . t| <= slab,
+   * d = p_i - x (t: unit). */
+  template <typename TVisit>
+  void
+  Visit(const double x[3], const std::array<double, 3> & t, double reach, double slab, TVisit && visit) const
+  {
+    std::array<std::size_t, 3> lo;
+    std::array<std::size_t, 3> hi;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      const double a = std::floor((x[k] - reach - m_Origin[k]) / m_CellSize);
+      const double b = std::floor((x[k] + reach - m_Origin[k]) / m_CellSize);
+      if (b < 0.0 || a > static_cast<double>(m_Size[k] - 1))
+      {
+        return;
+      }
+      lo[k] = static_cast<std::size_t>(std::max(0.0, a));
+      hi[k] = static_cast<std::size_t>(std::min(static_cast<double>(m_Size[k] - 1), b));
+    }
+    const double halfDiagonal = 0.5 * std::sqrt(3.0) * m_CellSize;
+    const double reach2 = reach * reach;
+    const double ballReach = (reach + halfDiagonal) * (reach + halfDiagonal);
+    for (std::size_t k = lo[2]; k <= hi[2]; ++k)
+    {
+      const double cz = m_Origin[2] + (static_cast<double>(k) + 0.5) * m_CellSize - x[2];
+      for (std::size_t j = lo[1]; j <= hi[1]; ++j)
+      {
+        const double cy = m_Origin[1] + (static_cast<double>(j) + 0.5) * m_CellSize - x[1];
+        for (std::size_t i = lo[0]; i <= hi[0]; ++i)
+        {
+          const double cx = m_Origin[0] + (static_cast<double>(i) + 0.5) * m_CellSize - x[0];
+          if (std::abs(cx * t[0] + cy * t[1] + cz * t[2]) > slab + halfDiagonal ||
+              cx * cx + cy * cy + cz * cz > ballReach)
+          {
+            continue;
+          }
+          const std::size_t cell = (k * m_Size[1] + j) * m_Size[0] + i;
+          for (std::size_t s = m_Start[cell]; s < m_Start[cell + 1]; ++s)
+          {
+            const std::size_t id = m_Points[s];
+            const double      d[3] = { m_Coordinates[3 * id] - x[0], m_Coordinates[3 * id + 1] - x[1],
+                                  m_Coordinates[3 * id + 2] - x[2] };
+            if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach2 || std::abs(d[0] * t[0] + d[1] * t[1] + d[2] * t[2]) > slab)
+            {
+              continue;
+            }
+            visit(id, d);
+          }
+        }
+      }
+    }
+  }
+
+private:
+  const std::vector<double> & m_Coordinates;
+  std::array<double, 3>       m_Origin;
+  std::array<std::size_t, 3>  m_Size;
+  double                      m_CellSize{ 1.0 };
+  std::vector<std::size_t>    m_Start;
+  std::vector<std::size_t>    m_Points;
+};
 } // namespace TubeVoteDetail
 
 template <typename TPointSet>
@@ -139,10 +272,24 @@ CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
       coordinates[3 * i + k] = p[k];
     }
   }
-  TubeVoteDetail::FlatPointArrayAdaptor adaptor{ &coordinates };
-  TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(32));
-  tree.buildIndex();
   const auto adjacency = output->GetAdjacency();
+  // Cells of about a slab's thickness at the median vertex radius.
+  std::vector<double> slabs;
+  slabs.reserve(n);
+  for (const auto & vertex : vertices)
+  {
+    if (vertex.Radius > 0.0)
+    {
+      slabs.push_back(std::max(m_SlabFactor * vertex.Radius, m_GridStep));
+    }
+  }
+  if (slabs.empty())
+  {
+    this->UpdateProgress(1.0f);
+    return;
+  }
+  std::nth_element(slabs.begin(), slabs.begin() + slabs.size() / 2, slabs.end());
+  const TubeVoteDetail::SlabPointGrid grid(coordinates, slabs[slabs.size() / 2]);
 
   // One slot per vertex: its move (0: stays).
   std::vector<std::array<double, 3>> move(n, std::array<double, 3>{ { 0.0, 0.0, 0.0 } });
@@ -185,10 +332,7 @@ CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
 
       const double                                reach = m_SearchRadiusFactor * r;
       const double                                slab = std::max(m_SlabFactor * r, m_GridStep);
-      std::vector<std::pair<std::size_t, double>> matches;
-      const nanoflann::SearchParams               params(32, 0.0F, false);
       const double                                centre[3] = { x[0], x[1], x[2] };
-      tree.radiusSearch(centre, reach * reach, matches, params);
       // Per 5-degree bin, the point nearest to v: the wall the circle meets
       // (a thick tube's slab holds hundreds of points; 72 keep the search
       // cheap). Empty bins hold an infinite point.
@@ -198,14 +342,7 @@ CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
       nearestNorm.fill(std::numeric_limits<double>::infinity());
       unsigned int                       count = 0;
       unsigned int                       sectors = 0; // bit s: sector s (of 12) holds a point
-      for (const auto & match : matches)
-      {
-        const double d[3] = { coordinates[3 * match.first] - x[0], coordinates[3 * match.first + 1] - x[1],
-                              coordinates[3 * match.first + 2] - x[2] };
-        if (std::abs(d[0] * t[0] + d[1] * t[1] + d[2] * t[2]) > slab)
-        {
-          continue;
-        }
+      grid.Visit(centre, t, reach, slab, [&](std::size_t, const double (&d)[3]) {
         const std::array<double, 2> q{ { d[0] * e1[0] + d[1] * e1[1] + d[2] * e1[2],
                                          d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2] } };
         const double angle = std::atan2(q[1], q[0]); // [-pi, pi]
@@ -218,7 +355,7 @@ CenterlineGraphSurfaceCenteringFilter<TPointSet>::GenerateData()
           nearestNorm[bin] = norm;
           nearest[bin] = q;
         }
-      }
+      });
       if (count < m_MinimumNumberOfPoints || sectors != 0xFFFu)
       {
         return;
