@@ -27,5 +27,6 @@ mkdir -p "$work" "$findings"
 cp -n "$top/Testing/Fuzz/corpus/$target/"* "$work/" 2>/dev/null || true
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$top/Utilities/ubsan.supp
 export ASAN_OPTIONS=detect_leaks=1
+export LSAN_OPTIONS=suppressions=$top/Utilities/lsan.supp
 "$build/bin/$target" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3000 \
   -artifact_prefix="$findings/" -print_final_stats=1 "$work"
