@@ -62,17 +62,18 @@ operator<<(std::ostream & os, const SegmentationToOrientedPointsFilterEnums::For
  * or, with SubVoxelPositioning, moved by one Newton step along the gradient
  * onto the 0.5 iso-surface of the mask smoothed at SubVoxelSigma (the step
  * is at most one voxel diagonal); (d) the normal is the normalised gradient of the mask
- * smoothed with GradientRecursiveGaussianImageFilter (Sigma, in physical
+ * smoothed with a sampled Gaussian (Sigma, truncated at 4 Sigma, in physical
  * space with the image direction), +gradient since the mask is 1 inside.
  * Boundary voxels whose gradient is below 1e-3/Sigma (about 400 times weaker
  * than at a flat boundary) or non-finite are skipped and counted.
  *
- * Only the foreground bounding box plus a margin of 3 Sigma is processed, as
+ * Only the foreground bounding box plus a margin of 4 Sigma is processed, as
  * a padded mask which is background outside the input image, and the
- * Gaussian gradient only on the tiles of that box that hold boundary voxels
- * (GradientTileSize), each padded by 4 Sigma: the normals need the smoothed
- * mask near the boundary only, which in a thick tree is a thin shell of its
- * box. Points come out
+ * Gaussian value and gradient are evaluated at the boundary voxels only
+ * (MaskGaussianGradient, a separable sum over each one's neighbourhood): no
+ * smoothed image, the work follows the boundary, not the box. It replaces
+ * GradientRecursiveGaussianImageFilter on tiles of the box; the normals agree
+ * with it within 0.1 degree (tested). Points come out
  * in slice, row, column order, so the output is identical for any number of
  * work units. Spacing, origin and direction are honoured: all output is in
  * physical space (mm).
@@ -91,7 +92,7 @@ operator<<(std::ostream & os, const SegmentationToOrientedPointsFilterEnums::For
  * the flips leak into the normals; the default keeps a margin from there.
  *
  * \sa MeshToOrientedPointsFilter, PointCloudNormalEstimationFilter,
- * BinaryImageToLabelMapFilter, GradientRecursiveGaussianImageFilter
+ * BinaryImageToLabelMapFilter, MaskGaussianGradient
  * \ingroup TubeVoteSources
  */
 template <typename TInputImage, typename TOutputPointSet = OrientedPointSet3>
@@ -167,14 +168,6 @@ public:
    * times the mean curvature, so positions want less smoothing than normals). */
   itkSetMacro(SubVoxelSigma, double);
   itkGetConstMacro(SubVoxelSigma, double);
-  /** Edge (voxels) of the cubic tiles on which the smoothed gradient is
-   * computed, each with a margin of 4 sigma; only tiles holding boundary
-   * voxels are computed. 0 = the whole padded box at once. The normals agree
-   * with the whole-box computation within 1e-3 (0.06 degrees) for any tile
-   * size (tested). Default: 32. */
-  itkSetMacro(GradientTileSize, unsigned int);
-  itkGetConstMacro(GradientTileSize, unsigned int);
-
   /** Results of the last update. */
   itkGetConstMacro(EffectiveSigma, double);
   itkGetConstMacro(EffectiveSubVoxelSigma, double);
@@ -208,12 +201,8 @@ protected:
 private:
   using SizeType = typename InputImageType::SizeType;
   using SpacingType = typename InputImageType::SpacingType;
-  using RealImageType = Image<float, 3>;
-  using GradientImageType = Image<CovariantVector<float, 3>, 3>;
   struct ForegroundBox;
   struct BoundaryVoxels;
-  struct TileGroups;
-  struct TileImages;
   struct OrientedVoxels;
 
   bool
@@ -232,36 +221,12 @@ private:
   /** The foreground voxels with a background face neighbour, in slice, row, column order, and the foreground count. */
   BoundaryVoxels
   FindBoundaryVoxels(const MaskImageType * mask, const RegionType & box) const;
-  /** Groups the boundary voxels by gradient tile, so that each tile is smoothed once. */
-  TileGroups
-  GroupByTile(const std::vector<IndexType> & boundaryVoxels,
-              const RegionType &             box,
-              const SpacingType &            spacing,
-              double                         largestSigma) const;
-  /** Normal (and point) of each boundary voxel, tile by tile in parallel: the smoothed mask only near the boundary. */
+  /** Normal (and point) of each boundary voxel: the Gaussian derivative evaluated at that voxel only, in parallel. */
   OrientedVoxels
   OrientBoundaryVoxels(const MaskImageType *          mask,
-                       const RegionType &             box,
                        const std::vector<IndexType> & boundaryVoxels,
-                       const TileGroups &             tiles,
                        double                         sigma,
                        double                         subVoxelSigma) const;
-  /** The region of the tile holding voxel `first`: its core plus the margin the smoothing needs, in the mask. */
-  static RegionType
-  TileRegion(const IndexType & first, const RegionType & box, const RegionType & maskRegion, const TileGroups & tiles);
-  /** The smoothed gradient of one tile (and the value and light gradient for sub-voxel positions). */
-  TileImages
-  SmoothTile(const MaskImageType * mask, const RegionType & tile, double sigma, double subVoxelSigma) const;
-  /** Normal and point of the boundary voxels of tile group t; each writes only its own entries. */
-  static void
-  OrientTileVoxels(const MaskImageType *          mask,
-                   const std::vector<IndexType> & boundaryVoxels,
-                   const TileGroups &             tiles,
-                   SizeValueType                  t,
-                   const TileImages &             images,
-                   double                         sigma,
-                   double                         subVoxelSigma,
-                   OrientedVoxels &               oriented);
   /** Boundary voxels with a normal: the output's size. */
   static SizeValueType
   CountValid(const OrientedVoxels & oriented);
@@ -277,7 +242,6 @@ private:
   bool               m_SubVoxelPositioning{ false };
   double             m_Sigma{ 0.0 };
   double             m_SubVoxelSigma{ 0.0 };
-  unsigned int       m_GradientTileSize{ 32 };
 
   double                 m_EffectiveSigma{ 0.0 };
   double                 m_EffectiveSubVoxelSigma{ 0.0 };

@@ -8,14 +8,11 @@
 #include "itkSegmentationToOrientedPointsFilter.h"
 
 #include "itkBinaryImageToLabelMapFilter.h"
-#include "itkExtractImageFilter.h"
-#include "itkGradientRecursiveGaussianImageFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
+#include "itkMaskGaussianGradient.h"
 #include "itkMultiThreaderBase.h"
-#include "itkPlatformMultiThreader.h"
-#include "itkSmoothingRecursiveGaussianImageFilter.h"
 
 #include <algorithm>
 #include <array>
@@ -108,28 +105,6 @@ struct SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::Boundar
   SizeValueType          Foreground{ 0 }; // foreground voxels after the cavities are filled
 };
 
-// The tiles of the box and the boundary voxels grouped by tile: voxel
-// ByTile[k] for k in [Starts[t], Starts[t + 1]) lies in tile group t.
-template <typename TInputImage, typename TOutputPointSet>
-struct SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::TileGroups
-{
-  IndexType                  NumberOfTiles;
-  SizeType                   TileSize;
-  SizeType                   TileMargin;
-  std::vector<SizeValueType> ByTile;
-  std::vector<SizeValueType> Starts;
-};
-
-// The smoothed images of one tile; Smoothed and PositionGradient only for
-// sub-voxel positioning.
-template <typename TInputImage, typename TOutputPointSet>
-struct SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::TileImages
-{
-  typename GradientImageType::ConstPointer Gradient;
-  typename RealImageType::ConstPointer     Smoothed;
-  typename GradientImageType::ConstPointer PositionGradient;
-};
-
 // Per boundary voxel: its normal, its point and whether it has them.
 template <typename TInputImage, typename TOutputPointSet>
 struct SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::OrientedVoxels
@@ -153,7 +128,10 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::GenerateData()
   const ForegroundBox foreground = this->FindForegroundBox(input);
   this->UpdateProgress(0.1f);
   m_EffectiveSigma = (m_Sigma > 0.0) ? m_Sigma : input->GetSpacing().GetNorm();
-  const typename MaskImageType::Pointer mask = this->MakePaddedMask(input, foreground.Box, m_EffectiveSigma);
+  m_EffectiveSubVoxelSigma =
+    m_SubVoxelPositioning ? ((m_SubVoxelSigma > 0.0) ? m_SubVoxelSigma : 0.5 * m_EffectiveSigma) : 0.0;
+  const typename MaskImageType::Pointer mask =
+    this->MakePaddedMask(input, foreground.Box, std::max(m_EffectiveSigma, m_EffectiveSubVoxelSigma));
   this->UpdateProgress(0.2f);
   if (m_FillHoles)
   {
@@ -165,12 +143,8 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::GenerateData()
   m_NumberOfFilledVoxels = boundary.Foreground - foreground.Count;
   this->UpdateProgress(0.4f);
 
-  m_EffectiveSubVoxelSigma =
-    m_SubVoxelPositioning ? ((m_SubVoxelSigma > 0.0) ? m_SubVoxelSigma : 0.5 * m_EffectiveSigma) : 0.0;
-  const TileGroups tiles = this->GroupByTile(
-    boundary.Voxels, foreground.Box, input->GetSpacing(), std::max(m_EffectiveSigma, m_EffectiveSubVoxelSigma));
-  const OrientedVoxels oriented = this->OrientBoundaryVoxels(
-    mask, foreground.Box, boundary.Voxels, tiles, m_EffectiveSigma, m_EffectiveSubVoxelSigma);
+  const OrientedVoxels oriented =
+    this->OrientBoundaryVoxels(mask, boundary.Voxels, m_EffectiveSigma, m_EffectiveSubVoxelSigma);
   m_NumberOfZeroGradientVoxels = m_NumberOfBoundaryVoxels - Self::CountValid(oriented);
   m_VoxelIndices = this->WriteOutput(boundary.Voxels, oriented, m_EffectiveSigma);
   this->UpdateProgress(1.0f);
@@ -243,14 +217,14 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::MakePaddedMask
                                                                                  double sigma) const ->
   typename MaskImageType::Pointer
 {
-  // The box plus a margin of 3 sigma (at least 2 voxels), all background
-  // outside the input image.
+  // The box plus the margin of the Gaussian kernels, 4 sigma (at least 2
+  // voxels), all background outside the input image.
   const auto spacing = input->GetSpacing();
   RegionType maskRegion = box;
   for (unsigned int d = 0; d < 3; ++d)
   {
     const auto margin =
-      std::max<IndexValueType>(2, static_cast<IndexValueType>(std::ceil(3.0 * sigma / spacing[d])) + 1);
+      std::max<IndexValueType>(2, static_cast<IndexValueType>(std::ceil(4.0 * sigma / spacing[d])) + 1);
     maskRegion.SetIndex(d, box.GetIndex(d) - margin);
     maskRegion.SetSize(d, box.GetSize(d) + 2 * static_cast<SizeValueType>(margin));
   }
@@ -375,227 +349,77 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::FindBoundaryVo
 
 template <typename TInputImage, typename TOutputPointSet>
 auto
-SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::GroupByTile(
-  const std::vector<IndexType> & boundaryVoxels,
-  const RegionType &             box,
-  const SpacingType &            spacing,
-  double                         largestSigma) const -> TileGroups
-{
-  TileGroups tiles;
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    tiles.TileSize[d] = (m_GradientTileSize > 0) ? m_GradientTileSize : box.GetSize(d);
-    tiles.NumberOfTiles[d] =
-      static_cast<IndexValueType>((box.GetSize(d) + tiles.TileSize[d] - 1) / tiles.TileSize[d]);
-    tiles.TileMargin[d] = static_cast<SizeValueType>(std::ceil(4.0 * largestSigma / spacing[d])) + 1;
-  }
-  auto tileOf = [&](const IndexType & idx) {
-    SizeValueType id = 0;
-    for (int d = 2; d >= 0; --d)
-    {
-      id = id * static_cast<SizeValueType>(tiles.NumberOfTiles[d]) +
-           static_cast<SizeValueType>(idx[d] - box.GetIndex(d)) / tiles.TileSize[d];
-    }
-    return id;
-  };
-  // Within a tile the voxels keep their order.
-  std::vector<SizeValueType> & byTile = tiles.ByTile;
-  byTile.resize(boundaryVoxels.size());
-  for (SizeValueType i = 0; i < byTile.size(); ++i)
-  {
-    byTile[i] = i;
-  }
-  std::stable_sort(byTile.begin(), byTile.end(), [&](SizeValueType a, SizeValueType b) {
-    return tileOf(boundaryVoxels[a]) < tileOf(boundaryVoxels[b]);
-  });
-  for (SizeValueType i = 0; i < byTile.size(); ++i)
-  {
-    if (i == 0 || tileOf(boundaryVoxels[byTile[i]]) != tileOf(boundaryVoxels[byTile[i - 1]]))
-    {
-      tiles.Starts.push_back(i);
-    }
-  }
-  tiles.Starts.push_back(byTile.size());
-  return tiles;
-}
-
-template <typename TInputImage, typename TOutputPointSet>
-auto
 SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::OrientBoundaryVoxels(
   const MaskImageType *          mask,
-  const RegionType &             box,
   const std::vector<IndexType> & boundaryVoxels,
-  const TileGroups &             tiles,
   double                         sigma,
   double                         subVoxelSigma) const -> OrientedVoxels
 {
-  // The normals need the smoothed mask only near the boundary, a thin shell
-  // of a thick-walled box. Each tile holding boundary voxels is cut out of
-  // the padded mask with a margin of 4 sigma (clipped to the padded mask,
-  // whose own edges are background as before) and smoothed on its own. The
-  // recursive filter extends a line by its end value; the error this makes
-  // at the tile core, where the true neighbours were cut off, decays with
-  // the filter's exponential tail: under 1e-3 of a unit normal (0.06
-  // degrees) at 4 sigma, even for 3-voxel tiles (tested). The tile images
-  // stay small (no full-box float and vector images, a 512^3 mask: 1.2 GB
-  // less), and the tiles depend on the box only, not on the work units.
+  // The normals need the smoothed mask at the boundary voxels only: the
+  // separable Gaussian derivative is evaluated there (MaskGaussianGradient),
+  // no smoothed image of the box or of tiles around it. Blocks of voxels run
+  // in parallel; each voxel's sums are in a fixed order and each block
+  // writes only its own entries, so the output does not depend on the split.
   OrientedVoxels oriented;
   oriented.Normals.resize(boundaryVoxels.size());
   oriented.Points.resize(boundaryVoxels.size());
   oriented.Valid.assign(boundaryVoxels.size(), 0);
-  const SizeValueType numberOfTileGroups = tiles.Starts.size() - 1;
-  // The tiles run in parallel, each through single-work-unit filters. The
-  // gradient filter's internal passes still use the global default threader
-  // (it does not pass its work units on), so the tile loop runs on platform
-  // threads: from the pool's own workers, those passes would wait on the
-  // pool they occupy. Each tile writes only its own voxels' entries.
-  const RegionType maskRegion = mask->GetBufferedRegion();
-  auto             tileThreader = PlatformMultiThreader::New();
-  tileThreader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  tileThreader->ParallelizeArray(
+  const MaskGaussianGradient normalKernel(mask, sigma);
+  const bool                 subVoxel = m_SubVoxelPositioning;
+  const MaskGaussianGradient positionKernel(mask, subVoxel ? subVoxelSigma : sigma);
+  const double               minimumGradient = 1e-3 / sigma;
+  const double               maximumStep = mask->GetSpacing().GetNorm();
+  constexpr SizeValueType    BlockSize = 256;
+  const SizeValueType        numberOfBlocks = (boundaryVoxels.size() + BlockSize - 1) / BlockSize;
+  this->GetMultiThreader()->ParallelizeArray(
     0,
-    numberOfTileGroups,
-    [&](SizeValueType t) {
-      const RegionType tile =
-        Self::TileRegion(boundaryVoxels[tiles.ByTile[tiles.Starts[t]]], box, maskRegion, tiles);
-      const TileImages images = this->SmoothTile(mask, tile, sigma, subVoxelSigma);
-      Self::OrientTileVoxels(mask, boundaryVoxels, tiles, t, images, sigma, subVoxelSigma, oriented);
+    numberOfBlocks,
+    [&](SizeValueType block) {
+      const SizeValueType end = std::min<SizeValueType>(boundaryVoxels.size(), (block + 1) * BlockSize);
+      for (SizeValueType i = block * BlockSize; i < end; ++i)
+      {
+        const IndexType & idx = boundaryVoxels[i];
+        double            value = 0.0;
+        double            g[3];
+        normalKernel.Evaluate(idx, value, g);
+        const double norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (!(norm > minimumGradient) || !std::isfinite(norm))
+        {
+          continue;
+        }
+        const auto p = mask->template TransformIndexToPhysicalPoint<double>(idx);
+        double     step = 0.0;
+        double     stepDirection[3] = { 0.0, 0.0, 0.0 };
+        if (subVoxel)
+        {
+          // Newton step along the light gradient onto the 0.5 iso-surface.
+          double smoothed = value;
+          double h[3] = { g[0], g[1], g[2] };
+          if (subVoxelSigma != sigma)
+          {
+            positionKernel.Evaluate(idx, smoothed, h);
+          }
+          const double hNorm = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+          if (hNorm > 1e-3 / subVoxelSigma && std::isfinite(hNorm))
+          {
+            step = (0.5 - smoothed) / hNorm;
+            step = std::max(-maximumStep, std::min(maximumStep, step));
+            for (unsigned int d = 0; d < 3; ++d)
+            {
+              stepDirection[d] = h[d] / hNorm;
+            }
+          }
+        }
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          oriented.Normals[i][d] = static_cast<typename OutputNormalType::ValueType>(static_cast<float>(g[d] / norm));
+          oriented.Points[i][d] = static_cast<typename OutputPointType::ValueType>(p[d] + step * stepDirection[d]);
+        }
+        oriented.Valid[i] = 1;
+      }
     },
     nullptr);
   return oriented;
-}
-
-template <typename TInputImage, typename TOutputPointSet>
-auto
-SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::TileRegion(const IndexType &  first,
-                                                                             const RegionType & box,
-                                                                             const RegionType & maskRegion,
-                                                                             const TileGroups & tiles) -> RegionType
-{
-  // The tile's core (clipped to the box) plus the margin, inside the padded
-  // mask.
-  RegionType tile;
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    const IndexValueType core =
-      box.GetIndex(d) +
-      static_cast<IndexValueType>(((first[d] - box.GetIndex(d)) / tiles.TileSize[d]) * tiles.TileSize[d]);
-    const IndexValueType coreEnd =
-      std::min<IndexValueType>(core + static_cast<IndexValueType>(tiles.TileSize[d]), box.GetUpperIndex()[d] + 1);
-    const IndexValueType lo =
-      std::max<IndexValueType>(core - static_cast<IndexValueType>(tiles.TileMargin[d]), maskRegion.GetIndex(d));
-    const IndexValueType hi = std::min<IndexValueType>(coreEnd + static_cast<IndexValueType>(tiles.TileMargin[d]),
-                                                       maskRegion.GetUpperIndex()[d] + 1);
-    tile.SetIndex(d, lo);
-    tile.SetSize(d, static_cast<SizeValueType>(hi - lo));
-  }
-  return tile;
-}
-
-template <typename TInputImage, typename TOutputPointSet>
-auto
-SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::SmoothTile(const MaskImageType * mask,
-                                                                             const RegionType &    tile,
-                                                                             double                sigma,
-                                                                             double subVoxelSigma) const -> TileImages
-{
-  using ExtractType = ExtractImageFilter<MaskImageType, RealImageType>;
-  using GradientFilterType = GradientRecursiveGaussianImageFilter<RealImageType, GradientImageType>;
-  using SmoothingType = SmoothingRecursiveGaussianImageFilter<RealImageType, RealImageType>;
-  // A graft per tile: the pipelines of concurrent tiles must not share one
-  // input object (each sets its requested region).
-  auto maskView = MaskImageType::New();
-  maskView->Graft(mask);
-  auto extract = ExtractType::New();
-  extract->SetInput(maskView);
-  extract->SetExtractionRegion(tile);
-  extract->SetDirectionCollapseToSubmatrix();
-  extract->SetNumberOfWorkUnits(1);
-  auto gradientFilter = GradientFilterType::New();
-  gradientFilter->SetInput(extract->GetOutput());
-  gradientFilter->SetSigma(sigma);
-  gradientFilter->SetUseImageDirection(true);
-  gradientFilter->SetNumberOfWorkUnits(1);
-  gradientFilter->Update();
-  TileImages images;
-  images.Gradient = gradientFilter->GetOutput();
-  // The Newton step uses a lighter smoothing: the 0.5 level of a smoothed
-  // indicator is displaced inward by about sigma^2 times the curvature.
-  if (m_SubVoxelPositioning)
-  {
-    auto smoothing = SmoothingType::New();
-    smoothing->SetInput(extract->GetOutput());
-    smoothing->SetSigma(subVoxelSigma);
-    smoothing->SetNumberOfWorkUnits(1);
-    smoothing->Update();
-    images.Smoothed = smoothing->GetOutput();
-    if (subVoxelSigma == sigma)
-    {
-      images.PositionGradient = gradientFilter->GetOutput();
-    }
-    else
-    {
-      auto lightGradient = GradientFilterType::New();
-      lightGradient->SetInput(extract->GetOutput());
-      lightGradient->SetSigma(subVoxelSigma);
-      lightGradient->SetUseImageDirection(true);
-      lightGradient->SetNumberOfWorkUnits(1);
-      lightGradient->Update();
-      images.PositionGradient = lightGradient->GetOutput();
-    }
-  }
-  return images;
-}
-
-template <typename TInputImage, typename TOutputPointSet>
-void
-SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::OrientTileVoxels(
-  const MaskImageType *          mask,
-  const std::vector<IndexType> & boundaryVoxels,
-  const TileGroups &             tiles,
-  SizeValueType                  t,
-  const TileImages &             images,
-  double                         sigma,
-  double                         subVoxelSigma,
-  OrientedVoxels &               oriented)
-{
-  const double minimumGradient = 1e-3 / sigma;
-  const double maximumStep = mask->GetSpacing().GetNorm();
-  for (SizeValueType k = tiles.Starts[t]; k < tiles.Starts[t + 1]; ++k)
-  {
-    const SizeValueType i = tiles.ByTile[k];
-    const IndexType &   idx = boundaryVoxels[i];
-    const auto &        g = images.Gradient->GetPixel(idx);
-    const double        norm = std::sqrt(double(g[0]) * g[0] + double(g[1]) * g[1] + double(g[2]) * g[2]);
-    if (!(norm > minimumGradient) || !std::isfinite(norm))
-    {
-      continue;
-    }
-    const auto p = mask->template TransformIndexToPhysicalPoint<double>(idx);
-    double     step = 0.0;
-    double     stepDirection[3] = { 0.0, 0.0, 0.0 };
-    if (images.Smoothed)
-    {
-      // Newton step along the light gradient onto the 0.5 iso-surface.
-      const auto & h = images.PositionGradient->GetPixel(idx);
-      const double hNorm = std::sqrt(double(h[0]) * h[0] + double(h[1]) * h[1] + double(h[2]) * h[2]);
-      if (hNorm > 1e-3 / subVoxelSigma && std::isfinite(hNorm))
-      {
-        step = (0.5 - static_cast<double>(images.Smoothed->GetPixel(idx))) / hNorm;
-        step = std::max(-maximumStep, std::min(maximumStep, step));
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          stepDirection[d] = h[d] / hNorm;
-        }
-      }
-    }
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      oriented.Normals[i][d] = static_cast<typename OutputNormalType::ValueType>(static_cast<float>(g[d] / norm));
-      oriented.Points[i][d] = static_cast<typename OutputPointType::ValueType>(p[d] + step * stepDirection[d]);
-    }
-    oriented.Valid[i] = 1;
-  }
 }
 
 template <typename TInputImage, typename TOutputPointSet>
@@ -659,7 +483,6 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::PrintSelf(std:
   os << indent << "SubVoxelPositioning: " << m_SubVoxelPositioning << std::endl;
   os << indent << "Sigma: " << m_Sigma << std::endl;
   os << indent << "SubVoxelSigma: " << m_SubVoxelSigma << std::endl;
-  os << indent << "GradientTileSize: " << m_GradientTileSize << std::endl;
   os << indent << "EffectiveSigma: " << m_EffectiveSigma << std::endl;
   os << indent << "EffectiveSubVoxelSigma: " << m_EffectiveSubVoxelSigma << std::endl;
   os << indent << "NumberOfBoundaryVoxels: " << m_NumberOfBoundaryVoxels << std::endl;

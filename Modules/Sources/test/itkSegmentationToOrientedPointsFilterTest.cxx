@@ -5,6 +5,7 @@
 #include "itkSegmentationToOrientedPointsFilter.h"
 
 #include "itkBinaryFillholeImageFilter.h"
+#include "itkGradientRecursiveGaussianImageFilter.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkVersor.h"
 
@@ -14,6 +15,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -408,32 +410,28 @@ TEST(SegmentationToOrientedPointsFilter, LabelAndThresholdModes)
 
 TEST(SegmentationToOrientedPointsFilter, ResultIndependentOfThreadCount)
 {
-  // Tiles of 8 voxels cut the ball into many, computed in parallel; 32
-  // leaves it one tile.
-  for (const unsigned int tile : { 8u, 32u })
+  // The boundary voxels are cut into blocks of 256 computed in parallel.
+  for (const bool subVoxel : { false, true })
   {
-    for (const bool subVoxel : { false, true })
+    auto                  image = MakeBall(2.5);
+    PointSetType::Pointer reference;
+    for (unsigned int threads : { 1u, 2u, 8u })
     {
-      auto                  image = MakeBall(2.5);
-      PointSetType::Pointer reference;
-      for (unsigned int threads : { 1u, 2u, 8u })
+      auto filter = FilterType::New();
+      filter->SetInput(image);
+      filter->SetSubVoxelPositioning(subVoxel);
+      filter->SetNumberOfWorkUnits(threads);
+      filter->Update();
+      PointSetType::Pointer out = filter->GetOutput();
+      out->DisconnectPipeline();
+      if (!reference)
       {
-        auto filter = FilterType::New();
-        filter->SetInput(image);
-        filter->SetSubVoxelPositioning(subVoxel);
-        filter->SetGradientTileSize(tile);
-        filter->SetNumberOfWorkUnits(threads);
-        filter->Update();
-        PointSetType::Pointer out = filter->GetOutput();
-        out->DisconnectPipeline();
-        if (!reference)
-        {
-          reference = out;
-          continue;
-        }
-        ASSERT_TRUE(itk::testing::IdenticalOrientedPoints(*out, *reference))
-          << "threads " << threads << " sub-voxel " << subVoxel << " tile " << tile;
+        reference = out;
+        ASSERT_GT(out->GetNumberOfPoints(), 256u);
+        continue;
       }
+      ASSERT_TRUE(itk::testing::IdenticalOrientedPoints(*out, *reference))
+        << "threads " << threads << " sub-voxel " << subVoxel;
     }
   }
 }
@@ -465,11 +463,12 @@ TEST(SegmentationToOrientedPointsFilter, BadInputsThrow)
   }
 }
 
-TEST(SegmentationToOrientedPointsFilter, TiledGradientAgreesWithTheWholeBox)
+TEST(SegmentationToOrientedPointsFilter, BoundaryGradientAgreesWithTheRecursiveGaussian)
 {
-  // A lumpy shape (a ball with two off-centre bumps) on the rotated
-  // anisotropic grid; tiles of 3 and 8 voxels cut it into many pieces, the
-  // default of 32 leaves it whole; 0 is the whole padded box at once.
+  // The former computation: GradientRecursiveGaussianImageFilter over the
+  // whole (zero-padded) mask, on a lumpy shape (a ball with two off-centre
+  // bumps) on the rotated anisotropic grid. The sampled Gaussian at the
+  // boundary voxels gives the same normals within a tenth of a degree.
   const PhysicalPoint c = GridCentre();
   VectorType          shift;
   shift[0] = 4.0;
@@ -477,44 +476,34 @@ TEST(SegmentationToOrientedPointsFilter, TiledGradientAgreesWithTheWholeBox)
   shift[2] = 1.0;
   const PhysicalPoint b1 = c + shift;
   const PhysicalPoint b2 = c - shift * 0.8;
-  auto image = MakeImage<LabelImageType>([&](const PhysicalPoint & p) -> unsigned char {
-    return (p.EuclideanDistanceTo(c) < 5.0 || p.EuclideanDistanceTo(b1) < 3.0 || p.EuclideanDistanceTo(b2) < 2.5) ? 1 : 0;
+  auto image = MakeImage<FloatImageType>([&](const PhysicalPoint & p) -> float {
+    return (p.EuclideanDistanceTo(c) < 5.0 || p.EuclideanDistanceTo(b1) < 3.0 || p.EuclideanDistanceTo(b2) < 2.5) ? 1.0f : 0.0f;
   });
-  for (const bool subVoxel : { false, true })
+  using FloatFilterType = itk::SegmentationToOrientedPointsFilter<FloatImageType>;
+  auto filter = FloatFilterType::New();
+  filter->SetInput(image);
+  filter->Update();
+  const PointSetType * out = filter->GetOutput();
+  ASSERT_GT(out->GetNumberOfPoints(), 500u);
+  using GradientType = itk::GradientRecursiveGaussianImageFilter<FloatImageType, itk::Image<itk::CovariantVector<float, 3>, 3>>;
+  auto gradient = GradientType::New();
+  gradient->SetInput(image);
+  gradient->SetSigma(filter->GetEffectiveSigma());
+  gradient->SetUseImageDirection(true);
+  gradient->Update();
+  double worst = 0.0, mean = 0.0;
+  for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
   {
-    PointSetType::Pointer reference;
-    for (const unsigned int tile : { 0u, 3u, 8u, 32u })
-    {
-      auto filter = FilterType::New();
-      filter->SetInput(image);
-      filter->SetSubVoxelPositioning(subVoxel);
-      filter->SetGradientTileSize(tile);
-      EXPECT_EQ(filter->GetGradientTileSize(), tile);
-      filter->Update();
-      PointSetType::Pointer out = filter->GetOutput();
-      out->DisconnectPipeline();
-      if (!reference)
-      {
-        reference = out;
-        ASSERT_GT(out->GetNumberOfPoints(), 500u);
-        continue;
-      }
-      ASSERT_EQ(out->GetNumberOfPoints(), reference->GetNumberOfPoints()) << "tile " << tile;
-      double worstNormal = 0.0;
-      double worstPoint = 0.0;
-      for (itk::IdentifierType i = 0; i < out->GetNumberOfPoints(); ++i)
-      {
-        worstPoint = std::max(worstPoint, ToPoint(out->GetPoint(i)).EuclideanDistanceTo(ToPoint(reference->GetPoint(i))));
-        const auto & n = out->GetPointData()->ElementAt(i);
-        const auto & m = reference->GetPointData()->ElementAt(i);
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          worstNormal = std::max(worstNormal, std::abs(double(n[d]) - double(m[d])));
-        }
-      }
-      // Measured: 7.6e-4 and 4e-6 mm for 3-voxel tiles, 0 for 32.
-      EXPECT_LT(worstNormal, 1e-3) << "tile " << tile << " sub-voxel " << subVoxel;
-      EXPECT_LT(worstPoint, 1e-3) << "mm, tile " << tile << " sub-voxel " << subVoxel;
-    }
+    const auto & g = gradient->GetOutput()->GetPixel(filter->GetVoxelIndices()[i]);
+    VectorType   reference;
+    for (unsigned int d = 0; d < 3; ++d)
+      reference[d] = g[d];
+    const double angle = AngleDegrees(reference, out->GetPointData()->ElementAt(i));
+    worst = std::max(worst, angle);
+    mean += angle / static_cast<double>(out->GetNumberOfPoints());
   }
+  std::cout << "normals against the recursive Gaussian: max " << worst << " deg, mean " << mean << " deg" << std::endl;
+  // Measured: max 0.092, mean 0.028 degrees.
+  EXPECT_LT(worst, 0.2);
+  EXPECT_LT(mean, 0.05);
 }
