@@ -452,7 +452,10 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   {
     steps.Begin("read volume");
     SetVolumeParameters(o, parameters);
-    in = ReadVolumeInput(input, parameters, "--threshold X (and --inside below|above)");
+    // The branch label map and the picture need the voxel values; the run
+    // itself only the foreground's mask.
+    in = ReadVolumeInput(input, parameters, "--threshold X (and --inside below|above)",
+                         !o.labelmapOut.empty() || !o.png.empty());
     steps.End();
   }
 

@@ -19,9 +19,12 @@ namespace tubevote
  * voxel. A float or double image needs a threshold or a label in
  * `parameters` (a level set has no "non-zero" foreground). The file is then
  * read in its own pixel type (8-, 16- and 32-bit integers; float, double
- * and 64-bit integers as float) and cropped to its ForegroundBox under the
- * parameters' foreground rule (MakeVolumeInput); the whole image is freed
- * before the function returns.
+ * and 64-bit integers as float) and turned into the mask of its foreground
+ * under the parameters' foreground rule (MakeMaskVolumeInput: 1 byte a voxel
+ * of the foreground's box, no float copy) or, with `keepValues`, cropped to
+ * its ForegroundBox as float (MakeVolumeInput: what the branch label map and
+ * the picture of a label map need); the whole image is freed before the
+ * function returns.
  *
  * - path: the file; the input's name in messages and in the result;
  * - parameters: the label, threshold and inside rule (the rest is unused);
@@ -37,7 +40,8 @@ namespace tubevote
  * \sa MakeVolumeInput, ReadImageHeader, ReadImageFile
  */
 PipelineInput
-ReadVolumeInput(const std::string & path, const PipelineParameters & parameters, const std::string & thresholdOption);
+ReadVolumeInput(const std::string & path, const PipelineParameters & parameters, const std::string & thresholdOption,
+                bool keepValues = false);
 } // namespace tubevote
 
 #endif

@@ -20,15 +20,17 @@ namespace
  * freed on return. */
 template <typename TPixel>
 PipelineInput
-ReadAs(const std::string & path, itk::ImageIOBase * header, const PipelineParameters & parameters)
+ReadAs(const std::string & path, itk::ImageIOBase * header, const PipelineParameters & parameters, bool keepValues)
 {
   const auto image = ReadImageFile<itk::Image<TPixel, 3>>(path, header);
-  return MakeVolumeInput(image.GetPointer(), parameters, path);
+  return keepValues ? MakeVolumeInput(image.GetPointer(), parameters, path)
+                    : MakeMaskVolumeInput(image.GetPointer(), parameters, path);
 }
 } // namespace
 
 PipelineInput
-ReadVolumeInput(const std::string & path, const PipelineParameters & parameters, const std::string & thresholdOption)
+ReadVolumeInput(const std::string & path, const PipelineParameters & parameters, const std::string & thresholdOption,
+                bool keepValues)
 {
   namespace fs = std::filesystem;
   if (!fs::exists(path))
@@ -60,19 +62,19 @@ ReadVolumeInput(const std::string & path, const PipelineParameters & parameters,
   switch (component)
   {
     case itk::IOComponentEnum::UCHAR:
-      return ReadAs<uint8_t>(path, io, parameters);
+      return ReadAs<uint8_t>(path, io, parameters, keepValues);
     case itk::IOComponentEnum::CHAR:
-      return ReadAs<int8_t>(path, io, parameters);
+      return ReadAs<int8_t>(path, io, parameters, keepValues);
     case itk::IOComponentEnum::USHORT:
-      return ReadAs<uint16_t>(path, io, parameters);
+      return ReadAs<uint16_t>(path, io, parameters, keepValues);
     case itk::IOComponentEnum::SHORT:
-      return ReadAs<int16_t>(path, io, parameters);
+      return ReadAs<int16_t>(path, io, parameters, keepValues);
     case itk::IOComponentEnum::UINT:
-      return ReadAs<uint32_t>(path, io, parameters);
+      return ReadAs<uint32_t>(path, io, parameters, keepValues);
     case itk::IOComponentEnum::INT:
-      return ReadAs<int32_t>(path, io, parameters);
+      return ReadAs<int32_t>(path, io, parameters, keepValues);
     default: // float, double and 64-bit integers: as float
-      return ReadAs<float>(path, io, parameters);
+      return ReadAs<float>(path, io, parameters, keepValues);
   }
 }
 } // namespace tubevote

@@ -57,23 +57,28 @@ MakeBoxImage(TPixel inside, TPixel outside)
 const char * const CLISpelling = "--threshold X (and --inside below|above)";
 
 /** The box plus one voxel: index [2, 6] x [1, 5] x [0, 4] of the file's
- * grid, whose geometry the grid keeps. */
+ * grid, whose geometry the grid keeps; as the foreground's mask (the
+ * default) or, with keepValues, as the float ForegroundBox. */
 void
 ExpectForegroundBox(const tubevote::PipelineInput & in, const std::string & path)
 {
   EXPECT_EQ(in.kind, tubevote::PipelineInputKind::Volume);
   EXPECT_EQ(in.name, path);
   ASSERT_TRUE(in.grid);
-  ASSERT_TRUE(in.volume);
+  ASSERT_TRUE(in.volume || in.mask);
   const itk::Size<3> gridSize = { { 10, 8, 6 } };
   EXPECT_EQ(in.grid->GetLargestPossibleRegion().GetSize(), gridSize);
   EXPECT_DOUBLE_EQ(in.grid->GetSpacing()[2], 2.0);
   EXPECT_DOUBLE_EQ(in.grid->GetOrigin()[0], 1.0);
+  const itk::ImageBase<3> * box = in.volume ? static_cast<const itk::ImageBase<3> *>(in.volume.GetPointer())
+                                            : static_cast<const itk::ImageBase<3> *>(in.mask.GetPointer());
   const itk::Size<3> size = { { 5, 5, 5 } };
-  EXPECT_EQ(in.volume->GetLargestPossibleRegion().GetSize(), size);
-  EXPECT_DOUBLE_EQ(in.volume->GetOrigin()[0], 1.0 + 2 * 0.5);
-  EXPECT_DOUBLE_EQ(in.volume->GetOrigin()[1], 2.0 + 1 * 1.0);
-  EXPECT_DOUBLE_EQ(in.volume->GetOrigin()[2], 3.0 + 0 * 2.0);
+  EXPECT_EQ(box->GetLargestPossibleRegion().GetSize(), size);
+  itk::Point<double, 3> first;
+  box->TransformIndexToPhysicalPoint(box->GetLargestPossibleRegion().GetIndex(), first);
+  EXPECT_DOUBLE_EQ(first[0], 1.0 + 2 * 0.5);
+  EXPECT_DOUBLE_EQ(first[1], 2.0 + 1 * 1.0);
+  EXPECT_DOUBLE_EQ(first[2], 3.0 + 0 * 2.0);
 }
 } // namespace
 
@@ -82,17 +87,29 @@ TEST(VolumeInput, ReadsAnIntegerMaskAsItsForegroundBox)
   TempDir           dir;
   const std::string path = dir / "mask.nrrd";
   tubevote::WriteImageFile(MakeBoxImage<uint16_t>(7, 0).GetPointer(), path);
-  const auto in = tubevote::ReadVolumeInput(path, tubevote::PipelineParameters(), CLISpelling);
+  // By default the foreground's mask (no float copy); with keepValues the
+  // values as float.
+  const auto masked = tubevote::ReadVolumeInput(path, tubevote::PipelineParameters(), CLISpelling);
+  ExpectForegroundBox(masked, path);
+  ASSERT_TRUE(masked.mask);
+  EXPECT_FALSE(masked.volume);
+  const auto in = tubevote::ReadVolumeInput(path, tubevote::PipelineParameters(), CLISpelling, true);
   ExpectForegroundBox(in, path);
+  ASSERT_TRUE(in.volume);
   // Voxel (4, 3, 2) of the file (inside) and (2, 1, 0) (the padding).
   itk::Index<3> inside, padding;
   itk::Point<double, 3> p;
   in.grid->TransformIndexToPhysicalPoint({ { 4, 3, 2 } }, p);
   ASSERT_TRUE(in.volume->TransformPhysicalPointToIndex(p, inside));
+  ASSERT_TRUE(masked.mask->TransformPhysicalPointToIndex(p, inside));
+  EXPECT_EQ(masked.mask->GetPixel(inside), 1);
+  ASSERT_TRUE(in.volume->TransformPhysicalPointToIndex(p, inside));
   in.grid->TransformIndexToPhysicalPoint({ { 2, 1, 0 } }, p);
   ASSERT_TRUE(in.volume->TransformPhysicalPointToIndex(p, padding));
   EXPECT_FLOAT_EQ(in.volume->GetPixel(inside), 7.0f);
   EXPECT_FLOAT_EQ(in.volume->GetPixel(padding), 0.0f);
+  ASSERT_TRUE(masked.mask->TransformPhysicalPointToIndex(p, padding));
+  EXPECT_EQ(masked.mask->GetPixel(padding), 0);
 }
 
 TEST(VolumeInput, FloatVolumeNeedsAThresholdNamedAsTheCallerSpellsIt)

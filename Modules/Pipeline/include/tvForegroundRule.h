@@ -6,6 +6,8 @@
 #define tvForegroundRule_h
 
 #include "itkImage.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
 #include "itkImageScanlineConstIterator.h"
 #include "itkMultiThreaderBase.h"
 #include "itkRegionOfInterestImageFilter.h"
@@ -169,9 +171,38 @@ CropToForegroundBox(const TImage * image, const ForegroundRule & rule, const std
  * bounding box plus one voxel of background (also outside the volume's
  * buffer): a 512^3 volume with a small object stays small. One parallel
  * pass. Throws InputError("<name>: the foreground is empty: ...") when no
- * voxel is inside. */
+ * voxel is inside. Any scalar pixel type (compared as float, as the rule):
+ * a mask or label map read as uint8 needs no float copy on the way. */
+template <typename TImage>
 ForegroundMaskImageType::Pointer
-MakeForegroundMask(const VolumeImageType * volume, const ForegroundRule & rule, const std::string & name);
+MakeForegroundMask(const TImage * volume, const ForegroundRule & rule, const std::string & name)
+{
+  auto box = ForegroundBoundingRegion(volume, rule);
+  if (box.GetNumberOfPixels() == 0)
+  {
+    throw InputError(name, "the foreground is empty: no voxel matches the label or threshold");
+  }
+  box.PadByRadius(1);
+  auto mask = ForegroundMaskImageType::New();
+  mask->CopyInformation(volume);
+  mask->SetRegions(box);
+  mask->Allocate(true);
+  // The padding outside the volume stays 0; inside, one parallel pass.
+  auto inside = box;
+  inside.Crop(volume->GetBufferedRegion());
+  itk::MultiThreaderBase::New()->ParallelizeImageRegion<3>(
+    inside,
+    [&](const itk::ImageRegion<3> & part) {
+      itk::ImageRegionConstIterator<TImage>             vit(volume, part);
+      itk::ImageRegionIterator<ForegroundMaskImageType> mit(mask, part);
+      for (; !vit.IsAtEnd(); ++vit, ++mit)
+      {
+        mit.Set(rule.Inside(static_cast<float>(vit.Get())) ? 1 : 0);
+      }
+    },
+    nullptr);
+  return mask;
+}
 
 /** The distinct non-zero voxel values of a label map, increasing: the labels
  * `--label all` runs one by one. Throws UsageError when a value is not an

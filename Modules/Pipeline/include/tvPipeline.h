@@ -27,7 +27,10 @@ namespace tubevote
  *   unless the orientation is inward), else they are estimated by PCA;
  * - Volume: `grid` and `volume`, the ForegroundBox of a mask, label map or
  *   level set (CropToForegroundBox); the foreground rule comes from the
- *   parameters (label, threshold, insideBelow).
+ *   parameters (label, threshold, insideBelow). Or `grid` and `mask`
+ *   (MakeMaskVolumeInput): the rule already applied, a 0/1 mask of the
+ *   foreground's box plus one voxel (MakeForegroundMask), 1 byte a voxel
+ *   where the float box costs 4; the rule of the parameters is then unused.
  * `name` names the input in error messages (the file path); `notes` are
  * what reading it met (e.g. skipped faces), reported first in the summary.
  * @pre The point set is not modified (given normals are copied). */
@@ -43,6 +46,7 @@ struct PipelineInput
   bool                     hasNormals{ false };
   VolumeImageType::Pointer grid;
   VolumeImageType::Pointer volume;
+  ForegroundMaskImageType::Pointer mask;
   std::vector<std::string> notes;
 };
 
@@ -130,6 +134,23 @@ MakeVolumeInput(const TImage * image, const PipelineParameters & parameters, con
   input.name = name;
   input.grid = box.grid;
   input.volume = box.volume;
+  return input;
+}
+
+/** A volume input as the mask of its foreground under the parameters' rule
+ * (MakeForegroundMask): no float copy. Any scalar pixel type; the image is
+ * not kept. Throws InputError when the foreground is empty. */
+template <typename TImage>
+PipelineInput
+MakeMaskVolumeInput(const TImage * image, const PipelineParameters & parameters, const std::string & name)
+{
+  PipelineInput input;
+  input.kind = PipelineInputKind::Volume;
+  input.name = name;
+  input.grid = VolumeImageType::New();
+  input.grid->CopyInformation(image);
+  input.grid->SetRegions(image->GetLargestPossibleRegion()); // never allocated
+  input.mask = MakeForegroundMask(image, MakeForegroundRule(parameters), name);
   return input;
 }
 

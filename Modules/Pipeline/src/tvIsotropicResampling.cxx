@@ -64,7 +64,8 @@ PipelineInput
 ResampleVolumeInput(const PipelineInput & input, const ForegroundRule & rule, const VolumeImageType & grid,
                     double budgetBytes)
 {
-  const ForegroundMaskImageType::Pointer mask = MakeForegroundMask(input.volume, rule, input.name);
+  const ForegroundMaskImageType::Pointer mask =
+    input.mask ? input.mask : MakeForegroundMask(input.volume.GetPointer(), rule, input.name);
 
   // The mask's box (its voxel centres, plus one voxel) on the new lattice.
   const auto          box = mask->GetLargestPossibleRegion();
@@ -120,6 +121,7 @@ ResampleVolumeInput(const PipelineInput & input, const ForegroundRule & rule, co
   resample->Update();
 
   PipelineInput output = input;
+  output.mask = nullptr;
   output.volume = resample->GetOutput();
   output.volume->DisconnectPipeline();
   output.grid = VolumeImageType::New();

@@ -324,7 +324,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   PipelineInput volume = input;
   if (kind == PipelineInputKind::Volume)
   {
-    if (!input.volume || !input.grid)
+    if ((!input.volume && !input.mask) || !input.grid)
       throw InputError(input.name, "no volume given");
     const VolumeImageType::Pointer grid = VoteGrid(input, p);
     if (grid != input.grid)
@@ -350,7 +350,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   if (kind == PipelineInputKind::Volume)
   {
     // Volumes vote on their own grid (isotropic by now, unless nativeGrid).
-    const auto & spacing = volume.volume->GetSpacing();
+    const auto & spacing = volume.volume ? volume.volume->GetSpacing() : volume.mask->GetSpacing();
     h = std::max({ spacing[0], spacing[1], spacing[2] });
   }
   if (!(h > 0.0) || !std::isfinite(h))

@@ -231,6 +231,30 @@ VolumeToPoints(const PipelineInput & input, const PipelineParameters & p, Pipeli
   OrientedInput in;
   in.notes = input.notes;
   using Segmentation = itk::SegmentationToOrientedPointsFilter<VolumeImageType, PointSet>;
+  using MaskSegmentation = itk::SegmentationToOrientedPointsFilter<ForegroundMaskImageType, PointSet>;
+  if (input.mask)
+  {
+    // The foreground is already the mask's (MakeMaskVolumeInput): its
+    // non-zero voxels, and the same mask for the graph and r_max.
+    auto boundary = MaskSegmentation::New();
+    boundary->SetInput(input.mask);
+    if (p.sigma > 0.0)
+    {
+      boundary->SetSigma(p.sigma);
+    }
+    steps.Watch(boundary, "boundary normals");
+    boundary->Update();
+    in.points = boundary->GetOutput();
+    in.oriented = true;
+    in.mask = input.mask;
+    if (!(p.rmax > 0.0))
+    {
+      steps.Begin("estimate r_max");
+      in.automaticRadius = EstimateMaximumRadius(in.mask);
+      steps.End();
+    }
+    return in;
+  }
   auto boundary = Segmentation::New();
   boundary->SetInput(input.volume);
   if (!std::isnan(p.threshold))
@@ -255,7 +279,7 @@ VolumeToPoints(const PipelineInput & input, const PipelineParameters & p, Pipeli
 
   // The graph joins its components along the mask, and the automatic r_max
   // measures it.
-  in.mask = MakeForegroundMask(input.volume, MakeForegroundRule(p), input.name);
+  in.mask = MakeForegroundMask(input.volume.GetPointer(), MakeForegroundRule(p), input.name);
   if (!(p.rmax > 0.0))
   {
     steps.Begin("estimate r_max");

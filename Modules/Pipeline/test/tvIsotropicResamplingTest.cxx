@@ -189,7 +189,7 @@ TEST(IsotropicResampling, EdgeConnectedVoxelsStayConnected)
   const PipelineParameters p;
   const PipelineInput      input = MakeVolumeInput(image.GetPointer(), p, "stairs.nrrd");
   const PipelineInput      out = ResampleVolumeInput(input, MakeForegroundRule(p), *VoteGrid(input, p), 1e9);
-  const auto mask = MakeForegroundMask(out.volume, MakeForegroundRule(ResampledVolumeParameters(p)), "stairs.nrrd");
+  const auto mask = MakeForegroundMask(out.volume.GetPointer(), MakeForegroundRule(ResampledVolumeParameters(p)), "stairs.nrrd");
   using Components = itk::ConnectedComponentImageFilter<ForegroundMaskImageType, itk::Image<unsigned, 3>>;
   auto components = Components::New();
   components->SetInput(mask);
