@@ -5,6 +5,9 @@
 #ifndef tvMemoryBudget_h
 #define tvMemoryBudget_h
 
+#include "itkImageBase.h"
+#include "itkOrientedPointSet.h"
+
 #include <cstddef>
 
 namespace tubevote
@@ -38,13 +41,28 @@ ResidentBytes(double & current, double & peak);
 double
 BallVoxels(const double spacing[3], double distance);
 
+/** Bytes of the four full-grid maps that the vote will make resident, as
+ * the rays will touch them: the accumulation (uint32) on every page a ray
+ * crosses (DigitalRayTraversal from each point along its normal for
+ * `accumulationDistance` mm, both ways when `bidirectional`; 2 MiB pages
+ * when NormalAccumulationImageFilter maps huge pages, 8 x the ray voxels
+ * >= the grid, else 4 KiB), and the votes, confidence and radius (4 B, 4 KiB
+ * pages) on the pages that hold a ray's maximum: at most one page per point,
+ * and only pages that a ray crosses. `grid` is the accumulation grid
+ * (geometry only, never allocated). Exact for the accumulation, an upper
+ * bound for the other three; a sparse input on a fine grid costs the pages
+ * its rays cross, a dense one up to the whole grid. Parallel; the count does
+ * not depend on the split. */
+double
+TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
+                bool bidirectional);
+
 /** Peak-memory estimate of the rest of the run, checked against the budget
  * before the vote. What is still to come:
  * - the four maps of the full grid (accumulation, votes, confidence, radius:
- *   4 B each), 16 B per grid voxel, alive until the end. The last three are
- *   resident only where rays have their maxima (small lazy pages), mostly a
- *   small part, but all of it for a dense input: counted in full, so that
- *   the estimate stays an upper bound;
+ *   4 B each), alive until the end: `mapBytes` when >= 0 (TouchedMapBytes,
+ *   what the rays will make resident of these lazily mapped maps), else
+ *   counted in full, 16 B per grid voxel;
  * - the graph's lists over its dilated set (offsets, components, centre
  *   flags, the fast marching's neighbours, times, labels and heap, levels and
  *   regions): about 64 B per voxel of the set. No image of the crop is
@@ -65,7 +83,7 @@ BallVoxels(const double spacing[3], double distance);
  * UsageError naming the bytes needed and the budget. Returns the estimate. */
 double
 CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels, double rmax,
-                  std::size_t numberOfPoints, double extraBytes, double budget, double step);
+                  std::size_t numberOfPoints, double extraBytes, double budget, double step, double mapBytes = -1.0);
 } // namespace tubevote
 
 #endif

@@ -5,6 +5,9 @@
 #include "tvMemoryBudget.h"
 
 #include "itkConfidenceToCenterlineGraphFilter.h"
+#include "itkDigitalRayTraversal.h"
+#include "itkMultiThreaderBase.h"
+#include "itkNormalRayGeometry.h"
 #include "itkLazyZeroImageContainer.h"
 #include "itkMath.h"
 #include "tvUsageError.h"
@@ -15,8 +18,11 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
+#include <numeric>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace tubevote
 {
@@ -62,8 +68,75 @@ BallVoxels(const double spacing[3], double distance)
 }
 
 double
+TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
+                bool bidirectional)
+{
+  constexpr std::size_t SmallPage = 4096;
+  constexpr std::size_t HugePage = std::size_t{ 2 } << 20;
+  constexpr std::size_t VoxelBytes = 4; // the accumulation's uint32, as the three other maps
+  const auto            size = grid.GetLargestPossibleRegion().GetSize();
+  const double          voxels = static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]);
+  const std::size_t     pages = static_cast<std::size_t>(std::ceil(voxels * VoxelBytes / SmallPage));
+  // One bit per 4 KiB page of a map (the buffers are 2 MiB aligned).
+  std::vector<std::uint64_t>           bits((pages + 63) / 64, 0);
+  const itk::NormalRayGeometry<3>      geometry(&grid, accumulationDistance);
+  const itk::DigitalRayTraversal<3>    traversal(size);
+  const auto *                         coords = points->GetPoints();
+  const auto *                         normals = points->GetPointData();
+  const itk::SizeValueType             n = coords->Size();
+  constexpr itk::SizeValueType         ChunkSize = 4096;
+  std::vector<double>                  rayVoxels((n + ChunkSize - 1) / ChunkSize, 0.0);
+  itk::MultiThreaderBase::New()->ParallelizeArray(
+    0,
+    rayVoxels.size(),
+    [&](itk::SizeValueType chunk) {
+      itk::ContinuousIndex<double, 3> a, b;
+      std::size_t                     lastPage = std::numeric_limits<std::size_t>::max();
+      double                          visited = 0.0;
+      const auto mark = [&](itk::OffsetValueType offset, double) {
+        const std::size_t page = static_cast<std::size_t>(offset) * VoxelBytes / SmallPage;
+        if (page != lastPage)
+        {
+          __atomic_fetch_or(&bits[page / 64], std::uint64_t{ 1 } << (page % 64), __ATOMIC_RELAXED);
+          lastPage = page;
+        }
+      };
+      for (itk::SizeValueType i = chunk * ChunkSize; i < std::min(n, (chunk + 1) * ChunkSize); ++i)
+      {
+        auto normal = normals->ElementAt(i);
+        for (int way = 0; way < (bidirectional ? 2 : 1); ++way)
+        {
+          if (way == 1)
+            normal = -normal;
+          if (geometry.GetRay(coords->ElementAt(i), normal, a, b))
+            visited += static_cast<double>(traversal.Traverse(a, b, mark));
+        }
+      }
+      rayVoxels[chunk] = visited;
+    },
+    nullptr);
+  double small = 0.0, huge = 0.0;
+  for (std::size_t w = 0; w < bits.size(); ++w)
+    small += static_cast<double>(__builtin_popcountll(bits[w]));
+  constexpr std::size_t PagesPerHuge = HugePage / SmallPage; // 512 bits: 8 words
+  for (std::size_t w = 0; w < bits.size(); w += PagesPerHuge / 64)
+  {
+    std::uint64_t any = 0;
+    for (std::size_t k = w; k < std::min(bits.size(), w + PagesPerHuge / 64); ++k)
+      any |= bits[k];
+    huge += any ? 1.0 : 0.0;
+  }
+  // NormalAccumulationImageFilter's rule for huge pages.
+  const double totalRayVoxels = std::accumulate(rayVoxels.begin(), rayVoxels.end(), 0.0);
+  const bool   hugePages = 8.0 * totalRayVoxels >= voxels;
+  const double accumulationBytes = std::min(hugePages ? huge * HugePage : small * SmallPage, voxels * VoxelBytes + HugePage);
+  const double maximaBytes = std::min(small, static_cast<double>(n)) * SmallPage;
+  return accumulationBytes + 3.0 * maximaBytes;
+}
+
+double
 CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels, double rmax,
-                  std::size_t numberOfPoints, double extraBytes, double budget, double step)
+                  std::size_t numberOfPoints, double extraBytes, double budget, double step, double mapBytes)
 {
   constexpr double MapBytesPerVoxel = 16.0;
   constexpr double GraphBytesPerSetVoxel = 64.0;
@@ -75,7 +148,8 @@ CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels,
   const double     setVoxels = std::min(cropVoxels, ballVoxels * centreVoxels);
   double           current = 0.0, peakSoFar = 0.0;
   ResidentBytes(current, peakSoFar);
-  const double needed = std::max(peakSoFar, current + MapBytesPerVoxel * voxels + GraphBytesPerSetVoxel * setVoxels +
+  const double maps = mapBytes >= 0.0 ? mapBytes : MapBytesPerVoxel * voxels;
+  const double needed = std::max(peakSoFar, current + maps + GraphBytesPerSetVoxel * setVoxels +
                                               BytesPerPoint * static_cast<double>(numberOfPoints) + extraBytes);
   if (!(needed <= budget))
   {
@@ -98,3 +172,4 @@ CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels,
   return needed;
 }
 } // namespace tubevote
+

@@ -136,8 +136,15 @@ SetVolumeGrid(VoteFilter::AccumulationFilterType * accumulation, const VolumeIma
                                        2.0 * (std::ceil(dilation / inputGrid->GetSpacing()[k]) + 1.0));
   }
   const double spacing[3] = { inputGrid->GetSpacing()[0], inputGrid->GetSpacing()[1], inputGrid->GetSpacing()[2] };
+  // The maps as the rays will make them resident (volumes vote one way).
+  auto mapGrid = itk::ImageBase<3>::New();
+  mapGrid->SetRegions(crop.GetSize());
+  mapGrid->SetSpacing(inputGrid->GetSpacing());
+  mapGrid->SetDirection(inputGrid->GetDirection());
+  mapGrid->SetOrigin(origin);
+  const double mapBytes = TouchedMapBytes(points, *mapGrid, dacc, false);
   return CheckMemoryBudget(grid, graphCrop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(),
-                           extraBytes, budget, h);
+                           extraBytes, budget, h, mapBytes);
 }
 
 /** Automatic orientation: bidirectional accumulation, then the vote. */
