@@ -10,13 +10,18 @@
 #          r_max / h is about 17.
 #   volume the same tree as a binary mask at 0.5 mm (--scale 6.5: 377 x 221 x
 #          512 voxels), zero-padded to 512 x 512 x 512.
+#   tree110 a Murray vessel tree mask whose foreground spans its box (issue
+#          20): tvTreeBench make --kind murray --root 6.5, 480 x 424 x 548
+#          voxels (111.5 M) at 0.5 mm, 299 branches, 90 k boundary voxels;
+#          no --rmax (estimated), maps written.
 # Each case runs REPEAT times (default 3) under /usr/bin/time -v; the table
 # gives the wall time and the peak resident memory of every run.
 #
 # Environment:
 #   BUILD_DIR  build folder with bin/tubevote and bin/tvMakePhantom
 #              (default <source>/build-perf)
-#   TUBEVOTE, MAKE_PHANTOM  override the two executables (e.g. an older build)
+#   TUBEVOTE, MAKE_PHANTOM, TREE_BENCH  override the executables (e.g. an older build)
+#   CASES      the cases to run (default "mesh volume tree110")
 #   WORK_DIR   scratch folder (default /tmp/tubevote_e2e)
 #   REPEAT     runs per case (default 3)
 #   THREADS    passed as --threads when set
@@ -26,6 +31,8 @@ SRC_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-${SRC_DIR}/build-perf}"
 TUBEVOTE="${TUBEVOTE:-${BUILD_DIR}/bin/tubevote}"
 MAKE_PHANTOM="${MAKE_PHANTOM:-${BUILD_DIR}/bin/tvMakePhantom}"
+TREE_BENCH="${TREE_BENCH:-${BUILD_DIR}/bin/tvTreeBench}"
+CASES="${CASES:-mesh volume tree110}"
 WORK_DIR="${WORK_DIR:-/tmp/tubevote_e2e}"
 REPEAT="${REPEAT:-3}"
 mkdir -p "${WORK_DIR}"
@@ -66,6 +73,10 @@ with open(dst, 'wb') as f:
 EOF
 fi
 
+if [[ ! -f "${WORK_DIR}/tree110.nrrd" ]]; then
+  "${TREE_BENCH}" make --kind murray --root 6.5 --out "${WORK_DIR}/tree110" > /dev/null
+fi
+
 faces=$(awk 'NR==2 {print $2}' "${WORK_DIR}/tree_mesh.off")
 extra=()
 [[ -n "${THREADS:-}" ]] && extra+=(--threads "${THREADS}")
@@ -87,5 +98,10 @@ run_case() { # run_case <name> <description> <args...>
     printf '| %s | %s | %d | %.2f | %.0f |\n' "${name}" "${desc}" "${r}" "${wall}" "$((kb / 1024))"
   done
 }
-run_case mesh "${faces}-face tree, r_max 8.8 mm, h ~ 0.5 mm" "${WORK_DIR}/tree_mesh.off" --rmax 8.8
-run_case volume "512^3 tree mask, 0.5 mm" "${WORK_DIR}/tree_512.nrrd"
+for c in ${CASES}; do
+  case "${c}" in
+    mesh) run_case mesh "${faces}-face tree, r_max 8.8 mm, h ~ 0.5 mm" "${WORK_DIR}/tree_mesh.off" --rmax 8.8 ;;
+    volume) run_case volume "512^3 tree mask, 0.5 mm" "${WORK_DIR}/tree_512.nrrd" ;;
+    tree110) run_case tree110 "480 x 424 x 548 Murray tree mask, 0.5 mm" "${WORK_DIR}/tree110.nrrd" ;;
+  esac
+done
