@@ -6,8 +6,6 @@
 #define tvForegroundRule_h
 
 #include "itkImage.h"
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
 #include "itkImageScanlineConstIterator.h"
 #include "itkMultiThreaderBase.h"
 #include "itkRegionOfInterestImageFilter.h"
@@ -193,11 +191,13 @@ MakeForegroundMask(const TImage * volume, const ForegroundRule & rule, const std
   itk::MultiThreaderBase::New()->ParallelizeImageRegion<3>(
     inside,
     [&](const itk::ImageRegion<3> & part) {
-      itk::ImageRegionConstIterator<TImage>             vit(volume, part);
-      itk::ImageRegionIterator<ForegroundMaskImageType> mit(mask, part);
-      for (; !vit.IsAtEnd(); ++vit, ++mit)
+      for (itk::ImageScanlineConstIterator<TImage> vit(volume, part); !vit.IsAtEnd(); vit.NextLine())
       {
-        mit.Set(rule.Inside(static_cast<float>(vit.Get())) ? 1 : 0);
+        uint8_t * out = mask->GetBufferPointer() + mask->ComputeOffset(vit.GetIndex());
+        for (; !vit.IsAtEndOfLine(); ++vit, ++out)
+        {
+          *out = rule.Inside(static_cast<float>(vit.Get())) ? 1 : 0;
+        }
       }
     },
     nullptr);

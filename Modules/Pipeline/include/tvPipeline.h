@@ -138,8 +138,12 @@ MakeVolumeInput(const TImage * image, const PipelineParameters & parameters, con
 }
 
 /** A volume input as the mask of its foreground under the parameters' rule
- * (MakeForegroundMask): no float copy. Any scalar pixel type; the image is
- * not kept. Throws InputError when the foreground is empty. */
+ * (MakeForegroundMask): no float copy. The mask's origin is that of the
+ * float ForegroundBox (CropToForegroundBox: the box plus one voxel, clipped
+ * to the image, starts at index 0), so every physical position is computed
+ * as from MakeVolumeInput and the run gives the same graph. Any scalar
+ * pixel type; the image is not kept. Throws InputError when the foreground
+ * is empty or fills the whole image (no boundary). */
 template <typename TImage>
 PipelineInput
 MakeMaskVolumeInput(const TImage * image, const PipelineParameters & parameters, const std::string & name)
@@ -151,6 +155,27 @@ MakeMaskVolumeInput(const TImage * image, const PipelineParameters & parameters,
   input.grid->CopyInformation(image);
   input.grid->SetRegions(image->GetLargestPossibleRegion()); // never allocated
   input.mask = MakeForegroundMask(image, MakeForegroundRule(parameters), name);
+  const auto          largest = image->GetLargestPossibleRegion();
+  itk::ImageRegion<3> crop = input.mask->GetLargestPossibleRegion();
+  crop.Crop(largest);
+  if (crop == largest)
+  {
+    // The box reaches every face of the image: count, once, for a full mask.
+    std::size_t count = 0;
+    const auto * buffer = input.mask->GetBufferPointer();
+    for (std::size_t k = 0; k < input.mask->GetBufferedRegion().GetNumberOfPixels(); ++k)
+      count += buffer[k];
+    if (count == largest.GetNumberOfPixels())
+      throw InputError(name, "the foreground fills the whole image (" + std::to_string(count) +
+                               " voxels): no boundary");
+  }
+  itk::Point<double, 3> origin;
+  image->TransformIndexToPhysicalPoint(crop.GetIndex(), origin);
+  itk::ImageRegion<3> region = input.mask->GetLargestPossibleRegion();
+  for (unsigned k = 0; k < 3; ++k)
+    region.SetIndex(k, region.GetIndex(k) - crop.GetIndex(k));
+  input.mask->SetOrigin(origin);
+  input.mask->SetRegions(region); // the same buffer, re-indexed
   return input;
 }
 
