@@ -8,9 +8,7 @@
 #include "itkSegmentationToOrientedPointsFilter.h"
 
 #include "itkBinaryImageToLabelMapFilter.h"
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionConstIteratorWithIndex.h"
-#include "itkImageRegionIterator.h"
+#include "itkImageScanlineConstIterator.h"
 #include "itkMaskGaussianGradient.h"
 #include "itkMultiThreaderBase.h"
 
@@ -166,20 +164,34 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::FindForeground
   this->GetMultiThreader()->template ParallelizeImageRegion<3>(
     largest,
     [&](const RegionType & region) {
+      // Row by row: the first and last foreground voxel of each row.
       IndexType     lo = lower;
       IndexType     hi = upper;
       SizeValueType count = 0;
-      for (ImageRegionConstIteratorWithIndex<InputImageType> it(input, region); !it.IsAtEnd(); ++it)
+      for (ImageScanlineConstIterator<InputImageType> it(input, region); !it.IsAtEnd(); it.NextLine())
       {
-        if (this->IsForeground(it.Get()))
+        const IndexType row = it.GetIndex();
+        IndexValueType  first = 0, last = 0;
+        SizeValueType   rowCount = 0;
+        for (IndexValueType x = row[0]; !it.IsAtEndOfLine(); ++it, ++x)
         {
-          const IndexType & idx = it.GetIndex();
-          for (unsigned int d = 0; d < 3; ++d)
+          if (this->IsForeground(it.Get()))
           {
-            lo[d] = std::min(lo[d], idx[d]);
-            hi[d] = std::max(hi[d], idx[d]);
+            first = rowCount == 0 ? x : first;
+            last = x;
+            ++rowCount;
           }
-          ++count;
+        }
+        if (rowCount > 0)
+        {
+          lo[0] = std::min(lo[0], first);
+          hi[0] = std::max(hi[0], last);
+          for (unsigned int d = 1; d < 3; ++d)
+          {
+            lo[d] = std::min(lo[d], row[d]);
+            hi[d] = std::max(hi[d], row[d]);
+          }
+          count += rowCount;
         }
       }
       const std::lock_guard<std::mutex> lock(mutex);
@@ -237,11 +249,14 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::MakePaddedMask
   this->GetMultiThreader()->template ParallelizeImageRegion<3>(
     box,
     [&](const RegionType & region) {
-      ImageRegionConstIterator<InputImageType> in(input, region);
-      ImageRegionIterator<MaskImageType>       out(mask, region);
-      for (; !in.IsAtEnd(); ++in, ++out)
+      ImageScanlineConstIterator<InputImageType> in(input, region);
+      for (; !in.IsAtEnd(); in.NextLine())
       {
-        out.Set(this->IsForeground(in.Get()) ? 1 : 0);
+        std::uint8_t * out = mask->GetBufferPointer() + mask->ComputeOffset(in.GetIndex());
+        for (; !in.IsAtEndOfLine(); ++in, ++out)
+        {
+          *out = this->IsForeground(in.Get()) ? 1 : 0;
+        }
       }
     },
     nullptr);
@@ -312,13 +327,11 @@ SegmentationToOrientedPointsFilter<TInputImage, TOutputPointSet>::FindBoundaryVo
       idx[2] = box.GetIndex(2) + static_cast<IndexValueType>(s);
       for (idx[1] = box.GetIndex(1); idx[1] < box.GetUpperIndex()[1] + 1; ++idx[1])
       {
+        const OffsetValueType rowStart = (idx[1] - maskRegion.GetIndex(1)) * stride[1] +
+                                         (idx[2] - maskRegion.GetIndex(2)) * stride[2] - maskRegion.GetIndex(0);
         for (idx[0] = box.GetIndex(0); idx[0] < box.GetUpperIndex()[0] + 1; ++idx[0])
         {
-          OffsetValueType offset = 0;
-          for (unsigned int d = 0; d < 3; ++d)
-          {
-            offset += (idx[d] - maskRegion.GetIndex(d)) * stride[d];
-          }
+          const OffsetValueType offset = rowStart + idx[0];
           if (maskBuffer[offset] == 0)
           {
             continue;
