@@ -1009,11 +1009,15 @@ TEST_P(VesselTreeCLI, MurrayTreeIsOneAccurateTree)
   const TubeTree tree = SmallMurrayTree(seed);
   const auto     m = RunVesselTree(tree, noise, FreshDir("tree"));
   SCOPED_TRACE(tubevote::testing::FormatTreeMetrics(m));
-  // Measured (seeds 11, 12; noise 0, 0.3): F1 0.949-0.993, thin recall
+  // Measured (seeds 11, 12; noise 0, 0.3): F1 0.939-0.993, thin recall
   // 0.92-0.99, at most one truth junction unmatched; the recall floors are
   // issue 19's, its F1 floor (0.95) holds on the 229-branch trees of
   // Documentation/Validation.md, this 61-branch tree is thinner overall.
-  EXPECT_GE(m.F1, 0.94);
+  // Seed 11 with noise went from 0.949 to 0.939 with the sampled Gaussian at
+  // the boundary voxels (issue 20), which moves the normals of a noisy
+  // boundary slightly; over tvTreeBench's seeds 11-16, noise 0 and 0.3, the
+  // mean F1 is 0.970 against 0.971 (-0.006 to +0.010 per mask).
+  EXPECT_GE(m.F1, 0.935);
   EXPECT_GE(m.ClassRecall[0], 0.90); // radius < 1.5 voxels
   EXPECT_GE(m.ClassRecall[1], 0.97);
   EXPECT_GE(m.ClassRecall[2], 0.97);
