@@ -225,61 +225,56 @@ CloudToPoints(const PipelineInput & input, const PipelineParameters & p, Pipelin
   return in;
 }
 
-OrientedInput
-VolumeToPoints(const PipelineInput & input, const PipelineParameters & p, PipelineSteps & steps)
+/** The points of a boundary filter, its sigma from the parameters. */
+template <typename TFilter>
+PointSet::Pointer
+RunBoundaryFilter(TFilter * boundary, const PipelineParameters & p, PipelineSteps & steps)
 {
-  OrientedInput in;
-  in.notes = input.notes;
-  using Segmentation = itk::SegmentationToOrientedPointsFilter<VolumeImageType, PointSet>;
-  using MaskSegmentation = itk::SegmentationToOrientedPointsFilter<ForegroundMaskImageType, PointSet>;
-  if (input.mask)
-  {
-    // The foreground is already the mask's (MakeMaskVolumeInput): its
-    // non-zero voxels, and the same mask for the graph and r_max.
-    auto boundary = MaskSegmentation::New();
-    boundary->SetInput(input.mask);
-    if (p.sigma > 0.0)
-    {
-      boundary->SetSigma(p.sigma);
-    }
-    steps.Watch(boundary, "boundary normals");
-    boundary->Update();
-    in.points = boundary->GetOutput();
-    in.oriented = true;
-    in.mask = input.mask;
-    if (!(p.rmax > 0.0))
-    {
-      steps.Begin("estimate r_max");
-      in.automaticRadius = EstimateMaximumRadius(in.mask);
-      steps.End();
-    }
-    return in;
-  }
-  auto boundary = Segmentation::New();
-  boundary->SetInput(input.volume);
-  if (!std::isnan(p.threshold))
-  {
-    boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Threshold);
-    boundary->SetThreshold(p.threshold);
-    boundary->SetInsideIsBelow(p.insideBelow);
-  }
-  else if (!std::isnan(p.label))
-  {
-    boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Label);
-    boundary->SetLabel(static_cast<float>(p.label));
-  }
   if (p.sigma > 0.0)
   {
     boundary->SetSigma(p.sigma);
   }
   steps.Watch(boundary, "boundary normals");
   boundary->Update();
-  in.points = boundary->GetOutput();
-  in.oriented = true;
+  return boundary->GetOutput();
+}
 
-  // The graph joins its components along the mask, and the automatic r_max
-  // measures it.
-  in.mask = MakeForegroundMask(input.volume.GetPointer(), MakeForegroundRule(p), input.name);
+OrientedInput
+VolumeToPoints(const PipelineInput & input, const PipelineParameters & p, PipelineSteps & steps)
+{
+  OrientedInput in;
+  in.notes = input.notes;
+  in.oriented = true;
+  if (input.mask)
+  {
+    // The foreground is already the mask's (MakeMaskVolumeInput): its
+    // non-zero voxels, and the same mask for the graph and r_max.
+    auto boundary = itk::SegmentationToOrientedPointsFilter<ForegroundMaskImageType, PointSet>::New();
+    boundary->SetInput(input.mask);
+    in.points = RunBoundaryFilter(boundary.GetPointer(), p, steps);
+    in.mask = input.mask;
+  }
+  else
+  {
+    using Segmentation = itk::SegmentationToOrientedPointsFilter<VolumeImageType, PointSet>;
+    auto boundary = Segmentation::New();
+    boundary->SetInput(input.volume);
+    if (!std::isnan(p.threshold))
+    {
+      boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Threshold);
+      boundary->SetThreshold(p.threshold);
+      boundary->SetInsideIsBelow(p.insideBelow);
+    }
+    else if (!std::isnan(p.label))
+    {
+      boundary->SetForegroundMode(Segmentation::ForegroundModeEnum::Label);
+      boundary->SetLabel(static_cast<float>(p.label));
+    }
+    in.points = RunBoundaryFilter(boundary.GetPointer(), p, steps);
+    // The graph joins its components along the mask, and the automatic
+    // r_max measures it.
+    in.mask = MakeForegroundMask(input.volume.GetPointer(), MakeForegroundRule(p), input.name);
+  }
   if (!(p.rmax > 0.0))
   {
     steps.Begin("estimate r_max");

@@ -137,24 +137,26 @@ DenseInput()
   });
 }
 
+/** The estimate of a run against its measured peak: at least, and within 1.5 x. */
+void
+ExpectEstimateBoundsThePeak(const char * name, const std::function<PipelineInput()> & makeInput)
+{
+  const Measured m = MeasureInChild(makeInput, 0.0);
+  ASSERT_EQ(m.refused, 0);
+  std::printf("%s: estimate %.1f MB, peak %.1f MB, ratio %.3f\n", name, m.estimate / 1048576.0, m.peak / 1048576.0,
+              m.estimate / m.peak);
+  EXPECT_GE(m.estimate, m.peak) << name;
+  EXPECT_LE(m.estimate, 1.5 * m.peak) << name;
+}
+
 TEST(MemoryBudget, EstimateBoundsThePeakOfASparseMask)
 {
-  const Measured m = MeasureInChild(SparseInput, 0.0);
-  ASSERT_EQ(m.refused, 0);
-  std::printf("sparse: estimate %.1f MB, peak %.1f MB, ratio %.3f\n", m.estimate / 1048576.0, m.peak / 1048576.0,
-              m.estimate / m.peak);
-  EXPECT_GE(m.estimate, m.peak);
-  EXPECT_LE(m.estimate, 1.5 * m.peak);
+  ExpectEstimateBoundsThePeak("sparse", SparseInput); // measured: 1.00
 }
 
 TEST(MemoryBudget, EstimateBoundsThePeakOfADenseMask)
 {
-  const Measured m = MeasureInChild(DenseInput, 0.0);
-  ASSERT_EQ(m.refused, 0);
-  std::printf("dense: estimate %.1f MB, peak %.1f MB, ratio %.3f\n", m.estimate / 1048576.0, m.peak / 1048576.0,
-              m.estimate / m.peak);
-  EXPECT_GE(m.estimate, m.peak);
-  EXPECT_LE(m.estimate, 1.5 * m.peak);
+  ExpectEstimateBoundsThePeak("dense", DenseInput); // measured: 1.37-1.38
 }
 
 TEST(MemoryBudget, RefusedRunNeverAllocatesTheMaps)
