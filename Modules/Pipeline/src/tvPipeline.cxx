@@ -136,8 +136,15 @@ SetVolumeGrid(VoteFilter::AccumulationFilterType * accumulation, const VolumeIma
                                        2.0 * (std::ceil(dilation / inputGrid->GetSpacing()[k]) + 1.0));
   }
   const double spacing[3] = { inputGrid->GetSpacing()[0], inputGrid->GetSpacing()[1], inputGrid->GetSpacing()[2] };
+  // The maps as the rays will make them resident (volumes vote one way).
+  auto mapGrid = itk::ImageBase<3>::New();
+  mapGrid->SetRegions(crop.GetSize());
+  mapGrid->SetSpacing(inputGrid->GetSpacing());
+  mapGrid->SetDirection(inputGrid->GetDirection());
+  mapGrid->SetOrigin(origin);
+  const double mapBytes = TouchedMapBytes(points, *mapGrid, dacc, false);
   return CheckMemoryBudget(grid, graphCrop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(),
-                           extraBytes, budget, h);
+                           extraBytes, budget, h, mapBytes);
 }
 
 /** Automatic orientation: bidirectional accumulation, then the vote. */
@@ -324,7 +331,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   PipelineInput volume = input;
   if (kind == PipelineInputKind::Volume)
   {
-    if (!input.volume || !input.grid)
+    if ((!input.volume && !input.mask) || !input.grid)
       throw InputError(input.name, "no volume given");
     const VolumeImageType::Pointer grid = VoteGrid(input, p);
     if (grid != input.grid)
@@ -350,7 +357,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   if (kind == PipelineInputKind::Volume)
   {
     // Volumes vote on their own grid (isotropic by now, unless nativeGrid).
-    const auto & spacing = volume.volume->GetSpacing();
+    const auto & spacing = volume.volume ? volume.volume->GetSpacing() : volume.mask->GetSpacing();
     h = std::max({ spacing[0], spacing[1], spacing[2] });
   }
   if (!(h > 0.0) || !std::isfinite(h))
