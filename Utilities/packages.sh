@@ -14,6 +14,14 @@ TUBEVOTE_PACKAGES=(
   pybind11-dev python3-dev python3-pybind11 python3-numpy python3-pytest
   # Examples/Python plots with matplotlib.
   python3-matplotlib
+  # The HTML report (Modules/Report) inlines three.js, fetched from the npm
+  # registry at configure time (CMake/TubeVoteThreeJS.cmake).
+  npm
+)
+# Only the tests need these (test.sh installs them): Chromium loads the
+# HTML reports headless (Testing/Report).
+TUBEVOTE_TEST_PACKAGES=(
+  chromium
 )
 
 tubevote_missing_packages() {

@@ -16,6 +16,7 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source=Utilities/packages.sh
 source "$top/Utilities/packages.sh"
 tubevote_setup
+tubevote_install "${TUBEVOTE_TEST_PACKAGES[@]}"
 
 mode=${1:-all}
 case "$mode" in

@@ -15,6 +15,11 @@ target_include_directories(tubevote PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_
 target_link_libraries(tubevote PRIVATE TubeVotePipeline TubeVoteIO TubeVoteGraph TubeVoteSources TubeVoteCore
   CLI11::CLI11 nlohmann_json::nlohmann_json ${TubeVote_VTK_IO_LIBRARIES} ${ITK_LIBRARIES} ${CMAKE_DL_LIBS})
 vtk_module_autoinit(TARGETS tubevote MODULES ${TubeVote_VTK_IO_LIBRARIES})
+# tubevote report / centerline --report (Modules/Report).
+if(TARGET TubeVoteReport)
+  target_link_libraries(tubevote PRIVATE TubeVoteReport)
+  target_compile_definitions(tubevote PRIVATE TUBEVOTE_WITH_REPORT)
+endif()
 
 # libtubevote-render.so in <build>/lib/tubevote, as in <prefix>/lib/tubevote:
 # ../lib/tubevote from the executable either way.

@@ -30,6 +30,7 @@
 #include "tvRunOutputs.h"
 #include "tvThicknessIO.h"
 #include "tvRender.h"
+#include "tvReportCommand.h"
 #include "tvVolumeInput.h"
 #include "tvReturnParameters.h"
 #include "tvRunRecord.h"
@@ -332,6 +333,9 @@ AddCenterlineOptions(CLI::App & c, CenterlineOptions & o)
   c.add_flag("--slicer-progress", o.slicerProgress, "Print progress as Slicer Execution Model XML on stdout");
   c.add_option("--png", o.png, "Also write a picture (input surface + centerline tubes coloured by radius) to this "
                                ".png (as `tubevote render`; starts Xvfb when there is no display)");
+  c.add_flag("--report", o.report,
+             "Also write report.html into the output folder: one self-contained HTML page with a 3-D view, "
+             "the tables, plots and the run's record (as `tubevote report`)");
   c.add_option("--png-view", o.pngView, "View of --png: auto, +x, -x, +y, -y, +z, -z or iso (default auto)")
     ->check(CLI::IsMember({ "auto", "+x", "-x", "+y", "-y", "+z", "-z", "iso" }));
   c.add_option("--png-size", o.pngSize, "Size of --png, WIDTHxHEIGHT pixels (default: 1200 high, as wide as the shape needs)");
@@ -531,6 +535,19 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   // the paths are taken here, on the main thread, in this order.
   GraphFileMetadata meta = MakeRunMetadata(run, parameters, fs::path(input).filename().string());
   meta.run = MakeRunRecord(runId, input);
+  if (kind == InputKind::Volume)
+  {
+    // Which voxels were the foreground: the report draws their boundary.
+    if (!o.label.empty())
+      meta.textParameters.emplace_back("label", o.label);
+    if (!std::isnan(o.threshold))
+    {
+      meta.numericParameters.emplace_back("threshold", o.threshold);
+      meta.textParameters.emplace_back("inside", o.inside);
+    }
+  }
+  // The steps so far (reading and the pipeline's; writing is still running).
+  meta.timings = steps.GetTimes();
   RunOutputPaths          paths;
   paths.thickness = out.Path("thickness.vtp");
   paths.graphVTP.push_back(out.Path("centerline.vtp"));
@@ -584,6 +601,11 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
                      VolumeSurfaceOptions{ o.label, o.threshold, o.inside == "below" },
                      kind == InputKind::PointCloud ? run.points.GetPointer() : nullptr, *result, picture,
                      out.Path("", o.png));
+  }
+  if (o.report)
+  {
+    // One of the run's files, from its centerline.json before the commit.
+    WriteRunReport(outputDir, paths.json, out.Path("report.html"), 40000);
   }
   PauseForTesting("commit");
   out.Commit();

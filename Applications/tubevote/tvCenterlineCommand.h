@@ -66,6 +66,8 @@ struct CenterlineOptions
   std::string png;
   std::string pngView{ "auto" };
   std::string pngSize;
+  // --report: the run's HTML page (tvReportCommand.h).
+  bool report{ false };
 };
 
 /** Declares the options on the `centerline` subcommand. */

@@ -3,6 +3,7 @@
  *
  *  tubevote centerline INPUT --rmax R [options]   centerline graph and maps
  *  tubevote render [SURFACE] CENTERLINE -o out.png   picture (tvRenderCommand.h)
+ *  tubevote report RUN_FOLDER [-o report.html]       HTML page (tvReportCommand.h)
  *  tubevote --version
  *
  *  Exit codes: 0 success; 2 bad usage or bad input (one line on stderr);
@@ -12,6 +13,7 @@
  *=========================================================================*/
 #include "tvCenterlineCommand.h"
 #include "tvRenderCommand.h"
+#include "tvReportCommand.h"
 #include "tvEnvironmentError.h"
 #include "tvInputError.h"
 #include "tvInterrupt.h"
@@ -85,6 +87,8 @@ main(int argc, char ** argv)
   tubevote::AddCenterlineOptions(*centerline, options);
   tubevote::RenderCommandOptions renderOptions;
   CLI::App *                     render = tubevote::AddRenderCommand(app, renderOptions);
+  tubevote::ReportCommandOptions reportOptions;
+  CLI::App *                     report = tubevote::AddReportCommand(app, reportOptions);
 
   try
   {
@@ -112,7 +116,7 @@ main(int argc, char ** argv)
     std::cout << tubevote::SlicerModuleDescription();
     return 0;
   }
-  if (!centerline->parsed() && !render->parsed())
+  if (!centerline->parsed() && !render->parsed() && !report->parsed())
   {
     std::cerr << app.help() << std::flush;
     return Fail(2, "no command given: use `tubevote centerline INPUT --rmax R`");
@@ -121,6 +125,8 @@ main(int argc, char ** argv)
   {
     if (render->parsed())
       return tubevote::RunRender(renderOptions);
+    if (report->parsed())
+      return tubevote::RunReport(reportOptions);
     return tubevote::RunCenterline(options);
   }
   catch (const tubevote::UsageError & e)

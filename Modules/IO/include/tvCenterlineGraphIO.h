@@ -35,6 +35,9 @@ struct GraphFileMetadata
   /** Which run wrote the file (tvRunRecord.h), written under "run" when
    * its id is not empty; read back. */
   RunRecord run;
+  /** The run's step timings (step name, seconds), written in this order
+   * under "timings" as [{"step", "seconds"}] when not empty; read back. */
+  std::vector<std::pair<std::string, double>> timings;
 };
 
 /** VTK XML polydata (.vtp).

@@ -22,7 +22,9 @@ namespace tubevote
  * - id: MakeRunId(); empty: no "run" section is written;
  * - version: TubeVote's version (TUBEVOTE_VERSION_STRING);
  * - inputName, inputBytes, inputCRC32: the input file and its zlib CRC-32
- *   (8 hex digits), empty for an input that is no file (Python arrays).
+ *   (8 hex digits), empty for an input that is no file (Python arrays);
+ * - inputPath: the input's absolute path when the run read it (where
+ *   `tubevote report` looks for the surface), empty as inputName.
  * \sa MakeRunRecord, OutputTransaction
  * \ingroup TubeVoteIO */
 struct RunRecord
@@ -30,6 +32,7 @@ struct RunRecord
   std::string   id;
   std::string   version;
   std::string   inputName;
+  std::string   inputPath;
   std::uint64_t inputBytes{ 0 };
   std::string   inputCRC32;
 };

@@ -221,6 +221,8 @@ WriteCenterlineGraphJSON(const GraphType & graph, const std::string & path, cons
     run["id"] = metadata.run.id;
     run["tubevoteVersion"] = metadata.run.version;
     run["input"] = metadata.run.inputName;
+    if (!metadata.run.inputPath.empty())
+      run["inputPath"] = metadata.run.inputPath;
     run["inputBytes"] = metadata.run.inputBytes;
     run["inputCRC32"] = metadata.run.inputCRC32;
     root["run"] = std::move(run);
@@ -233,6 +235,13 @@ WriteCenterlineGraphJSON(const GraphType & graph, const std::string & path, cons
       extraction[p.first] = p.second;
     }
     root["extraction"] = std::move(extraction);
+  }
+  if (!metadata.timings.empty())
+  {
+    Json timings = Json::array();
+    for (const auto & t : metadata.timings)
+      timings.push_back(Json{ { "step", t.first }, { "seconds", t.second } });
+    root["timings"] = std::move(timings);
   }
   Json summary;
   summary["numberOfVertices"] = graph.GetNumberOfVertices();
@@ -352,6 +361,15 @@ ReadCenterlineGraphJSON(const std::string & path, GraphFileMetadata * metadata)
         }
       }
     }
+    if (root.contains("timings") && root["timings"].is_array())
+    {
+      for (const auto & t : root["timings"])
+      {
+        if (t.is_object() && t.contains("step") && t["step"].is_string() && t.contains("seconds") &&
+            t["seconds"].is_number())
+          metadata->timings.emplace_back(t["step"].get<std::string>(), t["seconds"].get<double>());
+      }
+    }
     if (root.contains("run") && root["run"].is_object())
     {
       const Json & run = root["run"];
@@ -361,6 +379,7 @@ ReadCenterlineGraphJSON(const std::string & path, GraphFileMetadata * metadata)
       metadata->run.id = text("id");
       metadata->run.version = text("tubevoteVersion");
       metadata->run.inputName = text("input");
+      metadata->run.inputPath = text("inputPath");
       metadata->run.inputCRC32 = text("inputCRC32");
       if (run.contains("inputBytes") && run["inputBytes"].is_number_unsigned())
         metadata->run.inputBytes = run["inputBytes"].get<std::uint64_t>();

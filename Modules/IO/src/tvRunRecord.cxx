@@ -48,6 +48,8 @@ MakeRunRecord(const std::string & id, const std::string & inputPath)
   if (inputPath.empty())
     return record;
   record.inputName = std::filesystem::path(inputPath).filename().string();
+  std::error_code error;
+  record.inputPath = std::filesystem::absolute(inputPath, error).lexically_normal().string();
   errno = 0;
   std::ifstream in(inputPath, std::ios::binary);
   if (!in)
