@@ -1,6 +1,9 @@
 #!/bin/sh
 # CTest of the cohort workflow: three tiny phantoms (two meshes, one mask)
-# listed in a manifest, the Snakefile run locally, and summary.csv checked.
+# listed in a manifest, the Snakefile run locally, summary.csv checked, and
+# the cohort page and two case reports (a mesh, a mask) loaded in headless
+# Chromium (Testing/Report/report_browser_check.py; screenshots kept in
+# WORK_DIR).
 #   test_cohort.sh TUBEVOTE TVMAKEPHANTOM WORK_DIR
 # Exit 77 (skipped) when snakemake is not installed.
 set -eu
@@ -51,3 +54,24 @@ for r in rows:
     assert 0 < float(r["radius_min"]) <= float(r["radius_mean"]) <= float(r["radius_max"]), r
 print("summary.csv: 3 plausible rows")
 PY
+
+# The cohort page: one row per case, each linking to its report, the
+# flagged cases those that the rule below flags; then two case reports.
+check="python3 $here/../../Testing/Report/report_browser_check.py"
+python3 - "$work/results/summary.csv" "$work/results/cohort.html" <<'PY'
+import csv, re, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+page = open(sys.argv[2]).read()
+length = statistics.median(float(r["length"]) for r in rows)
+radius = statistics.median(float(r["radius_mean"]) for r in rows)
+far = lambda v, m: v > 1.5 * m or v < m / 1.5
+expected = sorted(r["case"] for r in rows if int(r["components"]) > 1 or far(float(r["length"]), length)
+                  or far(float(r["radius_mean"]), radius))
+flagged = sorted(re.findall(r'<tr data-case="([^"]+)" class="flagged"', page))
+assert flagged == expected, (flagged, expected)
+print("cohort.html flags:", flagged or "none")
+PY
+$check cohort "$work/results/cohort.html" 3 "$work/cohort.png"
+$check run "$work/results/ybranch/report.html" "$work/results/ybranch" "$work/ybranch-report.png" --surface triangles
+$check run "$work/results/bent/report.html" "$work/results/bent" "$work/bent-report.png" --surface triangles
+echo "cohort page and reports: OK"

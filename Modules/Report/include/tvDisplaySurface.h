@@ -17,8 +17,10 @@ namespace tubevote
  * number of triangles (or points, for a point cloud).
  *
  * MakeDisplaySurface() triangulates the polygons of a surface and, above
- * the budget, decimates it with vtkQuadricDecimation (the shape is kept,
- * the triangle count falls to the budget); a surface without polygons (a
+ * the budget, decimates it by quadric clustering (vtkQuadricClustering,
+ * bins sized from the surface's area so that the triangle count falls
+ * under the budget; tubes much wider than a bin keep their shape); a
+ * surface without polygons (a
  * point cloud) keeps every k-th point up to the budget. Coordinates are
  * physical (mm), as the input.
  * - positions: x y z per vertex; triangles: three vertex ids per triangle

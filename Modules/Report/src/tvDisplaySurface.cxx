@@ -9,10 +9,14 @@
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkQuadricDecimation.h>
+#include <vtkCell.h>
+#include <vtkQuadricClustering.h>
+#include <vtkTriangle.h>
 #include <vtkSmartPointer.h>
 #include <vtkTriangleFilter.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace tubevote
@@ -54,17 +58,47 @@ MakeDisplaySurface(vtkPolyData * surface, std::size_t maximumCells)
   triangulate->Update();
   vtkSmartPointer<vtkPolyData> mesh = triangulate->GetOutput();
   out.inputCells = static_cast<std::size_t>(mesh->GetNumberOfPolys());
-  // The reduction is a target, not a bound: aim a little below the
-  // budget, and decimate again in the rare case it is still exceeded.
-  for (int pass = 0; pass < 4 && static_cast<std::size_t>(mesh->GetNumberOfPolys()) > maximumCells; ++pass)
+  if (out.inputCells > maximumCells)
   {
-    vtkNew<vtkQuadricDecimation> decimate;
-    decimate->SetInputData(mesh);
-    decimate->SetTargetReduction(1.0 - 0.98 * static_cast<double>(maximumCells) /
-                                         static_cast<double>(mesh->GetNumberOfPolys()));
-    decimate->VolumePreservationOn();
-    decimate->Update();
-    mesh = decimate->GetOutput();
+    // Quadric clustering (Lindstrom 2000): one vertex per occupied bin, at
+    // the bin's quadric-error minimum. About 20 times faster than edge-
+    // collapse decimation (vtkQuadricDecimation: 1.1 s on 100k faces, the
+    // whole budget of the report). A surface of area A in bins of side s
+    // keeps about A / s^2 vertices and twice as many triangles: s from the
+    // budget, then larger bins while the result is still over it.
+    double area = 0.0;
+    for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+    {
+      vtkCell * cell = mesh->GetCell(c);
+      if (cell->GetNumberOfPoints() == 3)
+      {
+        double a[3], b[3], d[3];
+        cell->GetPoints()->GetPoint(0, a);
+        cell->GetPoints()->GetPoint(1, b);
+        cell->GetPoints()->GetPoint(2, d);
+        area += vtkTriangle::TriangleArea(a, b, d);
+      }
+    }
+    double bounds[6];
+    mesh->GetBounds(bounds);
+    double side = std::sqrt(2.0 * std::max(area, 1e-12) / (0.9 * static_cast<double>(maximumCells)));
+    vtkSmartPointer<vtkPolyData> input = mesh;
+    for (int pass = 0; pass < 8; ++pass)
+    {
+      vtkNew<vtkQuadricClustering> cluster;
+      cluster->SetInputData(input);
+      int divisions[3];
+      for (int k = 0; k < 3; ++k)
+        divisions[k] = std::max(1, static_cast<int>(std::ceil((bounds[2 * k + 1] - bounds[2 * k]) / side)));
+      cluster->SetNumberOfDivisions(divisions);
+      cluster->AutoAdjustNumberOfDivisionsOff();
+      cluster->Update();
+      mesh = cluster->GetOutput();
+      const auto cells = static_cast<double>(mesh->GetNumberOfPolys());
+      if (cells <= static_cast<double>(maximumCells))
+        break;
+      side *= 1.05 * std::sqrt(cells / static_cast<double>(maximumCells));
+    }
   }
 
   vtkPoints * meshPoints = mesh->GetPoints();
