@@ -51,8 +51,12 @@ def chromium(page, profile, *extra):
 
 
 def console_messages(stderr):
-    """The page's console messages in Chromium's log (INFO:CONSOLE lines)."""
-    return [line for line in stderr.splitlines() if ":CONSOLE" in line]
+    """The page's console messages in Chromium's log (INFO:CONSOLE lines),
+    except the WebGL driver's performance notes ("GL Driver Message (OpenGL,
+    Performance, ...): GPU stall due to ReadPixels"), which Chromium logs
+    for the test's own pixel read on SwiftShader, once, and not always."""
+    return [line for line in stderr.splitlines()
+            if ":CONSOLE" in line and not ("GL Driver Message" in line and "Performance" in line)]
 
 
 def page_state(dom):

@@ -385,16 +385,17 @@ function selfCheck() {
   const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
   const matrix = new THREE.Matrix4().multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse);
   const step = Math.max(1, Math.floor(vertexCount / 400));
-  const samples = [], pixel = new Uint8Array(4);
+  const pixels = new Uint8Array(4 * w * h); // one read: no stall per pixel
+  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  const samples = [];
   for (let i = 0; i < vertexCount; i += step) {
     const q = point(i).applyMatrix4(matrix);
     const x = Math.round(((q.x + 1) / 2) * w - 0.5), y = Math.round(((q.y + 1) / 2) * h - 0.5);
     if (x < 0 || y < 0 || x >= w || y >= h) continue;
-    gl.readPixels(x, y, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
-    samples.push([i, x, y, pixel[0], pixel[1], pixel[2]]);
+    const o = 4 * (y * w + x);
+    samples.push([i, x, y, pixels[o], pixels[o + 1], pixels[o + 2]]);
   }
-  gl.readPixels(1, 1, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
-  const corner = Array.from(pixel.slice(0, 3));
+  const corner = Array.from(pixels.slice(4 * (w + 1), 4 * (w + 1) + 3));
   if (surfaceObject) surfaceObject.visible = true;
   for (const m of branchMeshes) m.material = m.userData.branch === selected ? highlight : shaded;
   render();
