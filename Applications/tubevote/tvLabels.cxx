@@ -9,6 +9,7 @@
  *  merge is made from those, not from the files.
  *=========================================================================*/
 #include "tvLabels.h"
+#include "tvReportCommand.h"
 
 #include "itkCenterlineGraphMeasurements.h"
 #include "tvImageIO.h"
@@ -151,7 +152,12 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
     const auto &              graph = run.graph;
     merged->Append(*graph);
     if (meta.numericParameters.empty())
+    {
       meta = labelMeta;
+      meta.timings.clear();
+    }
+    for (const auto & t : labelMeta.timings)
+      meta.timings.emplace_back("label " + std::to_string(label) + ": " + t.first, t.second);
     for (const auto & p : labelMeta.numericParameters)
       if (p.first == "rmax")
       {
@@ -188,6 +194,9 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
   extraction.insert(extraction.begin(), { { "labels", static_cast<double>(labels.size()) },
                                           { "labelsWithoutCenterline", static_cast<double>(failed) } });
   meta.extraction = extraction;
+  meta.textParameters.erase(std::remove_if(meta.textParameters.begin(), meta.textParameters.end(),
+                                           [](const auto & p) { return p.first == "label"; }),
+                            meta.textParameters.end());
   meta.textParameters.emplace_back("label", "all");
   for (unsigned int k = 0; k < 3; ++k)
     meta.referenceAxis[k] = referenceAxis[k];
@@ -202,6 +211,8 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
     WriteCenterlineGraphSWC(*merged, tx.TemporaryPath("centerline.swc"), "mm", meta.run.id);
     WriteBranchTableCSV(branches, tx.TemporaryPath("branches.csv"));
     WriteComponentTableCSV(itk::SummarizeComponents(merged), tx.TemporaryPath("components.csv"));
+    if (o.report) // every label's centerline on the volume's foreground
+      WriteRunReport(outputDir, tx.TemporaryPath("centerline.json"), tx.TemporaryPath("report.html"), 40000);
     tx.Commit();
   }
   for (const auto * path : { &o.outputCurve, &o.outputModel })

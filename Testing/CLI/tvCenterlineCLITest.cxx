@@ -98,12 +98,14 @@ ReadBytes(const fs::path & path)
 }
 
 /** centerline.json without its "run" section (each run has an id of its
- * own): what two runs of one input and parameters have in common. */
+ * own) and its "timings" (each run its own): what two runs of one input
+ * and parameters have in common. */
 std::string
 ReadGraphJSON(const fs::path & path)
 {
   auto json = nlohmann::json::parse(ReadBytes(path));
   json.erase("run");
+  json.erase("timings");
   return json.dump(2);
 }
 
