@@ -32,3 +32,6 @@ target_link_libraries(TubeVoteReport PUBLIC TubeVoteIO nlohmann_json::nlohmann_j
 vtk_module_autoinit(TARGETS TubeVoteReport MODULES ${TubeVote_VTK_IO_LIBRARIES})
 # The licence of the inlined renderer, installed with the other notices.
 install(FILES ${TubeVote_THREE_DIR}/LICENSE DESTINATION share/doc/tubevote RENAME three.js-LICENSE)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  add_subdirectory(test)
+endif()

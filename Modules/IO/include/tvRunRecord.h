@@ -32,9 +32,9 @@ struct RunRecord
   std::string   id;
   std::string   version;
   std::string   inputName;
-  std::string   inputPath;
   std::uint64_t inputBytes{ 0 };
   std::string   inputCRC32;
+  std::string   inputPath; // last: the aggregate initialisations of the five above stay valid
 };
 
 /** A new run id, "<UTC time>-<pid>-<16 random hex digits>", e.g.

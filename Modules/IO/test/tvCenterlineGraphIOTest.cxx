@@ -459,3 +459,29 @@ TEST(CenterlineGraphIO, SWCBadInput)
   WriteFile(dir / "parent.swc", "1 0 0 0 0 1 -1\n2 0 1 0 0 1 7\n");
   ExpectInputError([&] { tubevote::ReadSWC(dir / "parent.swc"); }, { "parent.swc", "parent 7" });
 }
+
+// Issue 23: the report reads the run's step timings and the input's path.
+TEST(CenterlineGraphIO, JSONTimingsAndInputPathReadBack)
+{
+  TempDir                     dir;
+  auto                        graph = MakeY();
+  tubevote::GraphFileMetadata metadata;
+  metadata.run.id = "run-1";
+  metadata.run.inputName = "vessel.off";
+  metadata.run.inputPath = "/data/vessel.off";
+  metadata.timings = { { "read mesh", 0.25 }, { "accumulation", 1.5 }, { "clean-up", 0.125 } };
+  tubevote::WriteCenterlineGraphJSON(*graph, dir / "centerline.json", metadata);
+
+  tubevote::GraphFileMetadata back;
+  tubevote::ReadCenterlineGraphJSON(dir / "centerline.json", &back);
+  EXPECT_EQ(back.timings, metadata.timings); // in the run's order
+  EXPECT_EQ(back.run.inputPath, "/data/vessel.off");
+  const auto json = ReadJSON(dir / "centerline.json");
+  ASSERT_EQ(json["timings"].size(), 3u);
+  EXPECT_EQ(json["timings"][1]["step"], "accumulation");
+  EXPECT_EQ(json["timings"][1]["seconds"].get<double>(), 1.5);
+
+  // Without timings (the Python package's write()), no "timings" key.
+  tubevote::WriteCenterlineGraphJSON(*graph, dir / "plain.json", tubevote::GraphFileMetadata());
+  EXPECT_FALSE(ReadJSON(dir / "plain.json").contains("timings"));
+}

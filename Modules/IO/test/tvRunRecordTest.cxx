@@ -35,6 +35,7 @@ TEST(RunRecord, InputChecksumIsZlibsCRC32)
   EXPECT_EQ(record.id, "run-1");
   EXPECT_EQ(record.version, std::string(tubevote::TubeVoteVersion()));
   EXPECT_EQ(record.inputName, "input.off");
+  EXPECT_EQ(record.inputPath, std::filesystem::absolute(dir / "input.off").lexically_normal().string());
   EXPECT_EQ(record.inputBytes, 9u);
   EXPECT_EQ(record.inputCRC32, "cbf43926");
   EXPECT_TRUE(tubevote::MakeRunRecord("run-2", "").inputCRC32.empty());

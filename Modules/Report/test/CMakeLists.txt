@@ -1,0 +1,1 @@
+tubevote_add_gtests(Report TubeVoteReport TubeVoteIO ${VTK_LIBRARIES})
