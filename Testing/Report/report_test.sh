@@ -4,6 +4,9 @@
 #   report_test.sh sample   TUBEVOTE SAMPLE_MESH WORK_DIR   --report on the bundled sample
 #   report_test.sh missing  TUBEVOTE SAMPLE_MESH WORK_DIR   `report` after the input is gone
 #   report_test.sh errors   TUBEVOTE SAMPLE_MESH WORK_DIR   bad folders: one-line error, exit 2
+#   report_test.sh labels   TUBEVOTE SAMPLE_MESH WORK_DIR TVMAKEPHANTOM
+#                                                 --label all --report on a mask: the merged page
+#                                                 shows the mask's boundary, each label its own
 set -eu
 mode=$1
 tubevote=$2
@@ -21,6 +24,12 @@ case "$mode" in
     # The page is one of the run's files: named in the folder's manifest.
     grep -q "report.html" "$work/run/.tubevote-run"
     $check run "$work/run/report.html" "$work/run" "$work/sample-report.png" --surface triangles
+    ;;
+  labels)
+    "$5" bent "$work/bent.nrrd" --edge 0.5
+    "$tubevote" centerline "$work/bent.nrrd" --label all -o "$work/run" --report --quiet
+    test -s "$work/run/label-1/report.html"
+    $check run "$work/run/report.html" "$work/run" "$work/label-all-report.png" --surface triangles
     ;;
   missing)
     cp "$sample" "$work/moved.off"

@@ -198,10 +198,10 @@ for (const [a, b] of data.edges || []) {
 }
 function dijkstra(source) {
   const dist = new Float64Array(vertexCount).fill(Infinity), previous = new Int32Array(vertexCount).fill(-1);
-  const heap = [[0, source]]; dist[source] = 0;
+  const heap = []; dist[source] = 0;
   const push = (item) => { heap.push(item); let i = heap.length - 1; while (i > 0) { const p = (i - 1) >> 1; if (heap[p][0] <= heap[i][0]) break; [heap[p], heap[i]] = [heap[i], heap[p]]; i = p; } };
   const pop = () => { const top = heap[0], last = heap.pop(); if (heap.length) { heap[0] = last; let i = 0; for (;;) { const l = 2 * i + 1, r = l + 1; let m = i; if (l < heap.length && heap[l][0] < heap[m][0]) m = l; if (r < heap.length && heap[r][0] < heap[m][0]) m = r; if (m === i) break; [heap[m], heap[i]] = [heap[i], heap[m]]; i = m; } } return top; };
-  heap.pop(); push([0, source]);
+  push([0, source]);
   while (heap.length) {
     const [d, u] = pop();
     if (d > dist[u]) continue;
