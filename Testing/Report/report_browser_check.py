@@ -10,6 +10,8 @@
         vertices (from centerline.json) project with the page's camera, the
         colour is the radius colour (viridis, computed here from the radius)
         for at least 75 % of them, and a corner is the white background;
+      - a click on the middle of the longest branch (the page's pickAt) selects that branch's
+        row and highlights that branch alone;
       - the surface is of KIND (triangles | points | missing);
       and keeps a screenshot of the whole page.
   report_browser_check.py cohort PAGE CASES SCREENSHOT
@@ -145,6 +147,12 @@ def check_run(page, folder, shot, surface_kind):
             fail("the canvas does not show the centerline in its radius colours")
         if check["corner"] != [255, 255, 255]:
             fail("the corner of the view is %s, not the white background" % check["corner"])
+        pick = state["pick"]
+        if pick is not None:
+            if not (pick["picked"] == pick["row"] == pick["expected"] and pick["highlighted"] == [pick["expected"]]):
+                fail("a click on branch %s picked %s, selected row %s, highlighted %s"
+                     % (pick["expected"], pick["picked"], pick["row"], pick["highlighted"]))
+            print("pick: a click on branch %d selects its row and highlights it alone" % pick["expected"])
         print("tables: %d branch rows, %d component rows; surface: %s (%d shown)"
               % (branches, components, state["surface"], state["displayCells"]))
         screenshot(page, profile, shot, 2300)

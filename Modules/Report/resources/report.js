@@ -352,13 +352,14 @@ controls.addEventListener('change', render);
 
 // Picking.
 let selected = null;
+const pickHint = $('tv-pick').textContent;
 function selectBranch(id, scroll) {
   for (const m of branchMeshes) m.material = m.userData.branch === id ? highlight : shaded;
   for (const tr of document.querySelectorAll('#tv-branches tr.selected')) tr.classList.remove('selected');
   const row = document.querySelector(`#tv-branches tbody tr[data-id="${id}"]`);
   const m = measurements.find((x) => x.id === id);
   if (row) { row.classList.add('selected'); if (scroll) row.scrollIntoView({ block: 'nearest' }); }
-  $('tv-pick').textContent = m ? `branch ${m.id}: length ${fmt(m.length)} ${units}, mean radius ${fmt(m.meanRadius)} ${units}` +
+  $('tv-pick').textContent = id === null ? pickHint : m ? `branch ${m.id}: length ${fmt(m.length)} ${units}, mean radius ${fmt(m.meanRadius)} ${units}` +
     ` (${fmt(m.minimumRadius)} .. ${fmt(m.maximumRadius)}), tortuosity ${fmt(nanIfNull(m.tortuosity))}` : '';
   selected = id;
   render();
@@ -366,12 +367,15 @@ function selectBranch(id, scroll) {
 const raycaster = new THREE.Raycaster();
 let downAt = null;
 canvas.addEventListener('pointerdown', (e) => { downAt = [e.clientX, e.clientY]; });
-canvas.addEventListener('pointerup', (e) => {
-  if (!downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4) return; // a drag
+function pickAt(clientX, clientY) {
   const r = canvas.getBoundingClientRect();
-  raycaster.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
+  raycaster.setFromCamera(new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1), camera);
   const hit = raycaster.intersectObjects(branchMeshes)[0];
   if (hit) selectBranch(hit.object.userData.branch, true);
+}
+canvas.addEventListener('pointerup', (e) => {
+  if (!downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4) return; // a drag
+  pickAt(e.clientX, e.clientY);
 });
 
 // ---- Draw, then the self-check the browser test reads: one frame with
@@ -402,13 +406,32 @@ function selfCheck() {
   return { buffer: [w, h], matrix: matrix.elements, samples, corner };
 }
 const check = selfCheck();
+
+// A click on the middle of the longest branch (pickAt, as the canvas's
+// pointerup calls it): the branch the ray hits, the table row selected and
+// the tube highlighted, then the selection cleared.
+function pickCheck() {
+  let longest = -1;
+  branches.forEach((ids, b) => { if (ids.length >= 2 && (longest < 0 || ids.length > branches[longest].length)) longest = b; });
+  if (longest < 0) return null;
+  const expected = measurements[longest] ? measurements[longest].id : longest;
+  const middle = point(branches[longest][branches[longest].length >> 1]).project(camera);
+  const r = canvas.getBoundingClientRect();
+  pickAt(r.left + ((middle.x + 1) / 2) * r.width, r.top + ((1 - middle.y) / 2) * r.height);
+  const row = document.querySelector('#tv-branches tbody tr.selected');
+  const lit = branchMeshes.filter((m) => m.material === highlight).map((m) => m.userData.branch);
+  const result = { expected, picked: selected, row: row ? Number(row.dataset.id) : null, highlighted: lit };
+  selectBranch(null, false);
+  return result;
+}
+const pick = pickCheck();
 const test = $('tv-test');
 test.textContent = JSON.stringify({
   state: 'ready',
   branchRows: document.querySelectorAll('#tv-branches tbody tr').length,
   componentRows: document.querySelectorAll('#tv-components tbody tr').length,
   surface: surface.kind, displayCells: surface.displayCells || 0,
-  radiusRange: [rmin, rmax], viridis: VIRIDIS, check, errors: window.tvErrors,
+  radiusRange: [rmin, rmax], viridis: VIRIDIS, check, pick, errors: window.tvErrors,
 });
 $('tv-status').dataset.state = window.tvErrors.length ? 'error' : 'ready';
 if (!window.tvErrors.length) $('tv-status').textContent = '';
