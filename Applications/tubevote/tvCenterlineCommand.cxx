@@ -535,17 +535,6 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   // the paths are taken here, on the main thread, in this order.
   GraphFileMetadata meta = MakeRunMetadata(run, parameters, fs::path(input).filename().string());
   meta.run = MakeRunRecord(runId, input);
-  if (kind == InputKind::Volume)
-  {
-    // Which voxels were the foreground: the report draws their boundary.
-    if (!o.label.empty())
-      meta.textParameters.emplace_back("label", o.label);
-    if (!std::isnan(o.threshold))
-    {
-      meta.numericParameters.emplace_back("threshold", o.threshold);
-      meta.textParameters.emplace_back("inside", o.inside);
-    }
-  }
   // The steps so far (reading and the pipeline's; writing is still running).
   meta.timings = steps.GetTimes();
   RunOutputPaths          paths;

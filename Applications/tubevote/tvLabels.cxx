@@ -194,9 +194,9 @@ RunCenterlineAllLabels(const CenterlineOptions & o)
   extraction.insert(extraction.begin(), { { "labels", static_cast<double>(labels.size()) },
                                           { "labelsWithoutCenterline", static_cast<double>(failed) } });
   meta.extraction = extraction;
-  meta.textParameters.erase(std::remove_if(meta.textParameters.begin(), meta.textParameters.end(),
-                                           [](const auto & p) { return p.first == "label"; }),
-                            meta.textParameters.end());
+  meta.numericParameters.erase(std::remove_if(meta.numericParameters.begin(), meta.numericParameters.end(),
+                                              [](const auto & p) { return p.first == "label"; }),
+                               meta.numericParameters.end());
   meta.textParameters.emplace_back("label", "all");
   for (unsigned int k = 0; k < 3; ++k)
     meta.referenceAxis[k] = referenceAxis[k];

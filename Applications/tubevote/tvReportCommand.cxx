@@ -58,9 +58,9 @@ WritePage(const RunFolder & run, const std::string & path, std::size_t maximumTr
     // foreground (the label or threshold of the run, when it had one).
     VolumeSurfaceOptions volume;
     const auto           parameters = run.graph.value("parameters", nlohmann::json::object());
-    // "all" (--label all): every non-zero voxel, the default.
-    if (parameters.contains("label") && parameters["label"].is_string() && parameters["label"] != "all")
-      volume.label = parameters["label"].get<std::string>();
+    // A number (--label 2); "all" (--label all): every non-zero voxel, the default.
+    if (parameters.contains("label") && parameters["label"].is_number())
+      volume.label = parameters["label"].dump();
     if (parameters.contains("threshold") && parameters["threshold"].is_number())
     {
       volume.threshold = parameters["threshold"].get<double>();

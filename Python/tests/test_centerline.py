@@ -175,6 +175,13 @@ def _compare_with_cli(tubevote_exe, tmp_path, path, cli_args, params):
     np.testing.assert_array_equal(c.vertices, np.array([v["position"] for v in cli_json["vertices"]]))
     assert len(cli_json["edges"]) == len(c.edges)
     for name in FILES:
+        if name == "centerline.json":
+            # The same but for the command line's step timings (each run its own).
+            with open(py_out / name) as f:
+                py_json = json.load(f)
+            cli_json.pop("timings", None)
+            assert cli_json == py_json, name
+            continue
         assert filecmp.cmp(cli_out / name, py_out / name, shallow=False), name
     return c
 

@@ -15,7 +15,8 @@ namespace tubevote
 {
 /** The "parameters" and "extraction" sections of centerline.json for a run
  * of RunPipeline: the parameters in use (resolved defaults from the
- * summary), the options as the command line spells them, and the counts.
+ * summary), the options as the command line spells them (with a volume's
+ * "label", "threshold" and "inside" when set), and the counts.
  * - run, parameters: the result and the parameters of the run;
  * - inputName: the "input" entry (the CLI: the input file's name). */
 GraphFileMetadata

@@ -8,6 +8,7 @@
 #include "tvMapOnGridWriter.h"
 #include "tvThicknessIO.h"
 
+#include <cmath>
 #include <future>
 
 namespace tubevote
@@ -53,6 +54,14 @@ MakeRunMetadata(const PipelineResult & run, const PipelineParameters & parameter
                             parameters.startRule == GraphStartRule::MaximumRadius ? "radius" : "accumulation" },
                           { "cleanup", parameters.cleanup ? "on" : "off" },
                           { "refinement", parameters.refinement ? "on" : "off" } };
+  // A volume's foreground rule (the report draws its boundary).
+  if (!std::isnan(parameters.label))
+    meta.numericParameters.emplace_back("label", parameters.label);
+  if (!std::isnan(parameters.threshold))
+  {
+    meta.numericParameters.emplace_back("threshold", parameters.threshold);
+    meta.textParameters.emplace_back("inside", parameters.insideBelow ? "below" : "above");
+  }
   for (unsigned int k = 0; k < 3; ++k)
     meta.referenceAxis[k] = parameters.referenceAxis[k];
   meta.extraction = {

@@ -37,7 +37,8 @@ struct RunFolder
 
 /** Reads the run folder \a folder. Throws InputError (one line, naming the
  * path) when it is no folder, holds no centerline.json, or the file is no
- * JSON or lacks "vertices", "edges" or "branches". */
+ * JSON, lacks "vertices", "edges" or "branches", or has a vertex without a
+ * position and radius, or an edge or branch with an id out of range. */
 RunFolder
 ReadRunFolder(const std::string & folder);
 

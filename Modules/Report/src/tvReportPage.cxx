@@ -8,7 +8,6 @@
 #include "tvReportAssets.h"
 
 #include <cerrno>
-#include <cstring>
 #include <fstream>
 
 namespace tubevote

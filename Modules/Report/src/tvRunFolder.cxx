@@ -6,10 +6,12 @@
 
 #include "tvInputError.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 namespace tubevote
 {
@@ -25,6 +27,44 @@ IsRecordedInput(const fs::path & path, std::uint64_t bytes)
   if (path.empty() || !fs::is_regular_file(path, error))
     return false;
   return bytes == 0 || fs::file_size(path, error) == bytes;
+}
+/** Vertex ids in [0, n). */
+bool
+AreVertexIds(const nlohmann::json & ids, std::size_t n)
+{
+  return ids.is_array() && std::all_of(ids.begin(), ids.end(), [n](const nlohmann::json & id) {
+           return id.is_number_unsigned() && id.get<std::size_t>() < n;
+         });
+}
+
+/** What the page reads of the graph: a position (three numbers) and a
+ * radius per vertex, edges of two vertex ids, branches of vertex ids. */
+void
+CheckGraph(const nlohmann::json & graph, const std::string & path)
+{
+  const auto & vertices = graph["vertices"];
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+  {
+    const auto & v = vertices[i];
+    const bool   ok = v.is_object() && v.contains("position") && v["position"].is_array() &&
+                    v["position"].size() == 3 &&
+                    std::all_of(v["position"].begin(), v["position"].end(),
+                                [](const nlohmann::json & x) { return x.is_number(); }) &&
+                    v.contains("radius") && v["radius"].is_number();
+    if (!ok)
+      throw InputError(path, "vertex " + std::to_string(i) + " has no position [x, y, z] and radius");
+  }
+  const std::size_t n = vertices.size();
+  for (const auto & e : graph["edges"])
+  {
+    if (!AreVertexIds(e, n) || e.size() != 2)
+      throw InputError(path, "an edge is not two vertex ids below " + std::to_string(n) + ": " + e.dump());
+  }
+  for (const auto & b : graph["branches"])
+  {
+    if (!AreVertexIds(b, n))
+      throw InputError(path, "a branch is not a list of vertex ids below " + std::to_string(n));
+  }
 }
 } // namespace
 
@@ -65,6 +105,7 @@ ReadRunFolder(const std::string & folder, const std::string & jsonPath)
     if (!run.graph.is_object() || !run.graph.contains(key) || !run.graph[key].is_array())
       throw InputError(json.string(), std::string("has no \"") + key + "\" array: not a TubeVote centerline.json");
   }
+  CheckGraph(run.graph, json.string());
 
   // The input: where the run read it, else by its name beside the folder.
   const nlohmann::json record = run.graph.value("run", nlohmann::json::object());
@@ -77,15 +118,14 @@ ReadRunFolder(const std::string & folder, const std::string & jsonPath)
     return run;
   }
   const fs::path parent = fs::absolute(folder, error).parent_path();
-  for (const fs::path & candidate : { fs::path(recorded), parent / name, fs::path(name) })
+  const std::vector<fs::path> candidates = name.empty() ? std::vector<fs::path>{ recorded }
+                                                        : std::vector<fs::path>{ recorded, parent / name, name };
+  for (const fs::path & candidate : candidates)
   {
-    if (!name.empty() || !candidate.filename().empty())
+    if (IsRecordedInput(candidate, bytes))
     {
-      if (IsRecordedInput(candidate, bytes))
-      {
-        run.inputPath = candidate.string();
-        return run;
-      }
+      run.inputPath = candidate.string();
+      return run;
     }
   }
   std::ostringstream note;

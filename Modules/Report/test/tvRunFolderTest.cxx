@@ -77,6 +77,11 @@ TEST(RunFolder, BadFoldersGiveOneLineErrorsNamingThem)
   ExpectInputError((f.path / "run").string(), { "centerline.json", "\"branches\"" });
   Write(f.path / "run" / "centerline.json", "[1, 2]");
   ExpectInputError((f.path / "run").string(), { "\"vertices\"" });
+  Write(f.path / "run" / "centerline.json", R"({"vertices": [{"id": 0, "position": [0, 0]}], "edges": [], "branches": []})");
+  ExpectInputError((f.path / "run").string(), { "vertex 0", "position" });
+  Write(f.path / "run" / "centerline.json",
+        R"({"vertices": [{"id": 0, "position": [0, 0, 0], "radius": 1}], "edges": [[0, 1]], "branches": []})");
+  ExpectInputError((f.path / "run").string(), { "edge", "[0,1]" });
 }
 
 TEST(RunFolder, FindsTheInputWhereTheRunReadIt)
