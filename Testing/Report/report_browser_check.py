@@ -153,6 +153,8 @@ def check_run(page, folder, shot, surface_kind):
                 fail("a click on branch %s picked %s, selected row %s, highlighted %s"
                      % (pick["expected"], pick["picked"], pick["row"], pick["highlighted"]))
             print("pick: a click on branch %d selects its row and highlights it alone" % pick["expected"])
+        if state["scrollY"] != 0:
+            fail("the page scrolled by itself to %s (the screenshot would miss its top)" % state["scrollY"])
         print("tables: %d branch rows, %d component rows; surface: %s (%d shown)"
               % (branches, components, state["surface"], state["displayCells"]))
         screenshot(page, profile, shot, 2300)

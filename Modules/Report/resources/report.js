@@ -367,11 +367,11 @@ function selectBranch(id, scroll) {
 const raycaster = new THREE.Raycaster();
 let downAt = null;
 canvas.addEventListener('pointerdown', (e) => { downAt = [e.clientX, e.clientY]; });
-function pickAt(clientX, clientY) {
+function pickAt(clientX, clientY, scroll = true) {
   const r = canvas.getBoundingClientRect();
   raycaster.setFromCamera(new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1), camera);
   const hit = raycaster.intersectObjects(branchMeshes)[0];
-  if (hit) selectBranch(hit.object.userData.branch, true);
+  if (hit) selectBranch(hit.object.userData.branch, scroll);
 }
 canvas.addEventListener('pointerup', (e) => {
   if (!downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4) return; // a drag
@@ -417,7 +417,7 @@ function pickCheck() {
   const expected = measurements[longest] ? measurements[longest].id : longest;
   const middle = point(branches[longest][branches[longest].length >> 1]).project(camera);
   const r = canvas.getBoundingClientRect();
-  pickAt(r.left + ((middle.x + 1) / 2) * r.width, r.top + ((1 - middle.y) / 2) * r.height);
+  pickAt(r.left + ((middle.x + 1) / 2) * r.width, r.top + ((1 - middle.y) / 2) * r.height, false); // the page stays where it is
   const row = document.querySelector('#tv-branches tbody tr.selected');
   const lit = branchMeshes.filter((m) => m.material === highlight).map((m) => m.userData.branch);
   const result = { expected, picked: selected, row: row ? Number(row.dataset.id) : null, highlighted: lit };
@@ -431,7 +431,7 @@ test.textContent = JSON.stringify({
   branchRows: document.querySelectorAll('#tv-branches tbody tr').length,
   componentRows: document.querySelectorAll('#tv-components tbody tr').length,
   surface: surface.kind, displayCells: surface.displayCells || 0,
-  radiusRange: [rmin, rmax], viridis: VIRIDIS, check, pick, errors: window.tvErrors,
+  radiusRange: [rmin, rmax], viridis: VIRIDIS, check, pick, scrollY: window.scrollY, errors: window.tvErrors,
 });
 $('tv-status').dataset.state = window.tvErrors.length ? 'error' : 'ready';
 if (!window.tvErrors.length) $('tv-status').textContent = '';
