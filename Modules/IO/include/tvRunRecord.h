@@ -22,7 +22,9 @@ namespace tubevote
  * - id: MakeRunId(); empty: no "run" section is written;
  * - version: TubeVote's version (TUBEVOTE_VERSION_STRING);
  * - inputName, inputBytes, inputCRC32: the input file and its zlib CRC-32
- *   (8 hex digits), empty for an input that is no file (Python arrays).
+ *   (8 hex digits), empty for an input that is no file (Python arrays);
+ * - inputPath: the input's absolute path when the run read it (where
+ *   `tubevote report` looks for the surface), empty as inputName.
  * \sa MakeRunRecord, OutputTransaction
  * \ingroup TubeVoteIO */
 struct RunRecord
@@ -32,6 +34,7 @@ struct RunRecord
   std::string   inputName;
   std::uint64_t inputBytes{ 0 };
   std::string   inputCRC32;
+  std::string   inputPath; // last: the aggregate initialisations of the five above stay valid
 };
 
 /** A new run id, "<UTC time>-<pid>-<16 random hex digits>", e.g.
