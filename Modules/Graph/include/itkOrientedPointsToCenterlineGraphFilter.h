@@ -14,6 +14,7 @@
 #include "itkCenterlineGraphJunctionPlacementFilter.h"
 #include "itkCenterlineGraphRayRefinementFilter.h"
 #include "itkCenterlineGraphSheetPruningFilter.h"
+#include "itkCenterlineGraphSpurPruningFilter.h"
 #include "itkCenterlineGraphSurfaceBridgingFilter.h"
 #include "itkCenterlineGraphSurfaceCenteringFilter.h"
 #include "itkConfidenceToCenterlineGraphFilter.h"
@@ -43,7 +44,9 @@ namespace itk
  * surface surrounds moved to the centre of their largest inscribed circle)
  * ->
  * CenterlineGraphJunctionPlacementFilter (up to 4 junction radii with a
- * mask, 0.5 without). The steps in brackets run only when a foreground
+ * mask, 0.5 without) -> [CenterlineGraphSpurPruningFilter again, with the
+ * clean-up's SpurLengthFactor: the end extension and the junction placement
+ * can leave a fork at a junction short enough to be a spur]. The steps in brackets run only when a foreground
  * mask is set (SetForegroundMask: the segmented volume the points came
  * from, or the inside of a closed surface), so that components the mask
  * connects are joined inside it, free ends reach the end of their tube,
@@ -192,6 +195,12 @@ public:
   {
     return m_JunctionPlacementFilter;
   }
+  /** The spur pruning after the junction placement (with a mask). */
+  CenterlineGraphSpurPruningFilter *
+  GetFinalSpurPruningFilter()
+  {
+    return m_FinalSpurPruningFilter;
+  }
   SheetPruningFilterType *
   GetSheetPruningFilter()
   {
@@ -278,6 +287,7 @@ private:
   typename BranchRecoveryFilterType::Pointer m_BranchRecoveryFilter{ BranchRecoveryFilterType::New() };
   typename ForegroundCenteringFilterType::Pointer m_ForegroundCenteringFilter{ ForegroundCenteringFilterType::New() };
   typename JunctionPlacementFilterType::Pointer m_JunctionPlacementFilter{ JunctionPlacementFilterType::New() };
+  CenterlineGraphSpurPruningFilter::Pointer     m_FinalSpurPruningFilter{ CenterlineGraphSpurPruningFilter::New() };
   typename RefinementFilterType::Pointer   m_RefinementFilter{ RefinementFilterType::New() };
   bool                                     m_Cleanup{ true };
   bool                                     m_SurfaceCentering{ false };

@@ -83,6 +83,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GetMTime() const
   t = std::max(t, m_BranchRecoveryFilter->GetMTime());
   t = std::max(t, m_ForegroundCenteringFilter->GetMTime());
   t = std::max(t, m_JunctionPlacementFilter->GetMTime());
+  t = std::max(t, m_FinalSpurPruningFilter->GetMTime());
   t = std::max(t, m_RefinementFilter->GetMTime());
   return t;
 }
@@ -211,6 +212,19 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     m_JunctionPlacementFilter->SetInput(extracted);
     m_JunctionPlacementFilter->Update();
     extracted = m_JunctionPlacementFilter->GetOutput();
+  }
+  if (m_Cleanup && this->GetForegroundMask() != nullptr)
+  {
+    // The tips extended to the mask's end and the junctions moved onto the
+    // axes can leave a fork at a junction as short as a spur (a 12.6 mm arm
+    // at a 6.9 mm junction of the VMTK aorta level set): pruned by the
+    // clean-up's rule once more.
+    const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
+    m_FinalSpurPruningFilter->SetSpurLengthFactor(m_CleanupFilter->GetSpurLengthFactor());
+    m_FinalSpurPruningFilter->SetMinimumSpurLength(3.0 * *std::max_element(spacing.Begin(), spacing.End()));
+    m_FinalSpurPruningFilter->SetInput(extracted);
+    m_FinalSpurPruningFilter->Update();
+    extracted = m_FinalSpurPruningFilter->GetOutput();
   }
   if (m_Cleanup && m_SurfaceCentering && !this->GetForegroundMask())
   {
