@@ -185,6 +185,46 @@ LocateMetaImageData(const std::string & path)
   return where;
 }
 
+} // namespace
+
+void
+CheckMetaImageHeaderText(const std::string & path)
+{
+  const std::string extension = Lower(fs::path(path).extension().string());
+  if (extension != ".mha" && extension != ".mhd")
+  {
+    return;
+  }
+  const std::string head = ReadHead(path);
+  std::size_t       position = 0;
+  while (position < head.size())
+  {
+    // MetaIO's key: after leading blanks, up to '=', ':' or the line's end.
+    const std::string line = NextLine(head, position);
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos)
+    {
+      continue;
+    }
+    const std::size_t end = line.find_first_of("=:\r", first);
+    const std::size_t length = (end == std::string::npos ? line.size() : end) - first;
+    if (length >= 255)
+    {
+      throw InputError(path, "a MetaImage header line has a " + std::to_string(length) +
+                               "-character key (at most 254): the header is damaged");
+    }
+    if (Lower(Trim(line.substr(first, length))) == "elementdatafile")
+    {
+      return;
+    }
+  }
+  throw InputError(path, "no ElementDataFile line ends the MetaImage header" +
+                           std::string(head.size() >= (1u << 20) ? " within its first MiB" : "") +
+                           ": the header is damaged or not a MetaImage");
+}
+
+namespace
+{
 /** NRRD: "field: value" lines up to the first empty line (attached data
  * starts after it) or the end of a .nhdr. */
 DataLocation

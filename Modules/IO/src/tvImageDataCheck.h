@@ -31,6 +31,15 @@ CheckImageGeometry(const std::string & path, const itk::ImageIOBase & io);
  * patterns), text and bzip2 encodings are left to their ITK reader. */
 void
 CheckImageData(const std::string & path, const itk::ImageIOBase & io);
+/** For a MetaImage file (.mha, .mhd), before MetaIO reads it: throws
+ * InputError when a header line's key (the text before '=' or ':') is 255
+ * characters or longer, which ITK 5.2's MetaIO copies into a 255-byte field
+ * unchecked (a buffer overflow found by tvFuzzVolumeReader), or when no
+ * ElementDataFile line ends the header within its first MiB. Other files:
+ * nothing. */
+void
+CheckMetaImageHeaderText(const std::string & path);
+
 /** For a file that ITK cannot read (no ImageIO, or a header it refuses):
  * throws InputError with the cause when it can be named, a cut or damaged
  * gzip stream, a MetaImage number field holding nan, inf or no number,

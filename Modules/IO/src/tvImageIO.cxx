@@ -18,6 +18,7 @@ itk::ImageIOBase::Pointer
 ReadImageHeader(const std::string & path)
 {
   detail::CheckReadableFile(path);
+  detail::CheckMetaImageHeaderText(path);
   itk::ImageIOBase::Pointer io;
   {
     detail::LibraryMessageCapture capture;
