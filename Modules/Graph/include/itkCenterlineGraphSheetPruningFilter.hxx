@@ -169,9 +169,6 @@ CenterlineGraphSheetPruningFilter<TPointSet>::GenerateData()
     return;
   }
 
-  const std::vector<double> spread = this->ComputeVoteSpread(*output);
-  this->UpdateProgress(0.5f);
-
   const auto & vertices = output->GetVertices();
   double       largestRadius = 0.0;
   for (const auto & vertex : vertices)
@@ -190,39 +187,67 @@ CenterlineGraphSheetPruningFilter<TPointSet>::GenerateData()
   TubeVoteDetail::FlatPointKdTree       tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
   const auto adjacency = output->GetAdjacency();
-
-  // Each vertex decides from the input graph alone (one slot each).
-  std::vector<unsigned char> remove(numberOfVertices, 0);
-  std::vector<double>        tubeRadius(numberOfVertices, 0.0); // r_u of the tube v lies in
-  const double               searchRadius = m_TubeScale * largestRadius + m_GridStep;
-  MultiThreaderBase *        threader = this->GetMultiThreader();
+  const double searchRadius = m_TubeScale * largestRadius + m_GridStep;
+  MultiThreaderBase * threader = this->GetMultiThreader();
   threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+
+  // u holds v in its tube: thicker, near enough, and farther along the graph.
+  const auto insideTube = [&](std::size_t v, std::size_t u, double d) {
+    const double ru = vertices[u].Radius;
+    return u != v && ru > vertices[v].Radius && d <= m_TubeScale * ru + m_GridStep &&
+           IsFartherAlongGraph(*output, adjacency, v, u, m_PathRatio * (d + ru));
+  };
+  const auto neighbours = [&](std::size_t v) {
+    std::vector<std::pair<std::size_t, double>> matches;
+    const nanoflann::SearchParams               params(32, 0.0F, false);
+    tree.radiusSearch(&coordinates[3 * v], searchRadius * searchRadius, matches, params);
+    TubeVoteDetail::SortByIndex(matches);
+    return matches;
+  };
+  // The geometry alone first: a graph with no vertex inside another's tube
+  // has no sheet, and needs no vote spread (the rays' assignment to the
+  // vertices is most of this filter's time on a graph without sheets).
+  std::vector<unsigned char> inside(numberOfVertices, 0);
   threader->ParallelizeArray(
     0,
     numberOfVertices,
     [&](SizeValueType v) {
-      if (!(spread[v] >= 0.0) || spread[v] >= m_MinimumVoteSpread)
+      for (const auto & m : neighbours(v))
+      {
+        if (insideTube(v, m.first, std::sqrt(m.second)))
+        {
+          inside[v] = 1;
+          return;
+        }
+      }
+    },
+    nullptr);
+  if (std::find(inside.begin(), inside.end(), 1) == inside.end())
+  {
+    this->UpdateProgress(1.0f);
+    return;
+  }
+  const std::vector<double> spread = this->ComputeVoteSpread(*output);
+  this->UpdateProgress(0.5f);
+
+  // Each vertex decides from the input graph alone (one slot each).
+  std::vector<unsigned char> remove(numberOfVertices, 0);
+  std::vector<double>        tubeRadius(numberOfVertices, 0.0); // r_u of the tube v lies in
+  threader->ParallelizeArray(
+    0,
+    numberOfVertices,
+    [&](SizeValueType v) {
+      if (!inside[v] || !(spread[v] >= 0.0) || spread[v] >= m_MinimumVoteSpread)
       {
         return;
       }
-      std::vector<std::pair<std::size_t, double>> matches;
-      const nanoflann::SearchParams               params(32, 0.0F, false);
-      tree.radiusSearch(&coordinates[3 * v], searchRadius * searchRadius, matches, params);
-      TubeVoteDetail::SortByIndex(matches);
-      for (const auto & m : matches)
+      for (const auto & m : neighbours(v))
       {
         const std::size_t u = m.first;
-        const double      d = std::sqrt(m.second);
-        const double      ru = vertices[u].Radius;
-        if (u == v || !(ru > vertices[v].Radius) || !(spread[u] >= m_MinimumVoteSpread) ||
-            d > m_TubeScale * ru + m_GridStep)
-        {
-          continue;
-        }
-        if (IsFartherAlongGraph(*output, adjacency, v, u, m_PathRatio * (d + ru)))
+        if (spread[u] >= m_MinimumVoteSpread && insideTube(v, u, std::sqrt(m.second)))
         {
           remove[v] = 1;
-          tubeRadius[v] = ru;
+          tubeRadius[v] = vertices[u].Radius;
           return;
         }
       }
