@@ -14,9 +14,6 @@ TUBEVOTE_PACKAGES=(
   pybind11-dev python3-dev python3-pybind11 python3-numpy python3-pytest
   # Examples/Python plots with matplotlib.
   python3-matplotlib
-  # The HTML report (Modules/Report) inlines three.js, fetched from the npm
-  # registry at configure time (CMake/TubeVoteThreeJS.cmake).
-  npm
 )
 # Only the tests need these (test.sh installs them): Chromium loads the
 # HTML reports headless (Testing/Report).
@@ -55,7 +52,15 @@ tubevote_install() {
 }
 
 tubevote_setup() {
-  tubevote_install "${TUBEVOTE_PACKAGES[@]}"
+  tubevote_install "${TUBEVOTE_PACKAGES[@]}" || return 1
+  # The HTML report (Modules/Report) inlines three.js, fetched from the npm
+  # registry at configure time (CMake/TubeVoteThreeJS.cmake). Any npm will
+  # do: a Node.js from elsewhere (e.g. NodeSource's, which bundles npm)
+  # conflicts with Debian's npm package, so the command is checked, not the
+  # package.
+  if ! command -v npm >/dev/null 2>&1; then
+    tubevote_install npm
+  fi
 }
 
 # Configure and build into $1 (default: build/) with extra CMake arguments.
