@@ -10,6 +10,7 @@
 // and at most 1.5 x the peak. A budget below the estimate is refused before
 // the vote allocates its maps.
 
+#include "tvAddressSanitizer.h"
 #include "tvMemoryBudget.h"
 #include "tvPipeline.h"
 #include "tvUsageError.h"
@@ -141,6 +142,11 @@ DenseInput()
 void
 ExpectEstimateBoundsThePeak(const char * name, const std::function<PipelineInput()> & makeInput)
 {
+#ifdef TUBEVOTE_ASAN
+  // The estimate is of the program; under ASan the peak is the sanitizer's
+  // (121.5 MB against an estimate of 89.7 MB on the dense mask).
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine inflate the peak; the Release build measures it";
+#endif
   const Measured m = MeasureInChild(makeInput, 0.0);
   ASSERT_EQ(m.refused, 0);
   std::printf("%s: estimate %.1f MB, peak %.1f MB, ratio %.3f\n", name, m.estimate / 1048576.0, m.peak / 1048576.0,

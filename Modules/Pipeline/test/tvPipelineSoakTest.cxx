@@ -7,6 +7,7 @@
  *  resident set (/proc/self/statm) after 50 warm-up runs and after 1,000
  *  may differ by at most 5 %, and every run gives the first run's graph.
  *=========================================================================*/
+#include "tvAddressSanitizer.h"
 #include "tvPipeline.h"
 
 #include "tvTriangleMesh.h"
@@ -34,19 +35,9 @@ ResidentBytes()
 }
 } // namespace
 
-// AddressSanitizer keeps freed blocks in its quarantine (256 MB by default)
-// and never returns them, so the resident set grows until the quarantine is
-// full whatever the program does: 126 -> 443 MB over these runs. There the
-// sanitizer's own leak check (LSan, at exit) is the test; this one measures
-// the Release build.
-#if defined(__SANITIZE_ADDRESS__)
-#  define TUBEVOTE_ASAN 1
-#elif defined(__has_feature)
-#  if __has_feature(address_sanitizer)
-#    define TUBEVOTE_ASAN 1
-#  endif
-#endif
-
+// AddressSanitizer keeps freed blocks in its quarantine and never returns
+// them, so the resident set grows until the quarantine is full whatever the
+// program does: 126 -> 443 MB over these runs (tvAddressSanitizer.h).
 TEST(PipelineSoak, ThousandRunsHoldResidentMemoryFlat)
 {
 #ifdef TUBEVOTE_ASAN
