@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -213,7 +214,21 @@ CheckMetaImageHeaderText(const std::string & path)
       throw InputError(path, "a MetaImage header line has a " + std::to_string(length) +
                                "-character key (at most 254): the header is damaged");
     }
-    if (Lower(Trim(line.substr(first, length))) == "elementdatafile")
+    const std::string key = Lower(Trim(line.substr(first, length)));
+    if (key == "ndims" && end != std::string::npos)
+    {
+      // MetaIO loops without end on a negative NDims (fuzzing finding 5),
+      // and ITK images have at most 10 dimensions here anyway.
+      const std::string value = Trim(line.substr(end + 1));
+      char *            stop = nullptr;
+      const double      dims = std::strtod(value.c_str(), &stop);
+      if (stop == value.c_str() || !(dims >= 1.0 && dims < 11.0))
+      {
+        throw InputError(path, "the MetaImage header gives NDims = " + value.substr(0, 40) +
+                                 " (a whole number from 1 to 10 is needed): the header is damaged");
+      }
+    }
+    if (key == "elementdatafile")
     {
       return;
     }

@@ -115,3 +115,39 @@ TEST(FuzzRegression, VolumeCorpusReadsOrThrowsInputError)
   EXPECT_GE(inputs, 25u);
   EXPECT_GE(read, 1u); // the corpus holds readable volumes too
 }
+
+TEST(FuzzRegression, MetaImageNDimsOutsideOneToTenIsRefusedInOneLine)
+{
+  // Finding 5: MetaIO loops without end on "NDims =-3".
+  TempDir dir;
+  for (const char * dims : { "-3", "0", "11", "x", "1e9" })
+  {
+    const std::string path = dir / "bad.mha";
+    {
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      out << "ObjectType = Image\nNDims =" << dims
+          << "\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"
+          << std::string(8, '\1');
+    }
+    try
+    {
+      tubevote::ReadImageHeader(path);
+      ADD_FAILURE() << "NDims = " << dims << " was accepted";
+    }
+    catch (const tubevote::InputError & e)
+    {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("NDims = " + std::string(dims)), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+  // A valid header still reads.
+  const std::string good = dir / "good.mha";
+  {
+    std::ofstream out(good, std::ios::binary | std::ios::trunc);
+    out << "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"
+        << std::string(8, '\1');
+  }
+  const auto image = tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(good);
+  EXPECT_EQ(image->GetLargestPossibleRegion().GetNumberOfPixels(), 8u);
+}
