@@ -9,9 +9,9 @@
 // method) to float rounding; it does not depend on the number of threads.
 
 #include "tvMaximumRadiusEstimate.h"
+#include "tvPredicateMask.h"
 
 #include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIteratorWithIndex.h"
 #include "itkMultiThreaderBase.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 
@@ -26,26 +26,12 @@ namespace
 using MaskType = itk::Image<uint8_t, 3>;
 using Point = itk::Point<double, 3>;
 
-/** A mask of `size` voxels at `spacing`, 1 where inside(p) (physical point),
- * with one voxel of background around (as MakeForegroundMask pads it). */
+/** A mask of `size` voxels at `spacing`, 1 where inside(p), one voxel of
+ * background around. */
 MaskType::Pointer
 MakeMask(const itk::Size<3> & size, const MaskType::SpacingType & spacing, const std::function<bool(const Point &)> & inside)
 {
-  auto mask = MaskType::New();
-  mask->SetRegions(size);
-  mask->SetSpacing(spacing);
-  mask->Allocate(true);
-  for (itk::ImageRegionIteratorWithIndex<MaskType> it(mask, mask->GetBufferedRegion()); !it.IsAtEnd(); ++it)
-  {
-    const auto & idx = it.GetIndex();
-    bool         border = false;
-    for (int k = 0; k < 3; ++k)
-      border = border || idx[k] == 0 || idx[k] + 1 == static_cast<itk::IndexValueType>(size[k]);
-    Point p;
-    mask->TransformIndexToPhysicalPoint(idx, p);
-    it.Set(!border && inside(p) ? 1 : 0);
-  }
-  return mask;
+  return tubevote::testing::MakePredicateMask(size, spacing, inside);
 }
 
 /** The former estimate: the largest value of the signed Maurer distance map. */
