@@ -112,6 +112,19 @@ public:
   itkSetMacro(MaximumNumberOfBytes, double);
   itkGetConstMacro(MaximumNumberOfBytes, double);
 
+  /** Whether GenerateData maps the output on huge pages (2 MiB): when the
+   * rays' voxels, estimated as points x sides x (d_acc / smallest spacing +
+   * 1), reach 1/8 of the grid's voxels; else 4 KiB pages. The memory model
+   * (tubevote::TouchedMapBytes) applies the same rule. */
+  static bool
+  MapsHugePages(double numberOfPoints, bool bidirectional, double accumulationDistance, double minimumSpacing,
+                double gridVoxels)
+  {
+    const double rayVoxels =
+      numberOfPoints * (bidirectional ? 2.0 : 1.0) * (accumulationDistance / minimumSpacing + 1.0);
+    return 8.0 * rayVoxels >= gridVoxels;
+  }
+
   /** Points skipped because their normal is zero (after Update()). */
   itkGetConstMacro(NumberOfSkippedPoints, SizeValueType);
   /** Voxels visited by all rays together (after Update()). */

@@ -201,9 +201,10 @@ NormalAccumulationImageFilter<TInputPointSet, TOutputImage>::GenerateData()
   {
     minimumSpacing = std::min(minimumSpacing, static_cast<double>(output->GetSpacing()[k]));
   }
-  const double rayVoxels = static_cast<double>(input->GetNumberOfPoints()) * (m_Bidirectional ? 2.0 : 1.0) *
-                           (this->GetEffectiveAccumulationDistance() / minimumSpacing + 1.0);
-  AllocateLazyZero(output, 8.0 * rayVoxels >= static_cast<double>(output->GetLargestPossibleRegion().GetNumberOfPixels()));
+  AllocateLazyZero(output,
+                   MapsHugePages(static_cast<double>(input->GetNumberOfPoints()), m_Bidirectional,
+                                 this->GetEffectiveAccumulationDistance(), minimumSpacing,
+                                 static_cast<double>(output->GetLargestPossibleRegion().GetNumberOfPixels())));
   OutputPixelType * buffer = output->GetBufferPointer();
 
   const NormalRayGeometry<ImageDimension> geometry(output, this->GetEffectiveAccumulationDistance());

@@ -23,6 +23,12 @@ namespace tubevote
  * \ingroup TubeVotePipeline
  */
 
+/** The largest virtual size of one map, bytes: 1 TiB, 2^38 voxels of 4 B.
+ * The maps are lazily mapped, so the budget is checked against what the
+ * rays will touch (TouchedMapBytes); this caps the address space the four
+ * maps take and the estimate's page bitmap (1/32768 of it). */
+constexpr double MaximumMapBytes = 1099511627776.0;
+
 /** Default memory budget: 3/4 of the physical memory, bytes (8 GiB when the
  * system does not say). */
 double
@@ -45,14 +51,18 @@ BallVoxels(const double spacing[3], double distance);
  * the rays will touch them: the accumulation (uint32) on every page a ray
  * crosses (DigitalRayTraversal from each point along its normal for
  * `accumulationDistance` mm, both ways when `bidirectional`; 2 MiB pages
- * when NormalAccumulationImageFilter maps huge pages, 8 x the ray voxels
- * >= the grid, else 4 KiB), and the votes, confidence and radius (4 B, 4 KiB
- * pages) on the pages that hold a ray's maximum: at most one page per point,
- * and only pages that a ray crosses. `grid` is the accumulation grid
- * (geometry only, never allocated). Exact for the accumulation, an upper
- * bound for the other three; a sparse input on a fine grid costs the pages
- * its rays cross, a dense one up to the whole grid. Parallel; the count does
- * not depend on the split. */
+ * when NormalAccumulationImageFilter maps huge pages (its MapsHugePages),
+ * else 4 KiB), and the votes, confidence and radius (4 B, 4 KiB pages) on
+ * the pages that hold a ray's maximum: at most one page per point, and only
+ * pages that a ray crosses. `grid` is the accumulation grid
+ * (geometry only, never allocated). Exact for the accumulation. Exact for
+ * the other three too when finding the maxima without the accumulation
+ * takes less scratch than the accumulation itself (16 B per ray voxel,
+ * freed before the return; a second walk of the rays), else the bound
+ * above. With `bidirectional` (the orientation vote, which makes no other
+ * map) the accumulation only. A sparse input on a fine grid costs the pages
+ * its rays cross, a dense one up to the whole grid. Parallel; the count
+ * does not depend on the split. */
 double
 TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
                 bool bidirectional);

@@ -19,6 +19,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
 
 namespace tubevote
 {
@@ -64,12 +67,49 @@ private:
   itk::ThreadIdType       m_Maximum{ 0 };
 };
 
-/** Memory check of meshes and clouds: the accumulation grid of the points'
- * box (as NormalAccumulationImageFilter derives it) and the graph crop. */
-double
-CheckPointsMemory(const PointSet * points, double rmax, double h, double dilation, double budget)
+/** Meshes and clouds: the accumulation grid that NormalAccumulationImageFilter
+ * derives from the points (its output information; nothing is allocated)
+ * and the ray length. */
+itk::ImageBase<3>::Pointer
+DerivedVoteGrid(const PointSet * points, double rmax, double h, double & accumulationDistance)
 {
-  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  auto accumulation = itk::NormalAccumulationImageFilter<PointSet>::New();
+  accumulation->SetInput(points);
+  accumulation->SetMaximumRadius(rmax);
+  itk::NormalAccumulationImageFilter<PointSet>::SpacingType spacing;
+  spacing.Fill(h);
+  accumulation->SetSpacing(spacing);
+  accumulation->SetMaximumNumberOfBytes(std::numeric_limits<double>::infinity()); // checked here
+  accumulation->UpdateOutputInformation();
+  accumulationDistance = accumulation->GetEffectiveAccumulationDistance();
+  const auto size = accumulation->GetOutput()->GetLargestPossibleRegion().GetSize();
+  const double bytes = 4.0 * static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]);
+  if (size[0] == 0 || size[1] == 0 || size[2] == 0 || !(bytes <= MaximumMapBytes))
+  {
+    std::ostringstream s;
+    s << std::setprecision(4) << "not enough memory: the vote's grid at " << h << " mm would be";
+    for (int k = 0; k < 3; ++k)
+      s << (k ? " x " : " ") << (size[k] > 0 ? std::to_string(size[k]) : std::string("1e15+"));
+    s << " voxels, over the memory budget and the 2^38 voxels a map can address: use a coarser --grid-step or a "
+         "smaller --rmax";
+    throw UsageError(s.str());
+  }
+  auto grid = itk::ImageBase<3>::New();
+  grid->CopyInformation(accumulation->GetOutput());
+  grid->SetRegions(accumulation->GetOutput()->GetLargestPossibleRegion());
+  return grid;
+}
+
+/** Memory check of meshes and clouds on the grid their vote derives: the
+ * maps as the rays will touch them (TouchedMapBytes) and the graph crop.
+ * `bidirectional`: the orientation vote's check (its accumulation only). */
+double
+CheckPointsMemory(const PointSet * points, double rmax, double h, double dilation, double budget, bool bidirectional)
+{
+  double     dacc = 0.0;
+  const auto voteGrid = DerivedVoteGrid(points, rmax, h, dacc);
+  const auto size = voteGrid->GetLargestPossibleRegion().GetSize();
+  double     lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
   {
     for (int k = 0; k < 3; ++k)
@@ -81,11 +121,13 @@ CheckPointsMemory(const PointSet * points, double rmax, double h, double dilatio
   double grid[3], crop[3];
   for (int k = 0; k < 3; ++k)
   {
-    grid[k] = std::ceil((hi[k] - lo[k] + 2.0 * (1.2 * rmax + h)) / h) + 1.0;
+    grid[k] = static_cast<double>(size[k]);
     crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilation + h)) / h) + 1.0;
   }
   const double spacing[3] = { h, h, h };
-  return CheckMemoryBudget(grid, crop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(), 0.0, budget, h);
+  const double mapBytes = TouchedMapBytes(points, *voteGrid, dacc, bidirectional);
+  return CheckMemoryBudget(grid, crop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(), 0.0, budget, h,
+                           mapBytes);
 }
 
 /** Volumes: the accumulation on the image's own grid, cropped to the points
@@ -149,8 +191,7 @@ SetVolumeGrid(VoteFilter::AccumulationFilterType * accumulation, const VolumeIma
 
 /** Automatic orientation: bidirectional accumulation, then the vote. */
 PointSet::Pointer
-VoteOrientation(const PointSet * points, const OrientedInput & in, double rmax, double h, double budget,
-                PipelineSteps & steps)
+VoteOrientation(const PointSet * points, const OrientedInput & in, double rmax, double h, PipelineSteps & steps)
 {
   using Accumulation = itk::NormalAccumulationImageFilter<PointSet>;
   auto both = Accumulation::New();
@@ -160,7 +201,7 @@ VoteOrientation(const PointSet * points, const OrientedInput & in, double rmax, 
   spacing.Fill(h);
   both->SetSpacing(spacing);
   both->SetBidirectional(true);
-  both->SetMaximumNumberOfBytes(budget / 4.0);
+  both->SetMaximumNumberOfBytes(MaximumMapBytes); // the budget: CheckPointsMemory, before
   steps.Watch(both, "orientation rays");
   auto vote = itk::NormalOrientationVoteFilter<PointSet>::New();
   vote->SetInput(points);
@@ -370,17 +411,18 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
                      " mm (over 10000 voxels): check the units");
   }
   const double dilationDistance = p.dilation > 0.0 ? p.dilation : 2.0 * h;
-  double       estimatedPeak = 0.0;
   if (kind != PipelineInputKind::Volume)
   {
-    estimatedPeak = CheckPointsMemory(in.points, rmax, h, dilationDistance, budget);
+    double dacc = 0.0;
+    DerivedVoteGrid(in.points, rmax, h, dacc); // the grid's size, before any work
   }
 
   // Orientation, then smoothing (meshes and clouds with given normals).
   PointSet::Pointer points = in.points;
   if (!in.oriented)
   {
-    points = VoteOrientation(points, in, rmax, h, budget, steps);
+    CheckPointsMemory(points, rmax, h, dilationDistance, budget, true);
+    points = VoteOrientation(points, in, rmax, h, steps);
   }
   // Default radius: 2 grid steps, but at least r_max / 10. On a fine mesh of
   // a noisy scan (sectionS0.1: 0.21 mm edges, r_max 8 mm) 2 edges are too
@@ -401,6 +443,12 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
     points->DisconnectPipeline();
   }
   steps.ThrowIfAborted();
+  // The memory check of meshes and clouds, with the normals that will vote.
+  double estimatedPeak = 0.0;
+  if (kind != PipelineInputKind::Volume)
+  {
+    estimatedPeak = CheckPointsMemory(points, rmax, h, dilationDistance, budget, false);
+  }
   if (kind == PipelineInputKind::Mesh && p.cleanup)
   {
     // A closed surface bounds an inside, which then plays the segmentation's
@@ -417,7 +465,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   vote->SetInput(points);
   vote->SetMaximumRadius(rmax);
   auto * accumulation = vote->GetAccumulationFilter();
-  accumulation->SetMaximumNumberOfBytes(budget / 4.0);
+  accumulation->SetMaximumNumberOfBytes(MaximumMapBytes); // the budget: the checks above and below
   if (kind == PipelineInputKind::Volume)
   {
     estimatedPeak =

@@ -8,14 +8,21 @@
 // their box), RunPipeline runs in a child process that reports the estimate
 // and its own peak resident size (VmHWM); the estimate is at least the peak
 // and at most 1.5 x the peak. A budget below the estimate is refused before
-// the vote allocates its maps.
+// the vote allocates its maps. The same on a sparse closed mesh, whose vote
+// derives its own grid. The estimate's page counts equal the pages the vote
+// touches.
 
 #include "tvAddressSanitizer.h"
 #include "tvMemoryBudget.h"
+#include "tvPredicateMask.h"
 #include "tvPipeline.h"
+#include "tvTriangleMesh.h"
+#include "tvTubeTree.h"
 #include "tvUsageError.h"
 
-#include "itkImageRegionIteratorWithIndex.h"
+#include "itkAccumulationConfidenceImageFilter.h"
+#include "itkMultiThreaderBase.h"
+#include "itkNormalAccumulationImageFilter.h"
 
 #include <gtest/gtest.h>
 
@@ -25,6 +32,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <set>
 
 namespace
 {
@@ -36,23 +44,9 @@ using Point = itk::Point<double, 3>;
 PipelineInput
 MakeMaskInput(const itk::Size<3> & size, const std::function<bool(const Point &)> & inside)
 {
-  auto mask = ForegroundMaskImageType::New();
-  mask->SetRegions(size);
   ForegroundMaskImageType::SpacingType spacing;
   spacing.Fill(0.5);
-  mask->SetSpacing(spacing);
-  mask->Allocate(true);
-  for (itk::ImageRegionIteratorWithIndex<ForegroundMaskImageType> it(mask, mask->GetBufferedRegion()); !it.IsAtEnd();
-       ++it)
-  {
-    const auto & idx = it.GetIndex();
-    bool         border = false;
-    for (int k = 0; k < 3; ++k)
-      border = border || idx[k] == 0 || idx[k] + 1 == static_cast<itk::IndexValueType>(size[k]);
-    Point p;
-    mask->TransformIndexToPhysicalPoint(idx, p);
-    it.Set(!border && inside(p) ? 1 : 0);
-  }
+  const auto mask = tubevote::testing::MakePredicateMask(size, spacing, inside);
   PipelineInput input;
   input.kind = PipelineInputKind::Volume;
   input.name = "mask";
@@ -90,6 +84,11 @@ MeasureInChild(const std::function<PipelineInput()> & makeInput, double budget)
       PipelineParameters  p;
       p.keepMaps = false;
       p.memoryBudget = budget;
+      if (input.kind == PipelineInputKind::Mesh)
+      {
+        p.rmax = 2.5;
+        p.gridStep = 0.2;
+      }
       const PipelineResult result = RunPipeline(input, p);
       m.estimate = result.summary.estimatedPeakBytes;
     }
@@ -138,6 +137,20 @@ DenseInput()
   });
 }
 
+/** A tube of radius 2 mm and 120 mm along the diagonal of its box, as a
+ * closed mesh (edges 0.5 mm), voted on a 0.2 mm grid of 350^3 voxels: the
+ * full maps would be 0.7 GB, the rays cross under 2 % of their pages. */
+PipelineInput
+SparseMeshInput()
+{
+  using namespace tubevote::testing;
+  const double      d = 1.0 / std::sqrt(3.0);
+  MeshOptions       options;
+  options.EdgeLength = 0.5;
+  return MakeMeshInput(ToITKMesh(MakeTubeMesh(TubeTree::MakeCylinder(120.0, 2.0, TubeTree::MakeVector(d, d, d)), options)),
+                       "tube.off");
+}
+
 /** The estimate of a run against its measured peak: at least, and within 1.5 x. */
 void
 ExpectEstimateBoundsThePeak(const char * name, const std::function<PipelineInput()> & makeInput)
@@ -163,6 +176,111 @@ TEST(MemoryBudget, EstimateBoundsThePeakOfASparseMask)
 TEST(MemoryBudget, EstimateBoundsThePeakOfADenseMask)
 {
   ExpectEstimateBoundsThePeak("dense", DenseInput); // measured: 1.37-1.38
+}
+
+TEST(MemoryBudget, EstimateBoundsThePeakOfASparseMesh)
+{
+  ExpectEstimateBoundsThePeak("sparse mesh", SparseMeshInput);
+}
+
+/** Points on a helix of radius 3 mm about a tilted axis, normals towards
+ * the axis: rays on a 0.5 mm grid of 120 x 110 x 140 voxels. */
+itk::OrientedPointSet3::Pointer
+HelixPoints(std::size_t n)
+{
+  auto points = itk::OrientedPointSet3::New();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double t = 0.37 * static_cast<double>(i);
+    const double z = 5.0 + 50.0 * static_cast<double>(i) / static_cast<double>(n);
+    const double cx = 30.0 + 0.2 * z, cy = 27.0 - 0.1 * z;
+    itk::OrientedPointSet3::PointType             p;
+    itk::OrientedPointSet3::PixelType             normal;
+    p[0] = static_cast<float>(cx + 3.0 * std::cos(t));
+    p[1] = static_cast<float>(cy + 3.0 * std::sin(t));
+    p[2] = static_cast<float>(z);
+    normal[0] = static_cast<float>(-std::cos(t));
+    normal[1] = static_cast<float>(-std::sin(t));
+    normal[2] = 0.0f;
+    points->SetPoint(i, p);
+    points->SetPointData(i, normal);
+  }
+  return points;
+}
+
+TEST(MemoryBudget, TouchedMapBytesCountsThePagesTheVoteTouches)
+{
+  // The accumulation's pages and the pages of the rays' maxima, counted by
+  // the vote itself, against the estimate: equal.
+  const auto points = HelixPoints(3000);
+  auto       grid = itk::ImageBase<3>::New();
+  grid->SetRegions(itk::Size<3>{ { 120, 110, 140 } });
+  itk::ImageBase<3>::SpacingType spacing;
+  spacing.Fill(0.5);
+  grid->SetSpacing(spacing);
+  const double rmax = 4.0;
+  using Accumulation = itk::NormalAccumulationImageFilter<itk::OrientedPointSet3>;
+  auto accumulation = Accumulation::New();
+  accumulation->SetInput(points);
+  accumulation->SetMaximumRadius(rmax);
+  accumulation->SetOutputParametersFromImage(grid);
+  using Confidence = itk::AccumulationConfidenceImageFilter<itk::OrientedPointSet3>;
+  auto confidence = Confidence::New();
+  confidence->SetPointSet(points);
+  confidence->SetAccumulationImage(accumulation->GetOutput());
+  confidence->SetMaximumRadius(rmax);
+  confidence->Update();
+  const double dacc = accumulation->GetEffectiveAccumulationDistance();
+  ASSERT_FALSE(Accumulation::MapsHugePages(3000.0, false, dacc, 0.5, 120.0 * 110.0 * 140.0)); // 4 KiB pages
+
+  const auto *          acc = accumulation->GetOutput()->GetBufferPointer();
+  const std::size_t     voxels = accumulation->GetOutput()->GetLargestPossibleRegion().GetNumberOfPixels();
+  std::set<std::size_t> accumulationPages, maximaPages;
+  for (std::size_t v = 0; v < voxels; ++v)
+    if (acc[v] != 0)
+      accumulationPages.insert(v / 1024);
+  std::size_t found = 0;
+  for (const auto & m : confidence->GetRayMaxima())
+    if (m.Offset >= 0)
+    {
+      maximaPages.insert(static_cast<std::size_t>(m.Offset) / 1024);
+      ++found;
+    }
+  ASSERT_GT(found, 2900u);
+  ASSERT_LT(maximaPages.size(), accumulationPages.size() / 2); // the maxima gather near the axis (101 of 242)
+  const double expected = 4096.0 * (static_cast<double>(accumulationPages.size()) + 3.0 * maximaPages.size());
+  EXPECT_EQ(TouchedMapBytes(points, *grid, dacc, false), expected);
+  // Bidirectional (the orientation vote): the accumulation only.
+  auto both = Accumulation::New();
+  both->SetInput(points);
+  both->SetMaximumRadius(rmax);
+  both->SetOutputParametersFromImage(grid);
+  both->SetBidirectional(true);
+  both->Update();
+  std::size_t bothPages = 0;
+  const auto * b = both->GetOutput()->GetBufferPointer();
+  for (std::size_t page = 0; page * 1024 < voxels; ++page)
+    bothPages += std::any_of(b + page * 1024, b + std::min(voxels, (page + 1) * 1024), [](uint32_t c) { return c != 0; });
+  EXPECT_EQ(TouchedMapBytes(points, *grid, dacc, true), 4096.0 * static_cast<double>(bothPages));
+}
+
+TEST(MemoryBudget, TouchedMapBytesDoesNotDependOnTheThreadCount)
+{
+  const auto points = HelixPoints(20000);
+  auto       grid = itk::ImageBase<3>::New();
+  grid->SetRegions(itk::Size<3>{ { 120, 110, 140 } });
+  itk::ImageBase<3>::SpacingType spacing;
+  spacing.Fill(0.5);
+  grid->SetSpacing(spacing);
+  const auto threads = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+  const double one = TouchedMapBytes(points, *grid, 4.8, false);
+  for (const unsigned t : { 2u, 5u })
+  {
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(t);
+    EXPECT_EQ(TouchedMapBytes(points, *grid, 4.8, false), one) << t << " threads";
+  }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
 }
 
 TEST(MemoryBudget, RefusedRunNeverAllocatesTheMaps)
