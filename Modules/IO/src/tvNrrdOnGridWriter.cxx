@@ -6,6 +6,7 @@
 
 #include "tvFileUtilities.h"
 #include "tvInputError.h"
+#include "tvPopulatedPages.h"
 #include "tvWriteError.h"
 
 #include "itkMultiThreaderBase.h"
@@ -96,6 +97,47 @@ NonzeroByte(const unsigned char * data, std::size_t size, bool last)
     {
       return i - 1;
     }
+  }
+  return size;
+}
+
+/** NonzeroByte without reading the pages known to be zero. */
+std::size_t
+NonzeroByteIn(const detail::PopulatedPages & pages, const unsigned char * data, std::size_t size, bool last)
+{
+  if (pages.All())
+  {
+    return NonzeroByte(data, size, last);
+  }
+  if (!last)
+  {
+    for (std::size_t i = 0; i < size;)
+    {
+      const std::size_t piece = std::min(size - i, pages.ToPageEnd(data + i));
+      if (pages.MayHoldData(data + i))
+      {
+        const std::size_t k = NonzeroByte(data + i, piece, false);
+        if (k != piece)
+        {
+          return i + k;
+        }
+      }
+      i += piece;
+    }
+    return size;
+  }
+  for (std::size_t end = size; end > 0;)
+  {
+    const std::size_t piece = std::min(end, pages.FromPageStart(data + end - 1) + 1);
+    if (pages.MayHoldData(data + end - 1))
+    {
+      const std::size_t k = NonzeroByte(data + end - piece, piece, true);
+      if (k != piece)
+      {
+        return end - piece + k;
+      }
+    }
+    end -= piece;
   }
   return size;
 }
@@ -230,13 +272,15 @@ private:
  * reached; deflating those zeros was most of the map writing. `piece` is
  * scratch. The bytes decompress to the input whatever the split. */
 void
-CompressSkippingZeros(Deflater &            deflater,
-                      const ZeroPieces &    zeros,
-                      const unsigned char * data,
-                      std::size_t           size,
-                      Segment &             out,
-                      Segment &             piece,
-                      const std::string &   path)
+CompressSkippingZeros(Deflater &                     deflater,
+                      const ZeroPieces &             zeros,
+                      const detail::PopulatedPages & pages,
+                      const unsigned char *          data,
+                      std::size_t                    size,
+                      Segment &                      out,
+                      Segment &                      piece,
+                      std::vector<unsigned char> &   scratch,
+                      const std::string &            path)
 {
   constexpr std::size_t chunk = ZeroPieces::Chunk;
   constexpr std::size_t minimumRun = 4 * chunk;
@@ -245,7 +289,15 @@ CompressSkippingZeros(Deflater &            deflater,
   auto deflateStretch = [&](std::size_t begin, std::size_t end) {
     if (end > begin)
     {
-      deflater.Compress(data + begin, end - begin, piece, path);
+      const unsigned char * bytes = data + begin;
+      if (pages.SkipsAny(bytes, end - begin))
+      {
+        // Zeros for the pages never written, without reading them.
+        scratch.resize(end - begin);
+        pages.Copy(scratch.data(), bytes, end - begin);
+        bytes = scratch.data();
+      }
+      deflater.Compress(bytes, end - begin, piece, path);
       out.Bytes.insert(out.Bytes.end(), piece.Bytes.begin(), piece.Bytes.end());
       out.Crc = crc32_combine(out.Crc, piece.Crc, static_cast<z_off_t>(end - begin));
     }
@@ -254,13 +306,13 @@ CompressSkippingZeros(Deflater &            deflater,
   std::size_t i = 0;
   while (i + chunk <= size)
   {
-    if (NonzeroByte(data + i, chunk, false) != chunk)
+    if (NonzeroByteIn(pages, data + i, chunk, false) != chunk)
     {
       i += chunk;
       continue;
     }
     std::size_t j = i + chunk;
-    while (j + chunk <= size && NonzeroByte(data + j, chunk, false) == chunk)
+    while (j + chunk <= size && NonzeroByteIn(pages, data + j, chunk, false) == chunk)
     {
       j += chunk;
     }
@@ -362,7 +414,7 @@ Check(const NrrdOnGrid & nrrd, const std::string & path)
  * pixels (a one-voxel box at its start if all are zero). Parallel over z
  * slices; the result does not depend on the threads. */
 NrrdOnGrid
-ShrinkToNonzero(const NrrdOnGrid & nrrd)
+ShrinkToNonzero(const NrrdOnGrid & nrrd, const detail::PopulatedPages & pages)
 {
   const std::size_t bpp = nrrd.BytesPerPixel;
   const auto        pitch = Pitches(nrrd);
@@ -386,12 +438,12 @@ ShrinkToNonzero(const NrrdOnGrid & nrrd)
       {
         const unsigned char * row = box + z * slicePitch + y * rowPitch;
         const std::size_t     rowBytes = nrrd.BoxSize[0] * bpp;
-        const std::size_t     first = NonzeroByte(row, rowBytes, false);
+        const std::size_t     first = NonzeroByteIn(pages, row, rowBytes, false);
         if (first == rowBytes)
         {
           continue;
         }
-        const std::size_t lastByte = NonzeroByte(row, rowBytes, true);
+        const std::size_t lastByte = NonzeroByteIn(pages, row, rowBytes, true);
         e.any = true;
         e.lo[0] = std::min(e.lo[0], first / bpp);
         e.hi[0] = std::max(e.hi[0], lastByte / bpp);
@@ -444,7 +496,13 @@ void
 WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
 {
   Check(input, path);
-  const NrrdOnGrid nrrd = ShrinkToNonzero(input);
+  // The pages of the box that were never written are zero and not read.
+  const auto                     inputPitch = Pitches(input);
+  const detail::PopulatedPages   pages(input.BoxPixels, (input.BoxSize[2] - 1) * inputPitch[1] +
+                                                        (input.BoxSize[1] - 1) * inputPitch[0] +
+                                                        input.BoxSize[0] * input.BytesPerPixel);
+  const detail::PopulatedPages   heap(nullptr, 0); // a buffer of this writer's: all read
+  const NrrdOnGrid nrrd = ShrinkToNonzero(input, pages);
   // The uncompressed stream: the grid, x fastest. It is a zero run, then
   // for each z slice of the box its span (from its first box row to its
   // last, zero between the rows), with a zero run between two spans and
@@ -513,6 +571,7 @@ WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
   std::vector<std::vector<unsigned char>> buffers(units);
   std::vector<Deflater>                   deflaters(units);
   std::vector<Segment>                    pieces(units);
+  std::vector<std::vector<unsigned char>> scratch(units);
   const ZeroPieces                        zeroPieces(deflater, path);
 
   writeZeros(nrrd.BoxStart[2] * sliceBytes + before);
@@ -534,15 +593,17 @@ WriteNrrdOnGrid(const NrrdOnGrid & input, const std::string & path)
             if (boxRowPitch == rowBytes && boxRowBytes == rowBytes)
             {
               // Whole grid rows, contiguous: the span is in the box already.
-              CompressSkippingZeros(deflaters[unit], zeroPieces, src, spanBytes, spans[k], pieces[unit], path);
+              CompressSkippingZeros(deflaters[unit], zeroPieces, pages, src, spanBytes, spans[k], pieces[unit],
+                                    scratch[unit], path);
               continue;
             }
             buffer.assign(spanBytes, 0);
             for (std::size_t y = 0; y < nrrd.BoxSize[1]; ++y)
             {
-              std::memcpy(buffer.data() + y * rowBytes, src + y * boxRowPitch, boxRowBytes);
+              pages.Copy(buffer.data() + y * rowBytes, src + y * boxRowPitch, boxRowBytes);
             }
-            CompressSkippingZeros(deflaters[unit], zeroPieces, buffer.data(), spanBytes, spans[k], pieces[unit], path);
+            CompressSkippingZeros(deflaters[unit], zeroPieces, heap, buffer.data(), spanBytes, spans[k], pieces[unit],
+                                  scratch[unit], path);
           }
         }
         catch (...)

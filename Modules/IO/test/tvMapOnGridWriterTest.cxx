@@ -5,9 +5,15 @@
 // tubevote::PasteIntoGrid and WriteMapOnGrid (tvMapOnGridWriter.h): a map on
 // a crop of a grid (offset, anisotropic, flipped direction) lands on the
 // grid at the crop's voxels, zero elsewhere; a .nrrd and a .mha of it read
-// back to the same pixels and geometry; the peak bytes of the paste.
+// back to the same pixels and geometry; the peak bytes of the paste; the
+// pages of a lazily mapped map that were never written are not read in.
 
+#include "tvAddressSanitizer.h"
+#include "tvImageIO.h"
 #include "tvMapOnGridWriter.h"
+#include "tvMemoryBudget.h"
+
+#include "itkLazyZeroImageContainer.h"
 
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"
@@ -16,6 +22,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+
+#include <unistd.h>
 
 namespace
 {
@@ -159,3 +167,42 @@ TEST(MapOnGridWriter, PeakBytesOnlyWhenAMapIsPasted)
   EXPECT_EQ(tubevote::MapOnGridPeakBytes(nullptr, { "b.mha" }), 0.0);
 }
 } // namespace
+
+TEST(MapOnGridWriter, PagesNeverWrittenAreNotReadIn)
+{
+  // A 64 MB lazily mapped map with 200 voxels set: the file holds them and
+  // zeros, and writing it does not fault in the pages never written (on a
+  // kernel without a shared zero page, as on our VMs, a read fault
+  // allocates a page: scanning the map made all of it resident).
+  auto                image = ImageType::New();
+  ImageType::SizeType size = { { 256, 256, 256 } };
+  image->SetRegions(size);
+  itk::AllocateLazyZero(image.GetPointer(), false);
+  float * buffer = image->GetBufferPointer();
+  for (std::size_t k = 0; k < 200; ++k)
+  {
+    const std::size_t voxel = (k * 2654435761u) % (256u * 256u * 256u);
+    buffer[voxel] = static_cast<float>(k + 1);
+  }
+  const auto path = std::filesystem::temp_directory_path() / ("tv_lazy_map_" + std::to_string(getpid()) + ".nrrd");
+  double before = 0.0, peak = 0.0, after = 0.0;
+  tubevote::ResidentBytes(before, peak);
+  tubevote::WriteMapOnGrid(image.GetPointer(), nullptr, path.string());
+  tubevote::ResidentBytes(after, peak);
+#ifndef TUBEVOTE_ASAN
+  EXPECT_LT(after - before, 16.0 * 1048576.0) << "the write faulted in the map's untouched pages";
+#endif
+  const auto back = tubevote::ReadImageFile<ImageType>(path.string());
+  std::filesystem::remove(path);
+  ASSERT_EQ(back->GetLargestPossibleRegion().GetSize(), size);
+  const float * read = back->GetBufferPointer();
+  std::size_t   nonzero = 0;
+  for (std::size_t k = 0; k < 200; ++k)
+  {
+    const std::size_t voxel = (k * 2654435761u) % (256u * 256u * 256u);
+    EXPECT_EQ(read[voxel], static_cast<float>(k + 1)) << "voxel " << voxel;
+  }
+  for (std::size_t v = 0; v < 256u * 256u * 256u; ++v)
+    nonzero += read[v] != 0.0f;
+  EXPECT_EQ(nonzero, 200u);
+}
