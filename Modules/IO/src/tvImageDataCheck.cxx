@@ -135,41 +135,104 @@ Beside(const std::string & path, const std::string & name)
 // encoding, so the two text headers are scanned here for those fields only;
 // everything else comes from ITK's ImageIO.
 
-/** MetaImage: the lines "Key = Value" up to ElementDataFile, which MetaIO
- * always writes last; LOCAL data starts right after that line. */
+/** One "Key = Value" field of a MetaImage header, as MetaIO reads it. */
+struct MetaField
+{
+  std::string Key;            ///< up to its first NUL, trailing blanks trimmed
+  std::string Value;          ///< the rest of the line after the separator
+  bool        HasValue{ true }; ///< false: the file ended before a separator
+  std::size_t End{ 0 };       ///< offset after the value's line
+};
+
+/** The header fields of a MetaImage up to ElementDataFile (included), read
+ * as MetaIO's MET_Read reads them, character by character: blanks and line
+ * ends before a key are skipped; a key ends at '=', ':' or a line end (at
+ * most 500 characters, else MetaIO stops); then the value is found by
+ * skipping to the next '=' or ':' -- on a later line if the key's line has
+ * none, which swallows that line's key -- and the blanks and line ends after
+ * it, and is the rest of that line. Keys compare exactly (strcmp). Our
+ * checks must see the header as MetaIO does: a pre-check that read lines
+ * took the first "ElementDataFile =" line for the end of a header that
+ * MetaIO read further (the sixth tvFuzzVolumeReader finding). */
+std::vector<MetaField>
+ReadMetaFields(const std::string & head)
+{
+  std::vector<MetaField> fields;
+  const std::size_t      size = head.size();
+  std::size_t            p = 0;
+  const auto             separator = [](char c) { return c == '=' || c == ':'; };
+  const auto             space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+  while (p < size)
+  {
+    while (p < size && !separator(head[p]) && space(head[p]))
+      ++p;
+    std::string key;
+    while (p < size && !separator(head[p]) && head[p] != '\n' && key.size() < 500)
+      key.push_back(head[p++]);
+    if (p >= size || key.size() >= 500)
+      break;
+    key = key.substr(0, key.find('\0'));
+    while (!key.empty() && (key.back() == ' ' || key.back() == '\t'))
+      key.pop_back();
+    MetaField field;
+    field.Key = key;
+    // MET_SkipToVal: to the separator, then past separators and blanks.
+    while (p < size && !separator(head[p]))
+      ++p;
+    while (p < size && (separator(head[p]) || space(head[p])))
+      ++p;
+    if (p >= size)
+    {
+      field.HasValue = false;
+      field.End = size;
+      fields.push_back(field);
+      break;
+    }
+    const std::size_t eol = head.find('\n', p);
+    field.Value = head.substr(p, eol == std::string::npos ? std::string::npos : eol - p);
+    field.End = eol == std::string::npos ? size : eol + 1;
+    p = field.End;
+    fields.push_back(field);
+    if (key == "ElementDataFile")
+      break;
+  }
+  return fields;
+}
+
+/** MetaIO's reading of a boolean field: true if it starts with T, t or 1. */
+bool
+MetaTrue(const std::string & value)
+{
+  const std::string v = Trim(value);
+  return !v.empty() && (v[0] == 'T' || v[0] == 't' || v[0] == '1');
+}
+
+/** MetaImage: the fields up to ElementDataFile, which MetaIO always writes
+ * last; LOCAL data starts right after that line. */
 DataLocation
 LocateMetaImageData(const std::string & path)
 {
-  const std::string head = ReadHead(path);
-  DataLocation      where;
+  DataLocation where;
   where.File = path;
-  long long   headerSize = 0;
-  std::size_t position = 0;
-  while (position < head.size())
+  long long headerSize = 0;
+  for (const MetaField & field : ReadMetaFields(ReadHead(path)))
   {
-    const std::string line = NextLine(head, position);
-    const std::size_t equal = line.find('=');
-    if (equal == std::string::npos)
+    const std::string value = Trim(field.Value);
+    if (field.Key == "CompressedData")
     {
-      continue;
+      where.Compressed = MetaTrue(value);
     }
-    const std::string key = Lower(Trim(line.substr(0, equal)));
-    const std::string value = Trim(line.substr(equal + 1));
-    if (key == "compresseddata")
-    {
-      where.Compressed = Lower(value) == "true";
-    }
-    else if (key == "headersize")
+    else if (field.Key == "HeaderSize")
     {
       headerSize = std::atoll(value.c_str());
     }
-    else if (key == "elementdatafile")
+    else if (field.Key == "ElementDataFile")
     {
       if (Lower(value) == "local")
       {
-        where.Offset = position;
+        where.Offset = field.End;
       }
-      else if (Lower(value) == "list" || value.find('%') != std::string::npos)
+      else if (Lower(value).rfind("list", 0) == 0 || value.find('%') != std::string::npos)
       {
         where.Checked = false;
       }
@@ -197,39 +260,32 @@ CheckMetaImageHeaderText(const std::string & path)
     return;
   }
   const std::string head = ReadHead(path);
-  std::size_t       position = 0;
-  while (position < head.size())
+  for (const MetaField & field : ReadMetaFields(head))
   {
-    // MetaIO's key: after leading blanks, up to '=', ':' or the line's end.
-    const std::string line = NextLine(head, position);
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos)
+    if (field.Key.size() >= 255)
     {
-      continue;
-    }
-    const std::size_t end = line.find_first_of("=:\r", first);
-    const std::size_t length = (end == std::string::npos ? line.size() : end) - first;
-    if (length >= 255)
-    {
-      throw InputError(path, "a MetaImage header line has a " + std::to_string(length) +
+      throw InputError(path, "a MetaImage header line has a " + std::to_string(field.Key.size()) +
                                "-character key (at most 254): the header is damaged");
     }
-    const std::string key = Lower(Trim(line.substr(first, length)));
-    if (key == "ndims" && end != std::string::npos)
+    if (field.Key == "NDims")
     {
       // MetaIO loops without end on a negative NDims (fuzzing finding 5),
       // and ITK images have at most 10 dimensions here anyway.
-      const std::string value = Trim(line.substr(end + 1));
+      const std::string value = Trim(field.Value);
       char *            stop = nullptr;
       const double      dims = std::strtod(value.c_str(), &stop);
-      if (stop == value.c_str() || !(dims >= 1.0 && dims < 11.0))
+      if (!field.HasValue || stop == value.c_str() || !(dims >= 1.0 && dims < 11.0))
       {
         throw InputError(path, "the MetaImage header gives NDims = " + value.substr(0, 40) +
                                  " (a whole number from 1 to 10 is needed): the header is damaged");
       }
     }
-    if (key == "elementdatafile")
+    if (field.Key == "ElementDataFile")
     {
+      if (!field.HasValue || Trim(field.Value).empty())
+      {
+        throw InputError(path, "the MetaImage header's ElementDataFile has no value: the header is damaged");
+      }
       return;
     }
   }

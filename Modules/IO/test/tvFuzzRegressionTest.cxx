@@ -151,3 +151,43 @@ TEST(FuzzRegression, MetaImageNDimsOutsideOneToTenIsRefusedInOneLine)
   const auto image = tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(good);
   EXPECT_EQ(image->GetLargestPossibleRegion().GetNumberOfPixels(), 8u);
 }
+
+TEST(FuzzRegression, MetaImageHeaderIsScannedAsMetaIOReadsIt)
+{
+  // Finding 6: MetaIO takes a line without '=' for a key whose value is
+  // after the next separator, so "junk\nElementDataFile = LOCAL" is one
+  // field and the header goes on; the pre-check had stopped at that line,
+  // and missed a later ElementDataFile without a value, on which MetaIO
+  // allocates the rest of the file from a failed stream (2^63 bytes).
+  TempDir           dir;
+  const std::string swallowed = dir / "swallowed.mha";
+  {
+    std::ofstream out(swallowed, std::ios::binary | std::ios::trunc);
+    out << "junk line\nElementDataFile = LOCAL\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+           "ElementDataFile = LOCAL\n"
+        << std::string(8, '\3');
+  }
+  const auto image = tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(swallowed);
+  EXPECT_EQ(image->GetLargestPossibleRegion().GetNumberOfPixels(), 8u);
+  EXPECT_EQ(image->GetBufferPointer()[7], 3);
+
+  const std::string noValue = dir / "novalue.mha";
+  {
+    std::ofstream out(noValue, std::ios::binary | std::ios::trunc);
+    out << "junk\nElementDataFile = LOCAL\nNDims = 3\nDimSize = 6 6 6\nCompressedData = True\n"
+           "ElementType = MET_UCHAR\nElementDataFile"
+        << std::string(3, '\0') << "\n"
+        << std::string(9, '\0');
+  }
+  try
+  {
+    tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(noValue);
+    ADD_FAILURE() << "a header whose ElementDataFile has no value was read";
+  }
+  catch (const tubevote::InputError & e)
+  {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ElementDataFile has no value"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
