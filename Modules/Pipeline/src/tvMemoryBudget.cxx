@@ -15,6 +15,10 @@
 
 #include "itksys/SystemInformation.hxx"
 
+#if defined(__GLIBC__)
+#  include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
@@ -53,6 +57,14 @@ ResidentBytes(double & current, double & peak)
   }
   // Released image buffers kept for reuse are resident but free.
   current = std::max(0.0, current - static_cast<double>(itk::TubeVoteDetail::LazyZeroCache::Instance().GetCachedBytes()));
+}
+
+void
+ReleaseFreeMemory()
+{
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 double
