@@ -310,7 +310,12 @@ LocateNrrdData(const std::string & path)
   bool        detached = false;
   while (position < head.size())
   {
-    const std::string line = NextLine(head, position);
+    // NrrdIO reads a line as a C string: a NUL ends it, so a line that
+    // starts with one is the empty line that ends the header (the seventh
+    // tvFuzzVolumeReader finding: NrrdIO then leaked its gzip stream on the
+    // data after it, which this check had not located).
+    std::string line = NextLine(head, position);
+    line = line.substr(0, line.find('\0'));
     if (Trim(line).empty())
     {
       break;

@@ -5,7 +5,6 @@
 #include "tvPipelineSteps.h"
 
 #include "itkCommand.h"
-#include "tvMemoryBudget.h"
 
 #include <algorithm>
 
@@ -64,7 +63,6 @@ PipelineSteps::Watch(itk::ProcessObject * filter, const std::string & name)
       m_Monitor->ClearRunningFilter(filter);
     m_Times.emplace_back(name, std::chrono::duration<double>(Clock::now() - m_Start).count());
     ++m_Done;
-    ReleaseFreeMemory(); // what the step's threads freed (tvMemoryBudget.h)
     if (m_Monitor)
       m_Monitor->SetProgress(Fraction(0.0));
   });
@@ -85,7 +83,6 @@ PipelineSteps::End()
 {
   m_Times.back().second = std::chrono::duration<double>(Clock::now() - m_Start).count();
   ++m_Done;
-  ReleaseFreeMemory();
   if (m_Monitor)
     m_Monitor->EndStep(Fraction(0.0));
 }
