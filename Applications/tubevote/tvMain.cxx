@@ -63,6 +63,13 @@ main(int argc, char ** argv)
   // is still returned.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  // One arena for all threads: each worker thread's own arena kept what it
+  // freed, where the next step's allocations on another thread could not
+  // reuse it, and the run's peak grew past its memory estimate
+  // (tvMemoryBudget.h), which counts what the run holds. 512^3 benchmark:
+  // 207 MB against 183 MB with one arena, at the same speed (the threads
+  // allocate little inside their loops; Performance.md).
+  mallopt(M_ARENA_MAX, 1);
 #endif
   CLI::App app{ "TubeVote " TUBEVOTE_VERSION ": centerline, radius and branching graph of tubular shapes from "
                 "meshes, point clouds and segmented volumes, by confidence vote in a normal-accumulation map "

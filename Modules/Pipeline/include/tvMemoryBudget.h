@@ -40,16 +40,6 @@ DefaultMemoryBudget();
 void
 ResidentBytes(double & current, double & peak);
 
-/** Returns the memory that the allocator holds free to the system (glibc:
- * malloc_trim, which also trims the worker threads' arenas; nothing
- * elsewhere). RunPipeline calls it after each step: a thread's arena keeps
- * what the thread freed, so two worker threads and the map writer held
- * tens of MB of freed vectors into the clean-up (512^3 benchmark: a peak of
- * 226 MB against 184 MB with one arena), which no model of the run's own
- * allocations counts. */
-void
-ReleaseFreeMemory();
-
 /** Voxels of the graph's dilation ball, as ConfidenceToCenterlineGraphFilter
  * paints them (GetDilationOffsets) for `distance` mm on a grid of `spacing`
  * mm; for a ball over 64 voxels in radius along an axis, its volume in

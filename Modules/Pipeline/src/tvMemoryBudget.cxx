@@ -15,9 +15,6 @@
 
 #include "itksys/SystemInformation.hxx"
 
-#if defined(__GLIBC__)
-#  include <malloc.h>
-#endif
 
 #include <algorithm>
 #include <cstdint>
@@ -25,6 +22,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -57,14 +55,6 @@ ResidentBytes(double & current, double & peak)
   }
   // Released image buffers kept for reuse are resident but free.
   current = std::max(0.0, current - static_cast<double>(itk::TubeVoteDetail::LazyZeroCache::Instance().GetCachedBytes()));
-}
-
-void
-ReleaseFreeMemory()
-{
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
 }
 
 double
@@ -115,77 +105,6 @@ private:
   std::vector<std::size_t>           m_Before;
 };
 
-/** The pages that hold a ray maximum, as AccumulationConfidenceImageFilter
- * finds them (the first strict maximum of the accumulation along the ray),
- * from the voxels each ray visits (`offsets`, ray after ray; ray i's are
- * [rayStart[i], rayStart[i + 1])) without the accumulation image: the
- * visits are bucketed by page (a counting sort over the touched pages'
- * ranks), each page counts its voxels' visits in a 1024-entry table, and
- * each ray then takes its first strict maximum of those counts. Scratch:
- * 8 B per visit besides the offsets (4 B each on a grid under 2^32 voxels,
- * else 8). Returns the number of such pages. */
-template <typename TOffset>
-double
-MaximaPages(const std::vector<TOffset> & offsets, const std::vector<std::uint32_t> & rayStart,
-            const std::vector<std::uint64_t> & pageBits)
-{
-  const PageRank            rank(pageBits);
-  const std::size_t         visits = offsets.size();
-  std::vector<std::uint32_t> bucketStart(rank.Pages() + 1, 0);
-  for (const auto offset : offsets)
-    ++bucketStart[rank(static_cast<std::size_t>(offset) / PageVoxels) + 1];
-  std::partial_sum(bucketStart.begin(), bucketStart.end(), bucketStart.begin());
-  std::vector<std::uint32_t> order(visits);
-  {
-    std::vector<std::uint32_t> next(bucketStart.begin(), bucketStart.end() - 1);
-    for (std::size_t j = 0; j < visits; ++j)
-      order[next[rank(static_cast<std::size_t>(offsets[j]) / PageVoxels)]++] = static_cast<std::uint32_t>(j);
-  }
-  // Visits of each voxel, at each visit (the accumulation the ray reads).
-  std::vector<std::uint32_t> count(visits);
-  constexpr std::size_t      BucketChunk = 256;
-  const std::size_t          buckets = rank.Pages();
-  itk::MultiThreaderBase::New()->ParallelizeArray(
-    0,
-    (buckets + BucketChunk - 1) / BucketChunk,
-    [&](itk::SizeValueType chunk) {
-      std::vector<std::uint32_t> table(PageVoxels, 0);
-      for (std::size_t b = chunk * BucketChunk; b < std::min(buckets, (chunk + 1) * BucketChunk); ++b)
-      {
-        for (std::uint32_t k = bucketStart[b]; k < bucketStart[b + 1]; ++k)
-          ++table[static_cast<std::size_t>(offsets[order[k]]) % PageVoxels];
-        for (std::uint32_t k = bucketStart[b]; k < bucketStart[b + 1]; ++k)
-          count[order[k]] = table[static_cast<std::size_t>(offsets[order[k]]) % PageVoxels];
-        for (std::uint32_t k = bucketStart[b]; k < bucketStart[b + 1]; ++k)
-          table[static_cast<std::size_t>(offsets[order[k]]) % PageVoxels] = 0;
-      }
-    },
-    nullptr);
-  std::vector<std::uint64_t>   maximaBits(pageBits.size(), 0);
-  const std::size_t            rays = rayStart.size() - 1;
-  constexpr itk::SizeValueType RayChunk = 4096;
-  itk::MultiThreaderBase::New()->ParallelizeArray(
-    0,
-    (rays + RayChunk - 1) / RayChunk,
-    [&](itk::SizeValueType chunk) {
-      for (std::size_t i = chunk * RayChunk; i < std::min(rays, (chunk + 1) * RayChunk); ++i)
-      {
-        std::uint32_t best = rayStart[i];
-        for (std::uint32_t j = rayStart[i]; j < rayStart[i + 1]; ++j)
-          best = count[j] > count[best] ? j : best;
-        if (rayStart[i + 1] > rayStart[i])
-        {
-          const std::size_t page = static_cast<std::size_t>(offsets[best]) / PageVoxels;
-          __atomic_fetch_or(&maximaBits[page / 64], std::uint64_t{ 1 } << (page % 64), __ATOMIC_RELAXED);
-        }
-      }
-    },
-    nullptr);
-  double pages = 0.0;
-  for (const auto word : maximaBits)
-    pages += static_cast<double>(__builtin_popcountll(word));
-  return pages;
-}
 } // namespace
 
 double
@@ -269,31 +188,65 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
     return accumulationBytes; // the orientation vote: no maps but the accumulation
 
   // A one-way vote also writes the votes, confidence and radius maps at the
-  // rays' maxima. Their pages are counted exactly (MaximaPages, from the
-  // rays' voxels walked again) when that takes less scratch than the bound
-  // (at most one page per point among the pages the rays cross), which is
-  // used otherwise. The scratch is a step of the run too: the bytes returned
-  // are at least it.
-  const std::size_t visits = std::accumulate(chunkVisits.begin(), chunkVisits.end(), std::size_t{ 0 });
-  const bool        narrow = voxels < 4294967296.0;
-  const double      bound = std::min(small, static_cast<double>(n));
-  const double      scratch = (narrow ? 12.0 : 16.0) * static_cast<double>(visits) + 4.0 * static_cast<double>(n) +
-                         8.0 * small + 8.0 * static_cast<double>(bits.size());
-  if (!(visits < std::numeric_limits<std::uint32_t>::max() && scratch <= accumulationBytes + 3.0 * bound * SmallPage))
-    return accumulationBytes + 3.0 * bound * SmallPage;
-  const auto exact = [&](auto zero) {
-    using Offset = decltype(zero);
-    std::vector<std::size_t> next(chunks, 0);
-    for (itk::SizeValueType chunk = 1; chunk < chunks; ++chunk)
-      next[chunk] = next[chunk - 1] + chunkVisits[chunk - 1];
-    std::vector<Offset>        offsets(visits);
-    std::vector<std::uint32_t> rayStart(n + 1, 0);
-    walk([&](itk::SizeValueType chunk, itk::OffsetValueType offset) { offsets[next[chunk]++] = static_cast<Offset>(offset); },
-         [&](itk::SizeValueType i, std::size_t voxels) { rayStart[i + 1] = static_cast<std::uint32_t>(voxels); });
-    std::partial_sum(rayStart.begin(), rayStart.end(), rayStart.begin());
-    return MaximaPages(offsets, rayStart, bits);
+  // rays' maxima, which are counted exactly: the rays are walked again into
+  // a count table of the touched pages only (the accumulation without its
+  // untouched pages: page rank x 1024 + voxel in page), then once more for
+  // each ray's first strict maximum of those counts, as
+  // AccumulationConfidenceImageFilter finds it. The table takes the
+  // accumulation's own small-page bytes, no more than the accumulation will
+  // take, and is freed before the return. (Storing the visits and sorting
+  // them by page took longer: 16 B a visit to fault in.)
+  const PageRank rank(bits);
+  if (rank.Pages() * PageVoxels >= std::numeric_limits<std::size_t>::max() / sizeof(std::uint32_t))
+    return accumulationBytes + 3.0 * std::min(small, static_cast<double>(n)) * SmallPage;
+  const std::size_t tableBytes = rank.Pages() * SmallPage;
+  std::size_t     mapped = 0;
+  void *          mapping = itk::TubeVoteDetail::MapLazyZero(tableBytes, mapped, true);
+  std::unique_ptr<std::uint32_t[]> heap;
+  if (mapping == nullptr)
+  {
+    heap.reset(new std::uint32_t[rank.Pages() * PageVoxels]());
+    mapping = heap.get();
+  }
+  auto * table = static_cast<std::uint32_t *>(mapping);
+  const auto slot = [&](itk::OffsetValueType offset) {
+    const std::size_t voxel = static_cast<std::size_t>(offset);
+    return rank(voxel / PageVoxels) * PageVoxels + voxel % PageVoxels;
   };
-  const double maximaPages = narrow ? exact(std::uint32_t{ 0 }) : exact(std::uint64_t{ 0 });
+  walk([&](itk::SizeValueType, itk::OffsetValueType offset) { __atomic_fetch_add(table + slot(offset), 1u, __ATOMIC_RELAXED); },
+       [](itk::SizeValueType, std::size_t) {});
+  std::vector<std::uint64_t> maximaBits(bits.size(), 0);
+  {
+    std::vector<itk::OffsetValueType> best(chunks, -1);
+    std::vector<std::uint32_t>        bestValue(chunks, 0);
+    walk(
+      [&](itk::SizeValueType chunk, itk::OffsetValueType offset) {
+        const std::uint32_t value = table[slot(offset)];
+        if (value > bestValue[chunk])
+        {
+          bestValue[chunk] = value;
+          best[chunk] = offset;
+        }
+      },
+      [&](itk::SizeValueType i, std::size_t) {
+        const itk::SizeValueType chunk = i / ChunkSize;
+        if (best[chunk] >= 0)
+        {
+          const std::size_t page = static_cast<std::size_t>(best[chunk]) / PageVoxels;
+          __atomic_fetch_or(&maximaBits[page / 64], std::uint64_t{ 1 } << (page % 64), __ATOMIC_RELAXED);
+        }
+        best[chunk] = -1;
+        bestValue[chunk] = 0;
+      });
+  }
+#if ITK_TUBEVOTE_LAZY_ZERO
+  if (!heap)
+    munmap(mapping, mapped); // not into LazyZeroCache, which would keep it resident
+#endif
+  double maximaPages = 0.0;
+  for (const auto word : maximaBits)
+    maximaPages += static_cast<double>(__builtin_popcountll(word));
+  const double scratch = static_cast<double>(std::max(tableBytes, mapped));
   return std::max(accumulationBytes + 3.0 * maximaPages * SmallPage, scratch);
 }
 

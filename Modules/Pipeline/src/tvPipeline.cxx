@@ -125,9 +125,24 @@ CheckPointsMemory(const PointSet * points, double rmax, double h, double dilatio
     crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilation + h)) / h) + 1.0;
   }
   const double spacing[3] = { h, h, h };
-  const double mapBytes = TouchedMapBytes(points, *voteGrid, dacc, bidirectional);
-  return CheckMemoryBudget(grid, crop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(), 0.0, budget, h,
-                           mapBytes);
+  const double ball = BallVoxels(spacing, dilation);
+  if (bidirectional)
+  {
+    // The orientation vote's accumulation: where even the whole grid fits,
+    // the rays are not walked to count its pages (a third of the check's
+    // time on the 100k-face benchmark); the run's estimate is the later one.
+    try
+    {
+      return CheckMemoryBudget(grid, crop, ball, rmax, points->GetNumberOfPoints(), 0.0, budget, h,
+                               4.0 * grid[0] * grid[1] * grid[2]);
+    }
+    catch (const UsageError &)
+    {
+      // counted below
+    }
+  }
+  return CheckMemoryBudget(grid, crop, ball, rmax, points->GetNumberOfPoints(), 0.0, budget, h,
+                           TouchedMapBytes(points, *voteGrid, dacc, bidirectional));
 }
 
 /** Volumes: the accumulation on the image's own grid, cropped to the points
