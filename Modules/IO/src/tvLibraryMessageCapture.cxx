@@ -89,9 +89,13 @@ std::string
 LibraryMessageCapture::GetDataLossMessage() const
 {
   // Words of MetaIO's, ITK's and zlib's messages for a short or damaged read.
+  // MetaIO's "cannot construct file" and "cannot open slice": a slice of a
+  // multi-file MetaImage (ElementDataFile "name%d.raw ..." or LIST) is
+  // missing, and MetaIO reads on with zeros in its place.
   static const char * const lost[] = { "not read completely", "truncat",   "unexpected end", "short read",
                                        "read only",           "premature", "incomplete",     "data error",
-                                       "incorrect",           "corrupt",   "zlib",           "inflate" };
+                                       "incorrect",           "corrupt",   "zlib",           "inflate",
+                                       "cannot construct",    "cannot open" };
   for (const auto & message : Messages(GetText()))
   {
     std::string lower = message;

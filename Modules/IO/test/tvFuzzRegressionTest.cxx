@@ -191,3 +191,40 @@ TEST(FuzzRegression, MetaImageHeaderIsScannedAsMetaIOReadsIt)
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
 }
+
+TEST(FuzzRegression, MultiFileMetaImageWithAMissingSliceIsRefused)
+{
+  // Found in the fuzzer's corpus: MetaIO reads a multi-file MetaImage
+  // ("slice%d.raw 1 3 1") whose slice file is missing with zeros in its
+  // place, says "cannot construct file" and succeeds; the run went on.
+  TempDir           dir;
+  const std::string header = dir / "slices.mha";
+  {
+    std::ofstream out(header, std::ios::binary | std::ios::trunc);
+    out << "ObjectType = Image\nNDims = 3\nDimSize = 2 2 3\nElementType = MET_UCHAR\n"
+           "ElementDataFile = slice%d.raw 1 3 1\n";
+  }
+  for (const int k : { 1, 2 })
+  {
+    std::ofstream out(dir / ("slice" + std::to_string(k) + ".raw"), std::ios::binary | std::ios::trunc);
+    out << std::string(4, '\5');
+  }
+  try
+  {
+    tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(header);
+    ADD_FAILURE() << "a MetaImage with a missing slice file was read";
+  }
+  catch (const tubevote::InputError & e)
+  {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cannot construct file"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  // With the third slice it reads.
+  {
+    std::ofstream out(dir / "slice3.raw", std::ios::binary | std::ios::trunc);
+    out << std::string(4, '\5');
+  }
+  const auto image = tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(header);
+  EXPECT_EQ(image->GetBufferPointer()[11], 5);
+}
