@@ -277,7 +277,7 @@ CheckMetaImageHeaderText(const std::string & path)
       if (!field.HasValue || stop == value.c_str() || !(dims >= 1.0 && dims < 11.0))
       {
         throw InputError(path, "the MetaImage header gives NDims = " + value.substr(0, 40) +
-                                 " (a whole number from 1 to 10 is needed): the header is damaged");
+                                 " (1 to 10 is needed): the header is damaged");
       }
     }
     if (field.Key == "ElementDataFile")

@@ -39,6 +39,23 @@ WriteLine(const std::vector<TPixel> & values, const std::string & path)
   tubevote::WriteImageFile(image.GetPointer(), path, false);
   return path;
 }
+
+/** Reading `path` throws InputError: one line, naming `expected`. */
+void
+ExpectRefusedInOneLine(const std::string & path, const std::string & expected)
+{
+  try
+  {
+    tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(path);
+    ADD_FAILURE() << path << " was read; expected a refusal naming '" << expected << "'";
+  }
+  catch (const tubevote::InputError & e)
+  {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(expected), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
 } // namespace
 
 TEST(FuzzRegression, FloatDataOutOfRangeSaturatesInANarrowerPixelType)
@@ -129,17 +146,7 @@ TEST(FuzzRegression, MetaImageNDimsOutsideOneToTenIsRefusedInOneLine)
           << "\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"
           << std::string(8, '\1');
     }
-    try
-    {
-      tubevote::ReadImageHeader(path);
-      ADD_FAILURE() << "NDims = " << dims << " was accepted";
-    }
-    catch (const tubevote::InputError & e)
-    {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("NDims = " + std::string(dims)), std::string::npos) << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    ExpectRefusedInOneLine(path, "NDims = " + std::string(dims));
   }
   // A valid header still reads.
   const std::string good = dir / "good.mha";
@@ -179,17 +186,7 @@ TEST(FuzzRegression, MetaImageHeaderIsScannedAsMetaIOReadsIt)
         << std::string(3, '\0') << "\n"
         << std::string(9, '\0');
   }
-  try
-  {
-    tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(noValue);
-    ADD_FAILURE() << "a header whose ElementDataFile has no value was read";
-  }
-  catch (const tubevote::InputError & e)
-  {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("ElementDataFile has no value"), std::string::npos) << what;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  }
+  ExpectRefusedInOneLine(noValue, "ElementDataFile has no value");
 }
 
 TEST(FuzzRegression, MultiFileMetaImageWithAMissingSliceIsRefused)
@@ -209,17 +206,7 @@ TEST(FuzzRegression, MultiFileMetaImageWithAMissingSliceIsRefused)
     std::ofstream out(dir / ("slice" + std::to_string(k) + ".raw"), std::ios::binary | std::ios::trunc);
     out << std::string(4, '\5');
   }
-  try
-  {
-    tubevote::ReadImageFile<itk::Image<unsigned char, 3>>(header);
-    ADD_FAILURE() << "a MetaImage with a missing slice file was read";
-  }
-  catch (const tubevote::InputError & e)
-  {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("cannot construct file"), std::string::npos) << what;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  }
+  ExpectRefusedInOneLine(header, "cannot construct file");
   // With the third slice it reads.
   {
     std::ofstream out(dir / "slice3.raw", std::ios::binary | std::ios::trunc);

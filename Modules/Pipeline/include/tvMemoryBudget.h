@@ -53,16 +53,16 @@ BallVoxels(const double spacing[3], double distance);
  * `accumulationDistance` mm, both ways when `bidirectional`; 2 MiB pages
  * when NormalAccumulationImageFilter maps huge pages (its MapsHugePages),
  * else 4 KiB), and the votes, confidence and radius (4 B, 4 KiB pages) on
- * the pages that hold a ray's maximum: at most one page per point, and only
- * pages that a ray crosses. `grid` is the accumulation grid
- * (geometry only, never allocated). Exact for the accumulation. Exact for
- * the other three too when finding the maxima without the accumulation
- * takes less scratch than the accumulation itself (16 B per ray voxel,
- * freed before the return; a second walk of the rays), else the bound
- * above. With `bidirectional` (the orientation vote, which makes no other
- * map) the accumulation only. A sparse input on a fine grid costs the pages
- * its rays cross, a dense one up to the whole grid. Parallel; the count
- * does not depend on the split. */
+ * the pages that hold a ray's maximum, found as
+ * AccumulationConfidenceImageFilter finds them (each ray's first strict
+ * maximum of the accumulation). `grid` is the accumulation grid (geometry
+ * only, never allocated). Exact for all four: the maxima come from two more
+ * walks of the rays over a count table of the touched pages only (the
+ * accumulation's own small-page bytes, no more than the accumulation will
+ * take, freed before the return). With `bidirectional` (the orientation
+ * vote, which makes no other map) the accumulation only. A sparse input on
+ * a fine grid costs the pages its rays cross, a dense one up to the whole
+ * grid. Parallel; the count does not depend on the split. */
 double
 TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
                 bool bidirectional);

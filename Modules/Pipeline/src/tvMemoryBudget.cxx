@@ -15,7 +15,6 @@
 
 #include "itksys/SystemInformation.hxx"
 
-
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
@@ -23,7 +22,6 @@
 #include <iomanip>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -124,7 +122,6 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
   const itk::SizeValueType          n = coords->Size();
   constexpr itk::SizeValueType      ChunkSize = 4096;
   const itk::SizeValueType          chunks = (n + ChunkSize - 1) / ChunkSize;
-  std::vector<std::size_t>          chunkVisits(chunks, 0);
   // Walks every point's ray(s) as the vote does, in chunks of points in
   // parallel: visit(chunk, offset) for each voxel, rayEnd(i, voxels) after
   // each point.
@@ -134,7 +131,6 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
       chunks,
       [&](itk::SizeValueType chunk) {
         itk::ContinuousIndex<double, 3> a, b;
-        std::size_t                     chunkTotal = 0;
         for (itk::SizeValueType i = chunk * ChunkSize; i < std::min(n, (chunk + 1) * ChunkSize); ++i)
         {
           auto        normal = normals->ElementAt(i);
@@ -149,9 +145,7 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
             visited += traversal.Traverse(a, b, [&](itk::OffsetValueType offset, double) { visit(chunk, offset); });
           }
           rayEnd(i, visited);
-          chunkTotal += visited;
         }
-        chunkVisits[chunk] = chunkTotal;
       },
       nullptr);
   };

@@ -175,12 +175,24 @@ TEST(MemoryBudget, EstimateBoundsThePeakOfASparseMask)
 
 TEST(MemoryBudget, EstimateBoundsThePeakOfADenseMask)
 {
-  ExpectEstimateBoundsThePeak("dense", DenseInput); // measured: 1.37-1.38
+  ExpectEstimateBoundsThePeak("dense", DenseInput); // measured: 1.22-1.24
 }
 
 TEST(MemoryBudget, EstimateBoundsThePeakOfASparseMesh)
 {
   ExpectEstimateBoundsThePeak("sparse mesh", SparseMeshInput);
+}
+
+/** The helix's grid: 120 x 110 x 140 voxels of 0.5 mm (geometry only). */
+itk::ImageBase<3>::Pointer
+HelixGrid()
+{
+  auto grid = itk::ImageBase<3>::New();
+  grid->SetRegions(itk::Size<3>{ { 120, 110, 140 } });
+  itk::ImageBase<3>::SpacingType spacing;
+  spacing.Fill(0.5);
+  grid->SetSpacing(spacing);
+  return grid;
 }
 
 /** Points on a helix of radius 3 mm about a tilted axis, normals towards
@@ -213,11 +225,7 @@ TEST(MemoryBudget, TouchedMapBytesCountsThePagesTheVoteTouches)
   // The accumulation's pages and the pages of the rays' maxima, counted by
   // the vote itself, against the estimate: equal.
   const auto points = HelixPoints(3000);
-  auto       grid = itk::ImageBase<3>::New();
-  grid->SetRegions(itk::Size<3>{ { 120, 110, 140 } });
-  itk::ImageBase<3>::SpacingType spacing;
-  spacing.Fill(0.5);
-  grid->SetSpacing(spacing);
+  const auto grid = HelixGrid();
   const double rmax = 4.0;
   using Accumulation = itk::NormalAccumulationImageFilter<itk::OrientedPointSet3>;
   auto accumulation = Accumulation::New();
@@ -267,11 +275,7 @@ TEST(MemoryBudget, TouchedMapBytesCountsThePagesTheVoteTouches)
 TEST(MemoryBudget, TouchedMapBytesDoesNotDependOnTheThreadCount)
 {
   const auto points = HelixPoints(20000);
-  auto       grid = itk::ImageBase<3>::New();
-  grid->SetRegions(itk::Size<3>{ { 120, 110, 140 } });
-  itk::ImageBase<3>::SpacingType spacing;
-  spacing.Fill(0.5);
-  grid->SetSpacing(spacing);
+  const auto grid = HelixGrid();
   const auto threads = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
   const double one = TouchedMapBytes(points, *grid, 4.8, false);
