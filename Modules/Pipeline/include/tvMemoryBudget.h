@@ -5,6 +5,7 @@
 #ifndef tvMemoryBudget_h
 #define tvMemoryBudget_h
 
+#include "itkAccumulationConfidenceImageFilter.h"
 #include "itkImageBase.h"
 #include "itkOrientedPointSet.h"
 
@@ -66,6 +67,65 @@ BallVoxels(const double spacing[3], double distance);
 double
 TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
                 bool bidirectional);
+
+/** The maps' bytes before a one-way vote, from one walk of the rays (a
+ * third of TouchedMapBytes's three): the accumulation's exactly, as
+ * TouchedMapBytes counts them, and a bound of the votes, confidence and
+ * radius maps' (3 x 4 KiB per touched accumulation page or per point,
+ * whichever is fewer: a ray's maximum lies on a page it crosses). Once the
+ * vote has run, RayMaximaMapBytes gives the latter exactly, and their sum is
+ * TouchedMapBytes's figure. */
+struct TouchedMapBound
+{
+  double accumulationBytes{ 0.0 };
+  double maximaBytesBound{ 0.0 };
+
+  double
+  Bytes() const
+  {
+    return accumulationBytes + maximaBytesBound;
+  }
+};
+
+TouchedMapBound
+BoundTouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance);
+
+/** Bytes of the votes, confidence and radius maps that a vote on `grid`
+ * wrote: 3 x 4 KiB per page holding a ray maximum (Offset >= 0). */
+double
+RayMaximaMapBytes(const itk::RayMaximum * maxima, std::size_t count, const itk::ImageBase<3> & grid);
+
+/** CheckMemoryBudget's estimate in the two parts that the maps' bytes
+ * enter: Bytes(mapBytes) = max(peak so far, rest + mapBytes), with the
+ * resident size and peak as they were when EstimatePeak was called. */
+class PeakEstimate
+{
+public:
+  double
+  Bytes(double mapBytes) const
+  {
+    return mapBytes + m_Rest > m_PeakSoFar ? mapBytes + m_Rest : m_PeakSoFar;
+  }
+
+  /** Bytes(mapBytes), or UsageError naming the bytes needed and the budget. */
+  double
+  Check(double mapBytes, double budget) const;
+
+private:
+  friend PeakEstimate
+  EstimatePeak(const double grid[3], const double crop[3], double ballVoxels, double rmax, std::size_t numberOfPoints,
+               double extraBytes, double step);
+  double m_PeakSoFar{ 0.0 };
+  double m_Rest{ 0.0 };
+  double m_Grid[3]{ 0.0, 0.0, 0.0 };
+  double m_Step{ 0.0 };
+};
+
+/** The estimate of CheckMemoryBudget (the same arguments) without the
+ * check and without the maps, for a check whose maps' bytes come later. */
+PeakEstimate
+EstimatePeak(const double grid[3], const double crop[3], double ballVoxels, double rmax, std::size_t numberOfPoints,
+             double extraBytes, double step);
 
 /** Peak-memory estimate of the rest of the run, checked against the budget
  * before the vote. What is still to come:

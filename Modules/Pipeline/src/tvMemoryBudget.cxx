@@ -103,68 +103,105 @@ private:
   std::vector<std::size_t>           m_Before;
 };
 
-} // namespace
+/** The first walk of TouchedMapBytes: one bit per 4 KiB page of a map
+ * that a ray crosses (the buffers are 2 MiB aligned), and the
+ * accumulation's bytes on those pages. */
+struct AccumulationPages
+{
+  std::vector<std::uint64_t> bits;
+  double                     smallPages{ 0.0 };
+  double                     bytes{ 0.0 };
+};
 
-double
-TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
-                bool bidirectional)
+/** Walks every point's ray(s) as the vote does, in chunks of points in
+ * parallel: visit(chunk, offset) for each voxel, rayEnd(i) after each point. */
+class RayWalk
+{
+public:
+  static constexpr itk::SizeValueType ChunkSize = 4096;
+
+  RayWalk(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
+          bool bidirectional)
+    : m_Geometry(&grid, accumulationDistance)
+    , m_Traversal(grid.GetLargestPossibleRegion().GetSize())
+    , m_Coords(points->GetPoints())
+    , m_Normals(points->GetPointData())
+    , m_N(m_Coords->Size())
+    , m_Bidirectional(bidirectional)
+  {}
+
+  itk::SizeValueType
+  Points() const
+  {
+    return m_N;
+  }
+  itk::SizeValueType
+  Chunks() const
+  {
+    return (m_N + ChunkSize - 1) / ChunkSize;
+  }
+
+  template <typename Visit, typename RayEnd>
+  void
+  operator()(Visit && visit, RayEnd && rayEnd) const
+  {
+    itk::MultiThreaderBase::New()->ParallelizeArray(
+      0,
+      Chunks(),
+      [&](itk::SizeValueType chunk) {
+        itk::ContinuousIndex<double, 3> a, b;
+        for (itk::SizeValueType i = chunk * ChunkSize; i < std::min(m_N, (chunk + 1) * ChunkSize); ++i)
+        {
+          auto normal = m_Normals->ElementAt(i);
+          for (int way = 0; way < (m_Bidirectional ? 2 : 1); ++way)
+          {
+            if (way == 1)
+              normal = -normal;
+            // As NormalAccumulationImageFilter: a ray that misses ends the point.
+            if (!m_Geometry.GetRay(m_Coords->ElementAt(i), normal, a, b))
+              break;
+            m_Traversal.Traverse(a, b, [&](itk::OffsetValueType offset, double) { visit(chunk, offset); });
+          }
+          rayEnd(i);
+        }
+      },
+      nullptr);
+  }
+
+private:
+  const itk::NormalRayGeometry<3>              m_Geometry;
+  const itk::DigitalRayTraversal<3>            m_Traversal;
+  const itk::OrientedPointSet3::PointsContainer * m_Coords;
+  const itk::OrientedPointSet3::PointDataContainer * m_Normals;
+  const itk::SizeValueType                     m_N;
+  const bool                                   m_Bidirectional;
+};
+
+AccumulationPages
+CountAccumulationPages(const RayWalk & walk, const itk::ImageBase<3> & grid, double accumulationDistance,
+                       bool bidirectional)
 {
   constexpr std::size_t HugePage = std::size_t{ 2 } << 20;
   const auto            size = grid.GetLargestPossibleRegion().GetSize();
   const double          voxels = static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]);
   const std::size_t     pages = static_cast<std::size_t>(std::ceil(voxels * VoxelBytes / SmallPage));
-  // One bit per 4 KiB page of a map (the buffers are 2 MiB aligned).
-  std::vector<std::uint64_t>        bits((pages + 63) / 64, 0);
-  const itk::NormalRayGeometry<3>   geometry(&grid, accumulationDistance);
-  const itk::DigitalRayTraversal<3> traversal(size);
-  const auto *                      coords = points->GetPoints();
-  const auto *                      normals = points->GetPointData();
-  const itk::SizeValueType          n = coords->Size();
-  constexpr itk::SizeValueType      ChunkSize = 4096;
-  const itk::SizeValueType          chunks = (n + ChunkSize - 1) / ChunkSize;
-  // Walks every point's ray(s) as the vote does, in chunks of points in
-  // parallel: visit(chunk, offset) for each voxel, rayEnd(i, voxels) after
-  // each point.
-  const auto walk = [&](auto && visit, auto && rayEnd) {
-    itk::MultiThreaderBase::New()->ParallelizeArray(
-      0,
-      chunks,
-      [&](itk::SizeValueType chunk) {
-        itk::ContinuousIndex<double, 3> a, b;
-        for (itk::SizeValueType i = chunk * ChunkSize; i < std::min(n, (chunk + 1) * ChunkSize); ++i)
-        {
-          auto        normal = normals->ElementAt(i);
-          std::size_t visited = 0;
-          for (int way = 0; way < (bidirectional ? 2 : 1); ++way)
-          {
-            if (way == 1)
-              normal = -normal;
-            // As NormalAccumulationImageFilter: a ray that misses ends the point.
-            if (!geometry.GetRay(coords->ElementAt(i), normal, a, b))
-              break;
-            visited += traversal.Traverse(a, b, [&](itk::OffsetValueType offset, double) { visit(chunk, offset); });
-          }
-          rayEnd(i, visited);
-        }
-      },
-      nullptr);
-  };
-  {
-    std::vector<std::size_t> lastPage(chunks, std::numeric_limits<std::size_t>::max());
-    walk(
-      [&](itk::SizeValueType chunk, itk::OffsetValueType offset) {
-        const std::size_t page = static_cast<std::size_t>(offset) / PageVoxels;
-        if (page != lastPage[chunk])
-        {
-          __atomic_fetch_or(&bits[page / 64], std::uint64_t{ 1 } << (page % 64), __ATOMIC_RELAXED);
-          lastPage[chunk] = page;
-        }
-      },
-      [](itk::SizeValueType, std::size_t) {});
-  }
-  double small = 0.0, huge = 0.0;
+  AccumulationPages     out;
+  out.bits.assign((pages + 63) / 64, 0);
+  auto &                   bits = out.bits;
+  std::vector<std::size_t> lastPage(walk.Chunks(), std::numeric_limits<std::size_t>::max());
+  walk(
+    [&](itk::SizeValueType chunk, itk::OffsetValueType offset) {
+      const std::size_t page = static_cast<std::size_t>(offset) / PageVoxels;
+      if (page != lastPage[chunk])
+      {
+        __atomic_fetch_or(&bits[page / 64], std::uint64_t{ 1 } << (page % 64), __ATOMIC_RELAXED);
+        lastPage[chunk] = page;
+      }
+    },
+    [](itk::SizeValueType) {});
+  double huge = 0.0;
   for (std::size_t w = 0; w < bits.size(); ++w)
-    small += static_cast<double>(__builtin_popcountll(bits[w]));
+    out.smallPages += static_cast<double>(__builtin_popcountll(bits[w]));
   constexpr std::size_t PagesPerHuge = HugePage / SmallPage; // 512 bits: 8 words
   for (std::size_t w = 0; w < bits.size(); w += PagesPerHuge / 64)
   {
@@ -175,9 +212,60 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
   }
   const auto & spacing = grid.GetSpacing();
   const bool   hugePages = itk::NormalAccumulationImageFilter<itk::OrientedPointSet3>::MapsHugePages(
-    static_cast<double>(n), bidirectional, accumulationDistance, std::min({ spacing[0], spacing[1], spacing[2] }),
-    voxels);
-  const double accumulationBytes = std::min(hugePages ? huge * HugePage : small * SmallPage, voxels * VoxelBytes + HugePage);
+    static_cast<double>(walk.Points()), bidirectional, accumulationDistance,
+    std::min({ spacing[0], spacing[1], spacing[2] }), voxels);
+  out.bytes = std::min(hugePages ? huge * HugePage : out.smallPages * SmallPage, voxels * VoxelBytes + HugePage);
+  return out;
+}
+
+} // namespace
+
+TouchedMapBound
+BoundTouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid,
+                     double accumulationDistance)
+{
+  const RayWalk           walk(points, grid, accumulationDistance, false);
+  const AccumulationPages acc = CountAccumulationPages(walk, grid, accumulationDistance, false);
+  TouchedMapBound         bound;
+  bound.accumulationBytes = acc.bytes;
+  bound.maximaBytesBound = 3.0 * std::min(acc.smallPages, static_cast<double>(walk.Points())) * SmallPage;
+  return bound;
+}
+
+double
+RayMaximaMapBytes(const itk::RayMaximum * maxima, std::size_t count, const itk::ImageBase<3> & grid)
+{
+  const auto   size = grid.GetLargestPossibleRegion().GetSize();
+  const double voxels = static_cast<double>(size[0]) * static_cast<double>(size[1]) * static_cast<double>(size[2]);
+  std::vector<std::uint64_t> bits(static_cast<std::size_t>(std::ceil(voxels / PageVoxels / 64.0)) + 1, 0);
+  double                     pages = 0.0;
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    if (maxima[i].Offset < 0)
+      continue;
+    const std::size_t   page = static_cast<std::size_t>(maxima[i].Offset) / PageVoxels;
+    const std::uint64_t bit = std::uint64_t{ 1 } << (page % 64);
+    if (page / 64 < bits.size() && !(bits[page / 64] & bit))
+    {
+      bits[page / 64] |= bit;
+      pages += 1.0;
+    }
+  }
+  return 3.0 * pages * SmallPage;
+}
+
+double
+TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> & grid, double accumulationDistance,
+                bool bidirectional)
+{
+  const RayWalk              walk(points, grid, accumulationDistance, bidirectional);
+  const itk::SizeValueType   n = walk.Points();
+  constexpr itk::SizeValueType ChunkSize = RayWalk::ChunkSize;
+  const itk::SizeValueType   chunks = walk.Chunks();
+  const AccumulationPages    acc = CountAccumulationPages(walk, grid, accumulationDistance, bidirectional);
+  const auto &               bits = acc.bits;
+  const double               small = acc.smallPages;
+  const double               accumulationBytes = acc.bytes;
   if (bidirectional)
     return accumulationBytes; // the orientation vote: no maps but the accumulation
 
@@ -208,7 +296,7 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
     return rank(voxel / PageVoxels) * PageVoxels + voxel % PageVoxels;
   };
   walk([&](itk::SizeValueType, itk::OffsetValueType offset) { __atomic_fetch_add(table + slot(offset), 1u, __ATOMIC_RELAXED); },
-       [](itk::SizeValueType, std::size_t) {});
+       [](itk::SizeValueType) {});
   std::vector<std::uint64_t> maximaBits(bits.size(), 0);
   {
     std::vector<itk::OffsetValueType> best(chunks, -1);
@@ -222,7 +310,7 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
           best[chunk] = offset;
         }
       },
-      [&](itk::SizeValueType i, std::size_t) {
+      [&](itk::SizeValueType i) {
         const itk::SizeValueType chunk = i / ChunkSize;
         if (best[chunk] >= 0)
         {
@@ -244,11 +332,10 @@ TouchedMapBytes(const itk::OrientedPointSet3 * points, const itk::ImageBase<3> &
   return std::max(accumulationBytes + 3.0 * maximaPages * SmallPage, scratch);
 }
 
-double
-CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels, double rmax,
-                  std::size_t numberOfPoints, double extraBytes, double budget, double step, double mapBytes)
+PeakEstimate
+EstimatePeak(const double grid[3], const double crop[3], double ballVoxels, double rmax, std::size_t numberOfPoints,
+             double extraBytes, double step)
 {
-  constexpr double MapBytesPerVoxel = 16.0;
   constexpr double GraphBytesPerSetVoxel = 64.0;
   constexpr double BytesPerPoint = 96.0;
   const double     voxels = grid[0] * grid[1] * grid[2];
@@ -256,11 +343,20 @@ CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels,
   const double     points = static_cast<double>(numberOfPoints);
   const double     centreVoxels = std::min(points, 4.0 * points * step / (itk::Math::pi * rmax));
   const double     setVoxels = std::min(cropVoxels, ballVoxels * centreVoxels);
-  double           current = 0.0, peakSoFar = 0.0;
-  ResidentBytes(current, peakSoFar);
-  const double maps = mapBytes >= 0.0 ? mapBytes : MapBytesPerVoxel * voxels;
-  const double needed = std::max(peakSoFar, current + maps + GraphBytesPerSetVoxel * setVoxels +
-                                              BytesPerPoint * static_cast<double>(numberOfPoints) + extraBytes);
+  double           current = 0.0;
+  PeakEstimate     e;
+  ResidentBytes(current, e.m_PeakSoFar);
+  e.m_Rest = current + GraphBytesPerSetVoxel * setVoxels + BytesPerPoint * points + extraBytes;
+  for (int k = 0; k < 3; ++k)
+    e.m_Grid[k] = grid[k];
+  e.m_Step = step;
+  return e;
+}
+
+double
+PeakEstimate::Check(double mapBytes, double budget) const
+{
+  const double needed = Bytes(mapBytes);
   if (!(needed <= budget))
   {
     auto bytes = [](double b) {
@@ -273,13 +369,21 @@ CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels,
     };
     std::ostringstream s;
     s << std::setprecision(4) << "not enough memory: the run needs an estimated " << bytes(needed) << " bytes ("
-      << needed / (1024.0 * 1024.0 * 1024.0) << " GiB; grid " << grid[0] << " x " << grid[1] << " x " << grid[2]
-      << " voxels at " << step << " mm), over the memory budget of " << bytes(budget) << " bytes ("
+      << needed / (1024.0 * 1024.0 * 1024.0) << " GiB; grid " << m_Grid[0] << " x " << m_Grid[1] << " x "
+      << m_Grid[2] << " voxels at " << m_Step << " mm), over the memory budget of " << bytes(budget) << " bytes ("
       << budget / (1024.0 * 1024.0 * 1024.0)
       << " GiB, --max-memory): use a coarser --grid-step, a smaller --rmax or a larger --max-memory";
     throw UsageError(s.str());
   }
   return needed;
 }
-} // namespace tubevote
 
+double
+CheckMemoryBudget(const double grid[3], const double crop[3], double ballVoxels, double rmax,
+                  std::size_t numberOfPoints, double extraBytes, double budget, double step, double mapBytes)
+{
+  constexpr double MapBytesPerVoxel = 16.0;
+  const PeakEstimate e = EstimatePeak(grid, crop, ballVoxels, rmax, numberOfPoints, extraBytes, step);
+  return e.Check(mapBytes >= 0.0 ? mapBytes : MapBytesPerVoxel * grid[0] * grid[1] * grid[2], budget);
+}
+} // namespace tubevote

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 namespace tubevote
@@ -100,15 +101,73 @@ DerivedVoteGrid(const PointSet * points, double rmax, double h, double & accumul
   return grid;
 }
 
-/** Memory check of meshes and clouds on the grid their vote derives: the
- * maps as the rays will touch them (TouchedMapBytes) and the graph crop.
- * `bidirectional`: the orientation vote's check (its accumulation only). */
-double
-CheckPointsMemory(const PointSet * points, double rmax, double h, double dilation, double budget, bool bidirectional)
+/** The memory check of a one-way vote before it runs, and its estimate
+ * once it has run: the maps as the rays touch them (TouchedMapBytes). The
+ * check takes the bound of one walk of the rays (BoundTouchedMapBytes) when
+ * that fits the budget; the vote's own ray maxima then complete the figure
+ * (RayMaximaMapBytes), which is TouchedMapBytes's without its two more
+ * walks (0.06 s of a 0.4 s run on the 100k-face benchmark). Where the
+ * bound does not fit, the exact count decides. */
+class VoteMemoryCheck
 {
-  double     dacc = 0.0;
-  const auto voteGrid = DerivedVoteGrid(points, rmax, h, dacc);
-  const auto size = voteGrid->GetLargestPossibleRegion().GetSize();
+public:
+  VoteMemoryCheck(const PeakEstimate & peak, const PointSet * points, const itk::ImageBase<3> & grid, double dacc,
+                  double budget)
+    : m_Peak(peak)
+  {
+    const TouchedMapBound bound = BoundTouchedMapBytes(points, grid, dacc);
+    if (peak.Bytes(bound.Bytes()) <= budget)
+    {
+      m_AccumulationBytes = bound.accumulationBytes;
+      m_Checked = peak.Bytes(bound.Bytes());
+    }
+    else
+    {
+      m_ExactMapBytes = TouchedMapBytes(points, grid, dacc, false);
+      m_Checked = peak.Check(m_ExactMapBytes, budget);
+    }
+  }
+
+  /** The figure checked against the budget (an upper bound of Estimate). */
+  double
+  Checked() const
+  {
+    return m_Checked;
+  }
+
+  /** The estimate with the maps as the vote on `grid` touched them. */
+  double
+  Estimate(const VoteFilter::ConfidenceFilterType::RayMaximumContainer & maxima, const itk::ImageBase<3> & grid) const
+  {
+    if (m_ExactMapBytes >= 0.0)
+      return m_Peak.Bytes(m_ExactMapBytes);
+    return m_Peak.Bytes(m_AccumulationBytes + RayMaximaMapBytes(maxima.data(), maxima.size(), grid));
+  }
+
+private:
+  PeakEstimate m_Peak;
+  double       m_AccumulationBytes{ 0.0 };
+  double       m_ExactMapBytes{ -1.0 };
+  double       m_Checked{ 0.0 };
+};
+
+/** Meshes and clouds: the grid their vote derives, the graph's crop (the
+ * points' box plus the dilation) and the dilation ball's voxels. */
+struct PointsGrid
+{
+  itk::ImageBase<3>::Pointer grid;
+  double                     dacc{ 0.0 };
+  double                     size[3]{ 0.0, 0.0, 0.0 };
+  double                     crop[3]{ 0.0, 0.0, 0.0 };
+  double                     ball{ 0.0 };
+};
+
+PointsGrid
+PointsVoteGrid(const PointSet * points, double rmax, double h, double dilation)
+{
+  PointsGrid g;
+  g.grid = DerivedVoteGrid(points, rmax, h, g.dacc);
+  const auto size = g.grid->GetLargestPossibleRegion().GetSize();
   double     lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   for (auto it = points->GetPoints()->Begin(); it != points->GetPoints()->End(); ++it)
   {
@@ -118,36 +177,50 @@ CheckPointsMemory(const PointSet * points, double rmax, double h, double dilatio
       hi[k] = std::max(hi[k], static_cast<double>(it.Value()[k]));
     }
   }
-  double grid[3], crop[3];
   for (int k = 0; k < 3; ++k)
   {
-    grid[k] = static_cast<double>(size[k]);
-    crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilation + h)) / h) + 1.0;
+    g.size[k] = static_cast<double>(size[k]);
+    g.crop[k] = std::ceil((hi[k] - lo[k] + 2.0 * (dilation + h)) / h) + 1.0;
   }
   const double spacing[3] = { h, h, h };
-  const double ball = BallVoxels(spacing, dilation);
-  if (bidirectional)
+  g.ball = BallVoxels(spacing, dilation);
+  return g;
+}
+
+/** Memory check of the orientation vote of meshes and clouds (its
+ * accumulation, both ways, on the grid their vote derives). */
+void
+CheckOrientationMemory(const PointSet * points, double rmax, double h, double dilation, double budget)
+{
+  const PointsGrid g = PointsVoteGrid(points, rmax, h, dilation);
+  // Where even the whole grid fits, the rays are not walked to count its
+  // pages (a third of the check's time on the 100k-face benchmark).
+  try
   {
-    // The orientation vote's accumulation: where even the whole grid fits,
-    // the rays are not walked to count its pages (a third of the check's
-    // time on the 100k-face benchmark); the run's estimate is the later one.
-    try
-    {
-      return CheckMemoryBudget(grid, crop, ball, rmax, points->GetNumberOfPoints(), 0.0, budget, h,
-                               4.0 * grid[0] * grid[1] * grid[2]);
-    }
-    catch (const UsageError &)
-    {
-      // counted below
-    }
+    CheckMemoryBudget(g.size, g.crop, g.ball, rmax, points->GetNumberOfPoints(), 0.0, budget, h,
+                      4.0 * g.size[0] * g.size[1] * g.size[2]);
+    return;
   }
-  return CheckMemoryBudget(grid, crop, ball, rmax, points->GetNumberOfPoints(), 0.0, budget, h,
-                           TouchedMapBytes(points, *voteGrid, dacc, bidirectional));
+  catch (const UsageError &)
+  {
+    // counted below
+  }
+  CheckMemoryBudget(g.size, g.crop, g.ball, rmax, points->GetNumberOfPoints(), 0.0, budget, h,
+                    TouchedMapBytes(points, *g.grid, g.dacc, true));
+}
+
+/** Memory check of the vote of meshes and clouds, on the grid it derives. */
+VoteMemoryCheck
+CheckPointsMemory(const PointSet * points, double rmax, double h, double dilation, double budget)
+{
+  const PointsGrid g = PointsVoteGrid(points, rmax, h, dilation);
+  return VoteMemoryCheck(EstimatePeak(g.size, g.crop, g.ball, rmax, points->GetNumberOfPoints(), 0.0, h), points,
+                         *g.grid, g.dacc, budget);
 }
 
 /** Volumes: the accumulation on the image's own grid, cropped to the points
- * plus the ray length; then the memory check. Returns the estimate. */
-double
+ * plus the ray length; then the memory check. */
+VoteMemoryCheck
 SetVolumeGrid(VoteFilter::AccumulationFilterType * accumulation, const VolumeImageType * inputGrid,
               const PointSet * points, double rmax, double h, double dilation, double extraBytes, double budget)
 {
@@ -199,9 +272,9 @@ SetVolumeGrid(VoteFilter::AccumulationFilterType * accumulation, const VolumeIma
   mapGrid->SetSpacing(inputGrid->GetSpacing());
   mapGrid->SetDirection(inputGrid->GetDirection());
   mapGrid->SetOrigin(origin);
-  const double mapBytes = TouchedMapBytes(points, *mapGrid, dacc, false);
-  return CheckMemoryBudget(grid, graphCrop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(),
-                           extraBytes, budget, h, mapBytes);
+  return VoteMemoryCheck(EstimatePeak(grid, graphCrop, BallVoxels(spacing, dilation), rmax, points->GetNumberOfPoints(),
+                                      extraBytes, h),
+                         points, *mapGrid, dacc, budget);
 }
 
 /** Automatic orientation: bidirectional accumulation, then the vote. */
@@ -436,7 +509,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   PointSet::Pointer points = in.points;
   if (!in.oriented)
   {
-    CheckPointsMemory(points, rmax, h, dilationDistance, budget, true);
+    CheckOrientationMemory(points, rmax, h, dilationDistance, budget);
     points = VoteOrientation(points, in, rmax, h, steps);
   }
   // Default radius: 2 grid steps, but at least r_max / 10. On a fine mesh of
@@ -459,19 +532,20 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   }
   steps.ThrowIfAborted();
   // The memory check of meshes and clouds, with the normals that will vote.
-  double estimatedPeak = 0.0;
+  std::unique_ptr<VoteMemoryCheck> memory;
+  double                           maskBytes = 0.0;
   if (kind != PipelineInputKind::Volume)
   {
-    estimatedPeak = CheckPointsMemory(points, rmax, h, dilationDistance, budget, false);
+    memory = std::make_unique<VoteMemoryCheck>(CheckPointsMemory(points, rmax, h, dilationDistance, budget));
   }
   if (kind == PipelineInputKind::Mesh && p.cleanup)
   {
     // A closed surface bounds an inside, which then plays the segmentation's
     // part in the mask steps (Validation.md, "Vessel and airway trees").
-    in.mask = MeshInsideMask(*input.mesh, *points, h, budget - estimatedPeak, in.notes);
+    in.mask = MeshInsideMask(*input.mesh, *points, h, budget - memory->Checked(), in.notes);
     if (in.mask)
     {
-      estimatedPeak += static_cast<double>(in.mask->GetLargestPossibleRegion().GetNumberOfPixels());
+      maskBytes = static_cast<double>(in.mask->GetLargestPossibleRegion().GetNumberOfPixels());
     }
   }
 
@@ -483,8 +557,8 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   accumulation->SetMaximumNumberOfBytes(MaximumMapBytes); // the budget: the checks above and below
   if (kind == PipelineInputKind::Volume)
   {
-    estimatedPeak =
-      SetVolumeGrid(accumulation, volume.grid, points, rmax, h, dilationDistance, p.extraPeakBytes, budget);
+    memory = std::make_unique<VoteMemoryCheck>(
+      SetVolumeGrid(accumulation, volume.grid, points, rmax, h, dilationDistance, p.extraPeakBytes, budget));
   }
   else
   {
@@ -583,7 +657,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   s.meshInsideMask = s.foregroundMask && kind == PipelineInputKind::Mesh;
   s.verticesMoved = refinement->GetNumberOfMovedVertices();
   s.medianDisplacement = refinement->GetMedianDisplacement();
-  s.estimatedPeakBytes = estimatedPeak;
+  s.estimatedPeakBytes = memory->Estimate(vote->GetRayMaxima(), *vote->GetAccumulationOutput()) + maskBytes;
   s.memoryBudget = budget;
   s.notes = in.notes;
   s.stepTimes = steps.GetTimes();

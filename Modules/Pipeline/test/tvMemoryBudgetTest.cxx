@@ -258,6 +258,14 @@ TEST(MemoryBudget, TouchedMapBytesCountsThePagesTheVoteTouches)
   ASSERT_LT(maximaPages.size(), accumulationPages.size() / 2); // the maxima gather near the axis (101 of 242)
   const double expected = 4096.0 * (static_cast<double>(accumulationPages.size()) + 3.0 * maximaPages.size());
   EXPECT_EQ(TouchedMapBytes(points, *grid, dacc, false), expected);
+  // One walk before the vote: the accumulation exactly, the maxima bounded;
+  // the vote's own maxima then complete the same figure.
+  const TouchedMapBound bound = BoundTouchedMapBytes(points, *grid, dacc);
+  EXPECT_EQ(bound.accumulationBytes, 4096.0 * static_cast<double>(accumulationPages.size()));
+  EXPECT_GE(bound.Bytes(), expected);
+  EXPECT_LE(bound.Bytes(), 4.0 * bound.accumulationBytes);
+  const auto & maxima = confidence->GetRayMaxima();
+  EXPECT_EQ(bound.accumulationBytes + RayMaximaMapBytes(maxima.data(), maxima.size(), *grid), expected);
   // Bidirectional (the orientation vote): the accumulation only.
   auto both = Accumulation::New();
   both->SetInput(points);
@@ -285,6 +293,23 @@ TEST(MemoryBudget, TouchedMapBytesDoesNotDependOnTheThreadCount)
     EXPECT_EQ(TouchedMapBytes(points, *grid, 4.8, false), one) << t << " threads";
   }
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+}
+
+TEST(MemoryBudget, ABudgetJustAboveTheEstimateRuns)
+{
+  // The check first takes a bound of the maxima maps (up to 3 pages per
+  // accumulation page); where that does not fit, the exact count decides,
+  // so a budget 5 % above the estimate still runs, with the same estimate
+  // (up to the resident size the child starts with). On the dense mask the
+  // bound is 8 % above the estimate: the exact count decides there.
+  for (const auto & makeInput : { std::function<PipelineInput()>(SparseInput), std::function<PipelineInput()>(DenseInput) })
+  {
+    const Measured full = MeasureInChild(makeInput, 0.0);
+    ASSERT_EQ(full.refused, 0);
+    const Measured tight = MeasureInChild(makeInput, 1.05 * full.estimate);
+    EXPECT_EQ(tight.refused, 0);
+    EXPECT_NEAR(tight.estimate, full.estimate, 0.1 * full.estimate);
+  }
 }
 
 TEST(MemoryBudget, RefusedRunNeverAllocatesTheMaps)
