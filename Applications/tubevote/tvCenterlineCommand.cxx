@@ -470,9 +470,13 @@ RunCenterline(const CenterlineOptions & o, CenterlineRunResult * kept)
   // in a format other than NRRD costs a zero image of the whole grid.
   const VolumeImageType::Pointer voteGrid = VoteGrid(in, parameters);
   const itk::ImageBase<3> *      mapGrid = voteGrid.GetPointer();
+  // And the writers themselves: the pages of VTK's code and the writers'
+  // buffers that the write step maps in (4.4 MB measured on a 2.6 M-voxel
+  // cylinder, whose peak is that step's, 2.6 % above the estimate without it).
+  constexpr double WritersBytes = 8.0 * 1024.0 * 1024.0;
   parameters.extraPeakBytes =
-    std::max(MapOnGridPeakBytes(mapGrid, { o.outputAccumulation, o.outputConfidence, o.outputRadius }),
-             MapOnGridPeakBytes(in.grid.GetPointer(), { o.labelmapOut }));
+    WritersBytes + std::max(MapOnGridPeakBytes(mapGrid, { o.outputAccumulation, o.outputConfidence, o.outputRadius }),
+                            MapOnGridPeakBytes(in.grid.GetPointer(), { o.labelmapOut }));
 
   // The run's id names its staging folder and is in every file it writes
   // (tvRunRecord.h); the input's checksum goes with it into centerline.json.

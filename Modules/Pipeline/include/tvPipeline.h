@@ -95,7 +95,7 @@ struct PipelineParameters
   bool   nativeGrid{ false };  ///< --native-grid (volumes): vote on an anisotropic grid as it is; off: resample to its finest spacing (tvIsotropicResampling.h)
   unsigned threads{ 0 };       ///< --threads; 0: ITK's global default. > 0: ITK's global thread counts for the run, restored after it
   double memoryBudget{ 0.0 };  ///< --max-memory, bytes; 0: DefaultMemoryBudget()
-  double extraPeakBytes{ 0.0 }; ///< bytes the caller adds at the peak (the CLI: a map pasted into the full grid)
+  double extraPeakBytes{ 0.0 }; ///< bytes the caller adds at the peak (the CLI: its writers, and a map pasted into the full grid)
   bool   keepMaps{ true };     ///< keep the maps in the result (else only PipelineMapsEvent shows them)
 
   static itk::Vector<double, 3>

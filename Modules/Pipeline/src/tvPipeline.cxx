@@ -211,11 +211,11 @@ CheckOrientationMemory(const PointSet * points, double rmax, double h, double di
 
 /** Memory check of the vote of meshes and clouds, on the grid it derives. */
 VoteMemoryCheck
-CheckPointsMemory(const PointSet * points, double rmax, double h, double dilation, double budget)
+CheckPointsMemory(const PointSet * points, double rmax, double h, double dilation, double extraBytes, double budget)
 {
   const PointsGrid g = PointsVoteGrid(points, rmax, h, dilation);
-  return VoteMemoryCheck(EstimatePeak(g.size, g.crop, g.ball, rmax, points->GetNumberOfPoints(), 0.0, h), points,
-                         *g.grid, g.dacc, budget);
+  return VoteMemoryCheck(EstimatePeak(g.size, g.crop, g.ball, rmax, points->GetNumberOfPoints(), extraBytes, h),
+                         points, *g.grid, g.dacc, budget);
 }
 
 /** Volumes: the accumulation on the image's own grid, cropped to the points
@@ -536,7 +536,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   double                           maskBytes = 0.0;
   if (kind != PipelineInputKind::Volume)
   {
-    memory = std::make_unique<VoteMemoryCheck>(CheckPointsMemory(points, rmax, h, dilationDistance, budget));
+    memory = std::make_unique<VoteMemoryCheck>(CheckPointsMemory(points, rmax, h, dilationDistance, p.extraPeakBytes, budget));
   }
   if (kind == PipelineInputKind::Mesh && p.cleanup)
   {
