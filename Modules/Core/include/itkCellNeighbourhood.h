@@ -179,6 +179,44 @@ public:
     }
   }
 
+  /** The mean number of candidates that a query scans (the points of the
+   * 3^D cells around its own), over all the points: SumNeighbours' cost
+   * per point. It grows with the density of the points per radius. */
+  double
+  MeanCandidates() const
+  {
+    double     total = 0.0;
+    RangesType ranges;
+    for (std::size_t c = 0; c + 1 < m_CellStarts.size(); ++c)
+    {
+      this->NeighbourCells(m_CellStarts[c], ranges);
+      double candidates = 0.0;
+      for (const RangeType & range : ranges)
+      {
+        candidates += static_cast<double>(range.second - range.first);
+      }
+      total += candidates * static_cast<double>(m_CellStarts[c + 1] - m_CellStarts[c]);
+    }
+    return m_Order.empty() ? 0.0 : total / static_cast<double>(m_Order.size());
+  }
+
+  /** Most candidates a query scans on average before the sums sample them
+   * (SampleStride). The surfaces of our validation data scan 80-370 per
+   * point; a mesh of 1.77 M faces on a 0.565 mm grid about 900-1,200, since
+   * the radii are in mm and the points per radius grow with the density. */
+  static constexpr double MaximumMeanCandidates = 512.0;
+
+  /** The stride of SumNeighbours that keeps a query's scan within
+   * MaximumMeanCandidates on average: ceil(MeanCandidates() / it), 1 (every
+   * point) on meshes up to a few hundred points per neighbourhood. This
+   * bounds the cost per point, so that the sums take time linear in the
+   * number of points at any density. */
+  SizeValueType
+  SampleStride() const
+  {
+    return std::max<SizeValueType>(1, static_cast<SizeValueType>(std::ceil(MeanCandidates() / MaximumMeanCandidates)));
+  }
+
   /** Calls visit(s) for the rank s of every point (itself included) within
    * the radius (closed or open ball) of the point at `rank`, among `ranges` (its NeighbourCells),
    * in their fixed order. */
@@ -201,17 +239,37 @@ public:
    * in the same order, but without a branch per candidate: about a third of
    * the candidates are inside (37 of 110 on the 100k-face benchmark), so a
    * branch would often be mispredicted; an outside candidate adds 0. */
+  /** With `stride` s > 1, only the points whose rank is a multiple of s
+   * add, s times their payload: the same sample of the points for every
+   * query (ranks are in cell order, by id within a cell), an estimate of
+   * the full sum at 1/s of its cost (SampleStride). The query point adds
+   * its own payload once when it is not in the sample, so that a point of
+   * a sparse part of the surface is never left with an empty sum. */
   template <unsigned int C>
   void
-  SumNeighbours(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C]) const
+  SumNeighbours(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C],
+                SizeValueType stride = 1) const
   {
-    if (m_Closed)
+    if (stride > 1)
     {
-      this->SumNeighboursWithin<C, true>(rank, ranges, payload, sum);
+      double sampled[C] = {};
+      if (m_Closed)
+        this->SumNeighboursWithin<C, true>(rank, ranges, payload, sampled, stride);
+      else
+        this->SumNeighboursWithin<C, false>(rank, ranges, payload, sampled, stride);
+      const bool own = rank % stride != 0;
+      for (unsigned int c = 0; c < C; ++c)
+      {
+        sum[c] += static_cast<double>(stride) * sampled[c] + (own ? payload[C * rank + c] : 0.0);
+      }
+    }
+    else if (m_Closed)
+    {
+      this->SumNeighboursWithin<C, true>(rank, ranges, payload, sum, 1);
     }
     else
     {
-      this->SumNeighboursWithin<C, false>(rank, ranges, payload, sum);
+      this->SumNeighboursWithin<C, false>(rank, ranges, payload, sum, 1);
     }
   }
 
@@ -220,12 +278,13 @@ private:
    * squared distance d2 to the point at `rank`, in the ranges' order. */
   template <typename TVisitor>
   void
-  ForEachCandidate(SizeValueType rank, const RangesType & ranges, TVisitor && visit) const
+  ForEachCandidate(SizeValueType rank, const RangesType & ranges, TVisitor && visit, SizeValueType stride = 1) const
   {
     const double * p = &m_SortedCoordinates[rank * VDimension];
     for (const RangeType & range : ranges)
     {
-      for (SizeValueType s = range.first; s < range.second; ++s)
+      // The first multiple of the stride in the range (range.first when 1).
+      for (SizeValueType s = (range.first + stride - 1) / stride * stride; s < range.second; s += stride)
       {
         const double * q = &m_SortedCoordinates[s * VDimension];
         double         d2 = 0.0;
@@ -241,16 +300,21 @@ private:
 
   template <unsigned int C, bool VClosed>
   void
-  SumNeighboursWithin(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C]) const
+  SumNeighboursWithin(SizeValueType rank, const RangesType & ranges, const double * payload, double (&sum)[C],
+                      SizeValueType stride) const
   {
     const double r2 = m_SquaredRadius;
-    this->ForEachCandidate(rank, ranges, [&](SizeValueType s, double d2) {
-      const double inside = (VClosed ? d2 <= r2 : d2 < r2) ? 1.0 : 0.0;
-      for (unsigned int c = 0; c < C; ++c)
-      {
-        sum[c] += inside * payload[C * s + c];
-      }
-    });
+    this->ForEachCandidate(
+      rank,
+      ranges,
+      [&](SizeValueType s, double d2) {
+        const double inside = (VClosed ? d2 <= r2 : d2 < r2) ? 1.0 : 0.0;
+        for (unsigned int c = 0; c < C; ++c)
+        {
+          sum[c] += inside * payload[C * s + c];
+        }
+      },
+      stride);
   }
 
   static constexpr unsigned int BitsPerAxis = 21;

@@ -159,6 +159,9 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
   {
     const TubeVoteDetail::CellNeighbourhood<ImageDimension> neighbourhood(
       n, radius, [coords](SizeValueType i, unsigned int k) { return coords->ElementAt(i)[k]; });
+    // At most CellNeighbourhood::MaximumMeanCandidates per point on
+    // average: a sample of the neighbours on a dense surface.
+    const SizeValueType stride = neighbourhood.SampleStride();
     // The margin-weighted normals in the cell order, so that the scans of
     // the neighbour cells read contiguous memory.
     std::vector<double> weightedNormals(n * ImageDimension);
@@ -187,7 +190,7 @@ NormalOrientationVoteFilter<TPointSet, TAccumulationImage>::GenerateData()
             neighbourhood.NeighbourCells(rank, ranges);
           }
           double sum[ImageDimension] = {};
-          neighbourhood.SumNeighbours(rank, ranges, weightedNormals.data(), sum);
+          neighbourhood.SumNeighbours(rank, ranges, weightedNormals.data(), sum, stride);
           const SizeValueType i = neighbourhood.GetPointAtRank(rank);
           const auto &        ni = normals->ElementAt(i);
           double              dot = 0.0;

@@ -158,6 +158,54 @@ TEST(CellNeighbourhood, PointsAtExactlyTheRadiusAreNeighboursOfTheClosedBallOnly
   }
 }
 
+TEST(CellNeighbourhood, SampledSumsEstimateTheFullSums)
+{
+  // A square of 20 x 20 mm with 20 points per mm (160,000): about 1,260
+  // neighbours within 1 mm and 3,360 candidates per point, so SampleStride
+  // is 7; on a sparse one (4 per mm) it is 1, and a stride of 1 is the
+  // full sum bit for bit.
+  for (const double perMm : { 4.0, 20.0 })
+  {
+    Points<3>      points;
+    const int      side = static_cast<int>(20.0 * perMm);
+    std::mt19937   rng(5);
+    std::uniform_real_distribution<double> jitter(-0.25, 0.25);
+    for (int i = 0; i < side; ++i)
+      for (int j = 0; j < side; ++j)
+        points.push_back({ (i + jitter(rng)) / perMm, (j + jitter(rng)) / perMm, 0.01 * jitter(rng) });
+    const itk::TubeVoteDetail::CellNeighbourhood<3> cells(
+      points.size(), 1.0, [&points](itk::SizeValueType i, unsigned int k) { return points[i][k]; });
+    const itk::SizeValueType stride = cells.SampleStride();
+    EXPECT_EQ(stride, static_cast<itk::SizeValueType>(std::ceil(cells.MeanCandidates() / cells.MaximumMeanCandidates)));
+    EXPECT_EQ(stride, perMm > 10.0 ? 7u : 1u) << cells.MeanCandidates() << " candidates";
+    std::vector<double> payload(2 * points.size());
+    for (itk::SizeValueType r = 0; r < points.size(); ++r)
+    {
+      payload[2 * r] = 1.0;                                                       // counts the neighbours
+      payload[2 * r + 1] = points[cells.GetPointAtRank(r)][0];                    // sums their x
+    }
+    itk::TubeVoteDetail::CellNeighbourhood<3>::RangesType ranges;
+    double worst = 0.0;
+    for (itk::SizeValueType rank = 0; rank < points.size(); rank += 7)
+    {
+      cells.NeighbourCells(rank, ranges);
+      double full[2] = { 0.0, 0.0 }, one[2] = { 0.0, 0.0 }, sampled[2] = { 0.0, 0.0 };
+      cells.SumNeighbours(rank, ranges, payload.data(), full);
+      cells.SumNeighbours(rank, ranges, payload.data(), one, 1);
+      cells.SumNeighbours(rank, ranges, payload.data(), sampled, stride);
+      ASSERT_EQ(full[0], one[0]);
+      ASSERT_EQ(full[1], one[1]);
+      const auto & p = points[cells.GetPointAtRank(rank)];
+      if (p[0] < 1.0 || p[0] > 19.0 || p[1] < 1.0 || p[1] > 19.0)
+        continue; // the border's balls are cut
+      worst = std::max(worst, std::abs(sampled[0] / full[0] - 1.0));
+      // The sampled neighbours' mean x: the point's own x, as the full mean.
+      EXPECT_NEAR(sampled[1] / sampled[0], full[1] / full[0], 0.05);
+    }
+    EXPECT_LT(worst, stride > 1 ? 0.1 : 1e-12) << "count of the neighbours, relative error";
+  }
+}
+
 TEST(CellNeighbourhood, HugeExtentForTheRadiusStillFindsAll)
 {
   // Two clusters 1e9 mm apart with a 1e-3 mm radius: more cells than the

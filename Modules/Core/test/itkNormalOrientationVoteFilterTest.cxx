@@ -3,6 +3,7 @@
  *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
 #include "itkNormalOrientationVoteFilter.h"
+#include "itkCellNeighbourhood.h"
 #include "itkNormalAccumulationImageFilter.h"
 
 // The phantoms are meshes: their face normals come from the Sources module's
@@ -52,6 +53,7 @@ struct Case
   bool    oneSided;
   Winding winding;
   double  noise; // vertex noise sigma, in edge lengths
+  double  edge{ EdgeLength }; // mm
 };
 
 std::string
@@ -80,9 +82,9 @@ MakePhantom(const Case & c)
   Phantom phantom;
   phantom.tree = c.shape == Shape::YBranch ? TubeTree::MakeYBranch() : TubeTree::MakeCylinder(20.0, MaximumRadius);
   tubevote::testing::MeshOptions options;
-  options.EdgeLength = EdgeLength;
+  options.EdgeLength = c.edge;
   options.OneSided = c.oneSided;
-  options.VertexNoiseSigma = c.noise * EdgeLength;
+  options.VertexNoiseSigma = c.noise * c.edge;
   options.Seed = 11;
   auto mesh = tubevote::testing::MakeTubeMesh(phantom.tree, options);
   if (c.winding == Winding::Inverted)
@@ -106,13 +108,15 @@ MakePhantom(const Case & c)
   return phantom;
 }
 
+/** The bidirectional accumulation on a grid of the mean edge length (or of
+ * `spacing` mm when positive). */
 ImageType::Pointer
-Accumulate(const Phantom & phantom)
+Accumulate(const Phantom & phantom, double spacing = 0.0)
 {
   auto accumulation = AccumulationType::New();
   accumulation->SetInput(phantom.points);
   accumulation->SetMaximumRadius(MaximumRadius);
-  accumulation->SetSpacing(AccumulationType::SpacingType(phantom.meanEdgeLength));
+  accumulation->SetSpacing(AccumulationType::SpacingType(spacing > 0.0 ? spacing : phantom.meanEdgeLength));
   accumulation->BidirectionalOn();
   accumulation->Update();
   ImageType::Pointer image = accumulation->GetOutput();
@@ -307,6 +311,25 @@ TEST(NormalOrientationVoteFilter, BitIdenticalForAnyNumberOfWorkUnits)
         << workUnits << " work units";
     }
   }
+}
+
+TEST(NormalOrientationVoteFilter, DenseMeshOnACoarseGridSumsASampleOfTheConsensus)
+{
+  // Edges of 0.125 mm on a 0.5 mm grid: the consensus radius (two grid
+  // steps, 1 mm) holds about 460 faces and 1,400 candidates, so the
+  // consensus sums every third (CellNeighbourhood::SampleStride). The
+  // normals still end inward as on the sparse phantoms, for any threads.
+  const Phantom phantom = MakePhantom(Case{ Shape::Cylinder, true, Winding::Random, 0.3, 0.125 });
+  const auto    accumulation = Accumulate(phantom, 0.5);
+  const auto    n = phantom.points->GetNumberOfPoints();
+  const itk::TubeVoteDetail::CellNeighbourhood<3> cells(
+    n, 1.0, [&](SizeValueType i, unsigned int k) { return phantom.points->GetPoint(i)[k]; });
+  ASSERT_GE(cells.SampleStride(), 2u) << cells.MeanCandidates() << " candidates";
+  const auto vote = Vote(phantom, accumulation, VoteType::VoteMeasureEnum::Sum, 1);
+  EXPECT_GE(InwardFraction(phantom.tree, vote->GetOutput(), 0.25), 0.99);
+  EXPECT_GE(InwardFraction(phantom.tree, vote->GetOutput()), 0.985);
+  const auto two = Vote(phantom, accumulation, VoteType::VoteMeasureEnum::Sum, 2);
+  EXPECT_EQ(two->GetMargins(), vote->GetMargins());
 }
 
 // With the winding patches, a consistently wound mesh is oriented as a whole:

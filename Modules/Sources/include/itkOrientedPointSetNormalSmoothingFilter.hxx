@@ -37,6 +37,9 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
   // search that this replaced.
   const CellNeighbourhood<3> neighbourhood(
     n, radius, [&coordinates](SizeValueType i, unsigned int k) { return coordinates[3 * i + k]; }, false);
+  // At most CellNeighbourhood::MaximumMeanCandidates per point on average:
+  // a sample of the neighbours on a dense surface.
+  const SizeValueType stride = neighbourhood.SampleStride();
   // The weighted normals in the cell order: the scans of the neighbour
   // cells read contiguous memory.
   const bool          unitWeights = weights.empty();
@@ -62,7 +65,7 @@ SmoothNormalsWithinRadius(const std::vector<double> & coordinates,
         neighbourhood.NeighbourCells(rank, ranges);
       }
       double sum[3] = { 0.0, 0.0, 0.0 };
-      neighbourhood.SumNeighbours(rank, ranges, sortedWeighted.data(), sum);
+      neighbourhood.SumNeighbours(rank, ranges, sortedWeighted.data(), sum, stride);
       const std::size_t i = neighbourhood.GetPointAtRank(rank);
       const double      norm = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
       const double      own = unitWeights ? 1.0 : weights[i];

@@ -4,6 +4,8 @@
  *=========================================================================*/
 #include "itkOrientedPointSetNormalSmoothingFilter.h"
 
+#include "itkCellNeighbourhood.h"
+
 #include "itkMeshToOrientedPointsFilter.h"
 #include "itkNormalOrientationVoteFilter.h"
 
@@ -26,16 +28,15 @@ using itk::SizeValueType;
 constexpr double Pi = 3.14159265358979323846;
 constexpr double Radius = 5.0; // mm
 
-/** Points on a cylinder of radius 5 mm about z, every ~0.25 mm, with inward
- * radial normals plus Gaussian noise (sigma per component), renormalised. */
+/** Points on a cylinder of radius 5 mm about z, every ~0.25 mm (or
+ * `nTheta` around and `nZ` rings `dz` apart), with inward radial normals
+ * plus Gaussian noise (sigma per component), renormalised. */
 PointSetType::Pointer
-NoisyCylinder(double sigma, unsigned int seed = 3)
+NoisyCylinder(double sigma, unsigned int seed = 3, unsigned int nTheta = 125, unsigned int nZ = 40, double dz = 0.25)
 {
   auto                             points = PointSetType::New();
   std::mt19937                     rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  const unsigned int               nTheta = 125;
-  const unsigned int               nZ = 40;
   SizeValueType                    id = 0;
   for (unsigned int j = 0; j < nZ; ++j)
   {
@@ -45,7 +46,7 @@ NoisyCylinder(double sigma, unsigned int seed = 3)
       PointSetType::PointType p;
       p[0] = static_cast<float>(Radius * std::cos(t));
       p[1] = static_cast<float>(Radius * std::sin(t));
-      p[2] = static_cast<float>(0.25 * j);
+      p[2] = static_cast<float>(dz * j);
       double n[3] = { -std::cos(t) + sigma * gauss(rng), -std::sin(t) + sigma * gauss(rng), sigma * gauss(rng) };
       const double norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       PointSetType::PixelType v;
@@ -211,6 +212,30 @@ TEST(OrientedPointSetNormalSmoothingFilter, BitIdenticalForAnyNumberOfWorkUnits)
                           reference->GetNumberOfPoints() * sizeof(PointSetType::PixelType)))
       << workUnits << " work units";
   }
+}
+
+TEST(OrientedPointSetNormalSmoothingFilter, DenseSurfaceSmoothsASampleOfTheNeighbours)
+{
+  // 16 points per mm along both axes: about 1,150 neighbours within 1.2 mm
+  // and 3,400 candidates per point, so the sums take every 7th point
+  // (CellNeighbourhood::SampleStride). The residual noise is that of ~165
+  // neighbours instead of ~1,150 (2.6 degrees of the 25 per point), still
+  // below the sparse cylinder's (~70 neighbours).
+  const auto dense = NoisyCylinder(0.4, 3, 500, 160, 0.0625);
+  const auto sparse = NoisyCylinder(0.4);
+  const itk::TubeVoteDetail::CellNeighbourhood<3> cells(
+    dense->GetNumberOfPoints(), 1.2, [&](SizeValueType i, unsigned int k) { return dense->GetPoint(i)[k]; }, false);
+  EXPECT_GE(cells.SampleStride(), 5u);
+  const double denseError = MeanAngularError(Smooth(dense, 1.2));
+  EXPECT_LT(denseError, 3.0);
+  EXPECT_LT(denseError, 0.75 * MeanAngularError(Smooth(sparse, 1.2)));
+  // The sample does not depend on the threads.
+  const auto one = Smooth(dense, 1.2, {}, 1);
+  const auto two = Smooth(dense, 1.2, {}, 2);
+  EXPECT_EQ(0,
+            std::memcmp(&one->GetPointData()->ElementAt(0),
+                        &two->GetPointData()->ElementAt(0),
+                        one->GetNumberOfPoints() * sizeof(PointSetType::PixelType)));
 }
 
 TEST(OrientedPointSetNormalSmoothingFilter, ZeroNormalStaysZero)
