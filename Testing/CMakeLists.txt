@@ -31,7 +31,8 @@ if(TubeVote_BUILD_APPLICATIONS)
     IOPLY IOGeometry FiltersCore)
   find_package(nlohmann_json REQUIRED)
   add_executable(tvTreeBench Tools/tvTreeBench.cxx)
-  target_link_libraries(tvTreeBench PRIVATE TubeVoteTesting TubeVoteIO nlohmann_json::nlohmann_json CLI11::CLI11
+  find_package(ZLIB REQUIRED) # the log phantom: gzip NRRD written slab by slab
+  target_link_libraries(tvTreeBench PRIVATE TubeVoteTesting TubeVoteIO nlohmann_json::nlohmann_json CLI11::CLI11 ZLIB::ZLIB
     ${ITK_LIBRARIES})
 endif()
 

@@ -14,6 +14,14 @@
  *    PREFIX.off (the marching-cubes surface of the mask, wound outward);
  *    prints one "key value" line: the tree and mask figures and the time.
  *
+ *  tvTreeBench make --kind log --out PREFIX [--size NX NY NZ]
+ *                   [--spacing S S S] [--knots N]
+ *    a micro-CT-sized knot mask (issue 20): N knots (default 40) from the
+ *    pith at the image's centre line, in an NX x NY x NZ grid (default
+ *    2048 x 2048 x 1024), voxelised and gzip-compressed slab by slab into
+ *    PREFIX.nrrd, so that the whole mask is never in memory (64 slices at a
+ *    time), with PREFIX.truth.json; prints the knots' figures.
+ *
  *  tvTreeBench eval --truth PREFIX.truth.json --graph OUT/centerline.json
  *                   [--mask PREFIX.nrrd] [--voxel 0.5] [--verbose]
  *    prints one "key value" line (FormatTreeMetrics in tvGraphMetrics.h);
@@ -36,6 +44,8 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include <zlib.h>
 
 #include <chrono>
 #include <cmath>
@@ -79,6 +89,75 @@ ReadTruth(const std::string & path)
   tree.SetExpectedTopology(counts);
   return tree;
 }
+
+/** The knots of a log that fills an nx x ny x nz grid of `spacing` mm: the
+ * pith along the grid's centre line, N knots rising along it (heights,
+ * azimuths by the golden angle, angles 65-88 degrees, lengths 0.25-0.6 of
+ * the log radius, base radii 4-12 mm, at least 2 mm apart). */
+TubeTree
+MakeLogKnots(const std::size_t size[3], double spacing, unsigned knots, std::vector<WoodKnot> & truth)
+{
+  WoodKnotsParameters p;
+  p.NumberOfKnots = knots;
+  p.LogRadius = 0.5 * spacing * static_cast<double>(std::min(size[0], size[1])) - 2.0;
+  const double height = spacing * static_cast<double>(size[2]);
+  p.MinimumAngle = 65.0;
+  p.MaximumAngle = 88.0;
+  p.MinimumLength = 0.25 * p.LogRadius;
+  p.MaximumLength = 0.6 * p.LogRadius;
+  p.PithRadius = 0.5;
+  p.MinimumBaseRadius = 4.0;
+  p.MaximumBaseRadius = 12.0;
+  p.MinimumClearance = 2.0;
+  // The highest knot rises by at most MaximumLength cos(65) and its cap.
+  p.FirstHeight = 0.05 * height;
+  const double top = height - p.MaximumLength * std::cos(65.0 * 3.14159265358979 / 180.0) - p.MaximumBaseRadius - 2.0;
+  p.HeightStep = (top - p.FirstHeight) / std::max(1u, knots - 1);
+  return MakeWoodKnots(p, truth);
+}
+
+/** Writes the log's mask as a gzip NRRD, 64 slices at a time. */
+void
+WriteLogMask(const TubeTree & tree, const std::size_t size[3], double spacing, const std::string & path)
+{
+  std::ofstream header(path, std::ios::binary);
+  header << "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\nsizes: " << size[0] << " "
+         << size[1] << " " << size[2] << "\nspace directions: (" << spacing << ",0,0) (0," << spacing << ",0) (0,0,"
+         << spacing << ")\nspace origin: (" << -0.5 * spacing * (size[0] - 1.0) << ","
+         << -0.5 * spacing * (size[1] - 1.0) << ",0)\nencoding: gzip\n\n";
+  header.close();
+  if (!header)
+    throw std::runtime_error("cannot write " + path);
+  gzFile out = gzopen(path.c_str(), "ab1");
+  if (out == nullptr)
+    throw std::runtime_error("cannot write " + path);
+  constexpr std::size_t Slab = 64;
+  for (std::size_t z0 = 0; z0 < size[2]; z0 += Slab)
+  {
+    VoxelizeOptions v;
+    v.Spacing.Fill(spacing);
+    v.ExplicitGeometry = true;
+    v.Origin[0] = -0.5 * spacing * (size[0] - 1.0);
+    v.Origin[1] = -0.5 * spacing * (size[1] - 1.0);
+    v.Origin[2] = spacing * static_cast<double>(z0);
+    v.Size = itk::Size<3>{ { size[0], size[1], std::min(Slab, size[2] - z0) } };
+    const auto         slab = Voxelize(tree, v);
+    const std::size_t  bytes = slab->GetBufferedRegion().GetNumberOfPixels();
+    const auto *       data = slab->GetBufferPointer();
+    for (std::size_t done = 0; done < bytes;)
+    {
+      const unsigned piece = static_cast<unsigned>(std::min<std::size_t>(bytes - done, 1u << 30));
+      if (gzwrite(out, data + done, piece) != static_cast<int>(piece))
+      {
+        gzclose(out);
+        throw std::runtime_error("cannot write " + path);
+      }
+      done += piece;
+    }
+  }
+  if (gzclose(out) != Z_OK)
+    throw std::runtime_error("cannot write " + path);
+}
 } // namespace
 
 int
@@ -94,8 +173,12 @@ main(int argc, char ** argv)
   std::vector<double> spacing{ 0.5, 0.5, 0.5 };
   bool                rotate = false, mesh = false;
   std::size_t         branches = 300;
-  make->add_option("--kind", kind, "murray, artery-vein, right-angle or knots (default murray)")
-    ->check(CLI::IsMember({ "murray", "artery-vein", "right-angle", "knots" }));
+  make->add_option("--kind", kind, "murray, artery-vein, right-angle, knots or log (default murray)")
+    ->check(CLI::IsMember({ "murray", "artery-vein", "right-angle", "knots", "log" }));
+  std::vector<std::size_t> logSize{ 2048, 2048, 1024 };
+  unsigned                 logKnots = 40;
+  make->add_option("--size", logSize, "log: grid size (default 2048 2048 1024)")->expected(3);
+  make->add_option("--knots", logKnots, "log: number of knots (default 40)");
   make->add_option("--out", prefix, "Output prefix")->required();
   make->add_option("--seed", seed, "Random seed of the tree and of the noise (default 1)");
   make->add_option("--noise", noise, "Boundary-noise flip probability on the boundary layer (default 0; try 0.3)");
@@ -126,6 +209,27 @@ main(int argc, char ** argv)
 
   try
   {
+    if (*make && kind == "log")
+    {
+      const auto            start = std::chrono::steady_clock::now();
+      std::vector<WoodKnot> knots;
+      const std::size_t     size[3] = { logSize[0], logSize[1], logSize[2] };
+      const TubeTree        tree = MakeLogKnots(size, spacing[0], logKnots, knots);
+      WriteLogMask(tree, size, spacing[0], prefix + ".nrrd");
+      std::ofstream truth(prefix + ".truth.json");
+      WriteTubeTreeJSON(truth, tree, "knots");
+      double minAngle = 90.0, maxAngle = 0.0;
+      for (const auto & k : knots)
+      {
+        minAngle = std::min(minAngle, k.InsertionAngle);
+        maxAngle = std::max(maxAngle, k.InsertionAngle);
+      }
+      std::cout << "kind log knots " << knots.size() << " size " << size[0] << "x" << size[1] << "x" << size[2]
+                << " spacing " << spacing[0] << " angles " << minAngle << "-" << maxAngle << " min_radius "
+                << tree.GetMinimumRadius() << " max_radius " << tree.GetMaximumRadius() << " total_s "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << std::endl;
+      return 0;
+    }
     if (*make)
     {
       const auto     start = std::chrono::steady_clock::now();

@@ -76,6 +76,21 @@ public:
    * Default 45. */
   itkSetMacro(MaximumGapAngle, double);
   itkGetConstMacro(MaximumGapAngle, double);
+
+  using MaskImageType = CenterlineGraphGapBridgingFilter::MaskImageType;
+  /** Optional: the segmentation, for the gap bridging
+   * (CenterlineGraphGapBridgingFilter::SetForegroundMask): no bridge crosses
+   * more than about two voxels of its background. */
+  void
+  SetForegroundMask(const MaskImageType * mask)
+  {
+    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
+  }
+  const MaskImageType *
+  GetForegroundMask() const
+  {
+    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
+  }
   /** Components shorter than this are dropped, mm. Default 0 (keep all). */
   itkSetMacro(MinimumComponentLength, double);
   itkGetConstMacro(MinimumComponentLength, double);

@@ -6,6 +6,7 @@
 #define itkCenterlineGraphGapBridgingFilter_h
 
 #include "itkCenterlineGraphToCenterlineGraphFilter.h"
+#include "itkImage.h"
 
 namespace itk
 {
@@ -30,6 +31,14 @@ namespace itk
  * more; an end that another end's bridge merely reached still closes its own
  * gap. The bridge (e, v) is added as one edge, or as a chain of vertices on
  * the segment (SubdivideBridges); existing vertices do not move.
+ *
+ * With a foreground mask (SetForegroundMask, optional), a candidate whose
+ * bridge would cross more than about two voxels of background (a point of
+ * the segment with no foreground voxel among its voxel and its 26
+ * neighbours) is no candidate: the mask says the two pieces are apart (two
+ * knots that come close near the pith, an artery beside a vein), and
+ * pieces that the foreground connects are joined along it later
+ * (CenterlineGraphForegroundBridgingFilter).
  *
  * Directions are taken from the input graph. Endpoints with radius 0 or a
  * zero-length direction do not propose. The search uses a uniform grid, so a
@@ -92,6 +101,20 @@ public:
   itkSetMacro(SubdivideBridges, bool);
   itkGetConstMacro(SubdivideBridges, bool);
   itkBooleanMacro(SubdivideBridges);
+
+  using MaskImageType = Image<unsigned char, 3>;
+  /** Optional: the segmentation; no bridge crosses more than about two
+   * voxels of its background (physical space). */
+  void
+  SetForegroundMask(const MaskImageType * mask)
+  {
+    this->SetNthInput(1, const_cast<MaskImageType *>(mask));
+  }
+  const MaskImageType *
+  GetForegroundMask() const
+  {
+    return static_cast<const MaskImageType *>(this->ProcessObject::GetInput(1));
+  }
 
   /** Number of bridges added by the last Update() (a subdivided bridge counts
    * once). */

@@ -155,6 +155,7 @@ OrientedPointsToCenterlineGraphFilter<TPointSet>::GenerateData()
     const auto spacing = m_AccumulationFilter->GetOutput()->GetSpacing();
     m_CleanupFilter->SetMinimumSpurLength(
       this->GetForegroundMask() ? 3.0 * *std::max_element(spacing.Begin(), spacing.End()) : 0.0);
+    m_CleanupFilter->SetForegroundMask(this->GetForegroundMask());
     m_CleanupFilter->SetInput(extracted);
     m_CleanupFilter->Update();
     extracted = m_CleanupFilter->GetOutput();

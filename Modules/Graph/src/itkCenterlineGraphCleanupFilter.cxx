@@ -50,6 +50,7 @@ CenterlineGraphCleanupFilter::GenerateData()
     auto step = CenterlineGraphGapBridgingFilter::New();
     step->SetMaximumGapFactor(m_MaximumGapFactor);
     step->SetMaximumAngle(m_MaximumGapAngle);
+    step->SetForegroundMask(this->GetForegroundMask());
     run(step);
     m_NumberOfBridges = step->GetNumberOfBridges();
     if (m_PruneSpurs && m_NumberOfBridges > 0)

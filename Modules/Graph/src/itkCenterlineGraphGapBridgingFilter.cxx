@@ -4,6 +4,7 @@
  *=========================================================================*/
 #include "itkCenterlineGraphGapBridgingFilter.h"
 #include "itkDisjointSets.h"
+#include "itkNearForeground.h"
 
 #include "itkMath.h"
 
@@ -309,6 +310,7 @@ CenterlineGraphGapBridgingFilter::GenerateData()
   // bridge merely reached goes on to close its own gap.
   std::vector<bool>                      joined(n, false);
   std::vector<IdType>                    active = endpoints;
+  const MaskImageType *                  mask = this->GetForegroundMask();
   while (!active.empty())
   {
     std::vector<Proposal> proposals;
@@ -340,6 +342,10 @@ CenterlineGraphGapBridgingFilter::GenerateData()
         const VectorType offset = vertices[v].Position - vertices[e].Position;
         const double     len = offset.GetNorm();
         if (!within(direction[e], offset, len))
+        {
+          return;
+        }
+        if (mask != nullptr && !TubeVoteDetail::SegmentNearForeground(mask, vertices[e].Position, vertices[v].Position))
         {
           return;
         }

@@ -3,6 +3,7 @@
  *  Licensed under the Apache License, Version 2.0.
  *=========================================================================*/
 #include "itkCenterlineGraphJunctionPlacementFilter.h"
+#include "itkNearForeground.h"
 
 #include "itkMatrix.h"
 
@@ -73,33 +74,7 @@ CenterlineGraphJunctionPlacementFilter::GenerateData()
   std::vector<double> displacements;
   const MaskImageType * mask = this->GetForegroundMask();
   auto                  inside = [mask](const PointType & p) {
-    if (mask == nullptr)
-    {
-      return true;
-    }
-    // The voxel or one of its 26 neighbours: a 1-voxel tube's axis point
-    // may fall just outside a noisy boundary.
-    MaskImageType::IndexType centre;
-    mask->TransformPhysicalPointToIndex(p, centre);
-    const auto & region = mask->GetBufferedRegion();
-    for (int dz = -1; dz <= 1; ++dz)
-    {
-      for (int dy = -1; dy <= 1; ++dy)
-      {
-        for (int dx = -1; dx <= 1; ++dx)
-        {
-          MaskImageType::IndexType index = centre;
-          index[0] += dx;
-          index[1] += dy;
-          index[2] += dz;
-          if (region.IsInside(index) && mask->GetPixel(index) != 0)
-          {
-            return true;
-          }
-        }
-      }
-    }
-    return false;
+    return mask == nullptr || TubeVoteDetail::NearForeground(mask, p);
   };
   auto propose = [&moves, &inside](IdType v, const PointType & p, double distance) {
     if (distance < moves[v].Distance && inside(p))
