@@ -71,6 +71,46 @@ TEST(CenterlineGraphGapBridgingFilter, CollinearChainsAcrossTwoRadiiGapJoin)
   EXPECT_EQ(g->GetNumberOfComponents(), 2u); // input untouched
 }
 
+TEST(CenterlineGraphGapBridgingFilter, NoBridgeAcrossTheMasksBackground)
+{
+  // The chains of the test above, in a mask of 0.5 mm voxels: a tube of
+  // radius 1 mm along them, whole or with a background gap of `gapVoxels`
+  // voxels across x = 11 mm. Up to two voxels of background are bridged (a
+  // noisy thin tube), three or more are not: the mask keeps the pieces apart.
+  for (const int gapVoxels : { 0, 2, 3, 6 })
+  {
+    auto mask = FilterType::MaskImageType::New();
+    mask->SetRegions(itk::Size<3>{ { 60, 12, 12 } });
+    FilterType::MaskImageType::SpacingType spacing;
+    spacing.Fill(0.5);
+    mask->SetSpacing(spacing);
+    FilterType::MaskImageType::PointType origin;
+    origin[0] = -4.75;
+    origin[1] = -2.75;
+    origin[2] = -2.75;
+    mask->SetOrigin(origin);
+    mask->Allocate(true);
+    const int centre = static_cast<int>(std::lround((11.0 - origin[0]) / 0.5)); // the voxel at x = 11 mm
+    for (itk::IndexValueType x = 0; x < 60; ++x)
+      for (itk::IndexValueType y = 0; y < 12; ++y)
+        for (itk::IndexValueType z = 0; z < 12; ++z)
+        {
+          FilterType::MaskImageType::PointType p;
+          mask->TransformIndexToPhysicalPoint({ { x, y, z } }, p);
+          const bool inGap = gapVoxels > 0 && x >= centre - gapVoxels / 2 && x < centre - gapVoxels / 2 + gapVoxels;
+          mask->SetPixel({ { x, y, z } }, std::hypot(p[1], p[2]) <= 1.0 && !inGap ? 1 : 0);
+        }
+    auto g = GraphType::New();
+    AddChain(g, 0, 0, 1, 0, 11);
+    AddChain(g, 12, 0, 1, 0, 11);
+    auto filter = FilterType::New();
+    filter->SetForegroundMask(mask);
+    auto out = RunFilter(g, filter);
+    EXPECT_EQ(filter->GetNumberOfBridges(), gapVoxels <= 2 ? 1u : 0u) << gapVoxels << " voxels of background";
+    EXPECT_EQ(out->GetNumberOfComponents(), gapVoxels <= 2 ? 1u : 2u) << gapVoxels << " voxels of background";
+  }
+}
+
 TEST(CenterlineGraphGapBridgingFilter, ParallelChainsSideBySideDoNotJoin)
 {
   auto g = GraphType::New();
