@@ -11,8 +11,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <unordered_map>
 #include <utility>
@@ -29,8 +32,9 @@ namespace TubeVoteDetail
  * CenterlineGraphEndpointExtensionFilter). 26-connected; a step costs its
  * physical length (the mask's spacing; its direction is orthonormal, so it
  * does not change lengths). The box is a sub-region of the mask's buffered
- * region; 5 bytes per box voxel (distance and predecessor) up to 16 Mi
- * voxels, and a hash map of the reached voxels beyond.
+ * region; 5 bytes per box voxel (distance and predecessor) up to 256 Mi
+ * voxels, zero-filled and resident only where the search reaches, and a
+ * hash map of the reached voxels beyond.
  *
  * Hand-written rather than ITK's FastMarchingImageFilter: the callers need
  * the predecessor of each voxel (to trace the path back), the search must
@@ -170,9 +174,20 @@ public:
       m_Dims[k] = static_cast<std::size_t>(std::max<IndexValueType>(0, m_Hi[k] - m_Lo[k] + 1));
     }
     const std::size_t n = m_Dims[0] * m_Dims[1] * m_Dims[2];
+    m_Distance.reset();
+    m_Predecessor.reset();
     m_Sparse = n > DenseLimit;
-    m_Distance.assign(m_Sparse ? 0 : n, std::numeric_limits<float>::infinity());
-    m_Predecessor.assign(m_Sparse ? 0 : n, Seeded);
+    if (!m_Sparse)
+    {
+      // Zero-filled by calloc: above glibc's mmap threshold (32 MiB at
+      // most) lazily mapped zero pages, so that only the pages of the voxels
+      // the search reaches become resident (a thick knot's box at 0.25 mm
+      // holds 60 M voxels, of which it reaches a tenth). Zero stands for
+      // "not reached" (Encode).
+      m_Distance.reset(static_cast<std::uint32_t *>(std::calloc(n, sizeof(std::uint32_t))));
+      m_Predecessor.reset(static_cast<std::uint8_t *>(std::calloc(n, 1)));
+      m_Sparse = !m_Distance || !m_Predecessor;
+    }
     m_SparseState.clear();
     m_Queue = Queue();
   }
@@ -271,16 +286,41 @@ public:
 private:
   static constexpr std::uint8_t Seeded = 26;
   /** Boxes of more voxels keep the reached voxels in a hash map instead of
-   * dense arrays (16 Mi voxels: 80 MB dense): a search from a large group of
-   * components reaches only the foreground within the gap of its seeds. */
-  static constexpr std::size_t DenseLimit = std::size_t{ 1 } << 24;
+   * dense arrays (256 Mi voxels: 1.25 GB of address space, of which only the
+   * reached voxels' pages are resident), as when the zero-filled arrays
+   * cannot be had. */
+  static constexpr std::size_t DenseLimit = std::size_t{ 1 } << 28;
+
+  /** The dense arrays hold the distance's bits XOR those of +infinity, and
+   * the predecessor XOR Seeded: zero, as calloc leaves them, reads as not
+   * reached. Exact both ways. */
+  static std::uint32_t
+  Encode(float distance)
+  {
+    std::uint32_t bits = 0, infinity = 0;
+    const float   inf = std::numeric_limits<float>::infinity();
+    std::memcpy(&bits, &distance, sizeof(bits));
+    std::memcpy(&infinity, &inf, sizeof(infinity));
+    return bits ^ infinity;
+  }
+  static float
+  Decode(std::uint32_t stored)
+  {
+    const float   inf = std::numeric_limits<float>::infinity();
+    std::uint32_t infinity = 0;
+    std::memcpy(&infinity, &inf, sizeof(infinity));
+    stored ^= infinity;
+    float distance = 0.0f;
+    std::memcpy(&distance, &stored, sizeof(distance));
+    return distance;
+  }
 
   float
   DistanceAt(std::size_t l) const
   {
     if (!m_Sparse)
     {
-      return m_Distance[l];
+      return Decode(m_Distance[l]);
     }
     const auto it = m_SparseState.find(l);
     return it == m_SparseState.end() ? std::numeric_limits<float>::infinity() : it->second.first;
@@ -290,7 +330,7 @@ private:
   {
     if (!m_Sparse)
     {
-      return m_Predecessor[l];
+      return static_cast<std::uint8_t>(m_Predecessor[l] ^ Seeded);
     }
     const auto it = m_SparseState.find(l);
     return it == m_SparseState.end() ? Seeded : it->second.second;
@@ -303,8 +343,8 @@ private:
       m_SparseState[l] = { distance, predecessor };
       return;
     }
-    m_Distance[l] = distance;
-    m_Predecessor[l] = predecessor;
+    m_Distance[l] = Encode(distance);
+    m_Predecessor[l] = static_cast<std::uint8_t>(predecessor ^ Seeded);
   }
   using QueueEntry = std::pair<double, std::size_t>;
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>>;
@@ -331,8 +371,16 @@ private:
   IndexType                            m_Lo{};
   IndexType                            m_Hi{};
   std::array<std::size_t, 3>           m_Dims{};
-  std::vector<float>                   m_Distance;
-  std::vector<std::uint8_t>            m_Predecessor;
+  struct Free
+  {
+    void
+    operator()(void * p) const
+    {
+      std::free(p);
+    }
+  };
+  std::unique_ptr<std::uint32_t[], Free> m_Distance;    // Encode()d, zero-filled
+  std::unique_ptr<std::uint8_t[], Free>  m_Predecessor; // XOR Seeded, zero-filled
   bool                                 m_Sparse{ false };
   std::unordered_map<std::size_t, std::pair<float, std::uint8_t>> m_SparseState;
   Queue                                m_Queue;

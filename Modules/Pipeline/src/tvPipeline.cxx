@@ -419,10 +419,11 @@ std::size_t
 PipelineStepCount(PipelineInputKind kind, const PipelineParameters & p)
 {
   // Normals, accumulation, confidence, graph, clean-up, refinement; then
-  // per kind: the r_max estimate, or orientation (2) and smoothing.
+  // per kind: the r_max estimate and the four mask steps, or orientation (2)
+  // and smoothing (a closed surface's mask steps come on top).
   std::size_t steps = (p.cleanup ? 4 : 3) + (p.refinement ? 1 : 0) + 1;
   if (kind == PipelineInputKind::Volume)
-    steps += p.rmax > 0.0 ? 0 : 1;
+    steps += (p.rmax > 0.0 ? 0 : 1) + (p.cleanup ? 4 : 0);
   else
     steps += (VotesOrientation(p) || kind == PipelineInputKind::PointCloud ? 2 : 0) + 1;
   return steps;
@@ -596,6 +597,14 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   steps.Watch(vote->GetConfidenceFilter(), "confidence");
   steps.Watch(graph, "geodesic graph");
   steps.Watch(cleanup, "clean-up");
+  if (vote->GetForegroundMask() != nullptr && p.cleanup)
+  {
+    // The steps that follow the mask (their own time on thick objects).
+    steps.Watch(vote->GetForegroundBridgingFilter(), "mask bridging");
+    steps.Watch(vote->GetEndpointExtensionFilter(), "tip extension");
+    steps.Watch(vote->GetBranchRecoveryFilter(), "branch recovery");
+    steps.Watch(vote->GetForegroundCenteringFilter(), "mask centring");
+  }
   vote->SetRefinement(p.refinement);
   auto * refinement = vote->GetRefinementFilter();
   if (p.refinement)
