@@ -6,6 +6,7 @@
 #define itkForegroundVoxelSearch_h
 
 #include "itkCenterlineGraph.h"
+#include "itkLazyZeroImageContainer.h"
 
 #include <algorithm>
 #include <array>
@@ -174,19 +175,18 @@ public:
       m_Dims[k] = static_cast<std::size_t>(std::max<IndexValueType>(0, m_Hi[k] - m_Lo[k] + 1));
     }
     const std::size_t n = m_Dims[0] * m_Dims[1] * m_Dims[2];
-    m_Distance.reset();
-    m_Predecessor.reset();
+    m_Distance.Release();
+    m_Predecessor.Release();
     m_Sparse = n > DenseLimit;
     if (!m_Sparse)
     {
-      // Zero-filled by calloc: above glibc's mmap threshold (32 MiB at
-      // most) lazily mapped zero pages, so that only the pages of the voxels
-      // the search reaches become resident (a thick knot's box at 0.25 mm
-      // holds 60 M voxels, of which it reaches a tenth). Zero stands for
-      // "not reached" (Encode).
-      m_Distance.reset(static_cast<std::uint32_t *>(std::calloc(n, sizeof(std::uint32_t))));
-      m_Predecessor.reset(static_cast<std::uint8_t *>(std::calloc(n, 1)));
-      m_Sparse = !m_Distance || !m_Predecessor;
+      // Lazily mapped zero pages (ZeroBuffer), so that only the pages of
+      // the voxels the search reaches become resident (a thick knot's box
+      // at 0.25 mm holds 60 M voxels, of which it reaches a tenth). Zero
+      // stands for "not reached" (Encode).
+      m_Distance.Allocate(n * sizeof(std::uint32_t));
+      m_Predecessor.Allocate(n);
+      m_Sparse = !m_Distance.Data() || !m_Predecessor.Data();
     }
     m_SparseState.clear();
     m_Queue = Queue();
@@ -320,7 +320,7 @@ private:
   {
     if (!m_Sparse)
     {
-      return Decode(m_Distance[l]);
+      return Decode(static_cast<const std::uint32_t *>(m_Distance.Data())[l]);
     }
     const auto it = m_SparseState.find(l);
     return it == m_SparseState.end() ? std::numeric_limits<float>::infinity() : it->second.first;
@@ -330,7 +330,7 @@ private:
   {
     if (!m_Sparse)
     {
-      return static_cast<std::uint8_t>(m_Predecessor[l] ^ Seeded);
+      return static_cast<std::uint8_t>(static_cast<const std::uint8_t *>(m_Predecessor.Data())[l] ^ Seeded);
     }
     const auto it = m_SparseState.find(l);
     return it == m_SparseState.end() ? Seeded : it->second.second;
@@ -343,8 +343,8 @@ private:
       m_SparseState[l] = { distance, predecessor };
       return;
     }
-    m_Distance[l] = Encode(distance);
-    m_Predecessor[l] = static_cast<std::uint8_t>(predecessor ^ Seeded);
+    static_cast<std::uint32_t *>(m_Distance.Data())[l] = Encode(distance);
+    static_cast<std::uint8_t *>(m_Predecessor.Data())[l] = static_cast<std::uint8_t>(predecessor ^ Seeded);
   }
   using QueueEntry = std::pair<double, std::size_t>;
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>>;
@@ -371,16 +371,59 @@ private:
   IndexType                            m_Lo{};
   IndexType                            m_Hi{};
   std::array<std::size_t, 3>           m_Dims{};
-  struct Free
+  /** Zero-filled bytes: from 1 MiB on, lazily mapped zero pages of 4 KiB
+   * (MapLazyZero without huge pages), released with munmap rather than into
+   * LazyZeroCache, which would keep them resident; below, or where no
+   * mapping can be had, calloc. Null when neither can. */
+  class ZeroBuffer
   {
+  public:
+    ZeroBuffer() = default;
+    ZeroBuffer(const ZeroBuffer &) = delete;
+    ZeroBuffer &
+    operator=(const ZeroBuffer &) = delete;
+    ~ZeroBuffer() { this->Release(); }
+
     void
-    operator()(void * p) const
+    Allocate(std::size_t bytes)
     {
-      std::free(p);
+      this->Release();
+      if (bytes >= (std::size_t{ 1 } << 20))
+      {
+        m_Data = MapLazyZero(bytes, m_Mapped, false);
+      }
+      if (m_Data == nullptr)
+      {
+        m_Mapped = 0;
+        m_Data = std::calloc(std::max<std::size_t>(bytes, 1), 1);
+      }
     }
+    void
+    Release()
+    {
+#if ITK_TUBEVOTE_LAZY_ZERO
+      if (m_Data != nullptr && m_Mapped > 0)
+      {
+        munmap(m_Data, m_Mapped);
+        m_Data = nullptr;
+      }
+#endif
+      std::free(m_Data);
+      m_Data = nullptr;
+      m_Mapped = 0;
+    }
+    void *
+    Data() const
+    {
+      return m_Data;
+    }
+
+  private:
+    void *      m_Data{ nullptr };
+    std::size_t m_Mapped{ 0 };
   };
-  std::unique_ptr<std::uint32_t[], Free> m_Distance;    // Encode()d, zero-filled
-  std::unique_ptr<std::uint8_t[], Free>  m_Predecessor; // XOR Seeded, zero-filled
+  ZeroBuffer m_Distance;    // uint32 per box voxel, Encode()d
+  ZeroBuffer m_Predecessor; // uint8 per box voxel, XOR Seeded
   bool                                 m_Sparse{ false };
   std::unordered_map<std::size_t, std::pair<float, std::uint8_t>> m_SparseState;
   Queue                                m_Queue;
