@@ -294,22 +294,18 @@ private:
   /** The dense arrays hold the distance's bits XOR those of +infinity, and
    * the predecessor XOR Seeded: zero, as calloc leaves them, reads as not
    * reached. Exact both ways. */
+  static constexpr std::uint32_t InfinityBits = 0x7f800000u; // IEEE 754 single +infinity
   static std::uint32_t
   Encode(float distance)
   {
-    std::uint32_t bits = 0, infinity = 0;
-    const float   inf = std::numeric_limits<float>::infinity();
+    std::uint32_t bits = 0;
     std::memcpy(&bits, &distance, sizeof(bits));
-    std::memcpy(&infinity, &inf, sizeof(infinity));
-    return bits ^ infinity;
+    return bits ^ InfinityBits;
   }
   static float
   Decode(std::uint32_t stored)
   {
-    const float   inf = std::numeric_limits<float>::infinity();
-    std::uint32_t infinity = 0;
-    std::memcpy(&infinity, &inf, sizeof(infinity));
-    stored ^= infinity;
+    stored ^= InfinityBits;
     float distance = 0.0f;
     std::memcpy(&distance, &stored, sizeof(distance));
     return distance;
@@ -402,13 +398,11 @@ private:
     Release()
     {
 #if ITK_TUBEVOTE_LAZY_ZERO
-      if (m_Data != nullptr && m_Mapped > 0)
-      {
+      if (m_Mapped > 0)
         munmap(m_Data, m_Mapped);
-        m_Data = nullptr;
-      }
+      else
 #endif
-      std::free(m_Data);
+        std::free(m_Data);
       m_Data = nullptr;
       m_Mapped = 0;
     }

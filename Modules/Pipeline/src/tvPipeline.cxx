@@ -21,7 +21,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
-#include <memory>
+#include <optional>
 #include <sstream>
 
 namespace tubevote
@@ -533,11 +533,11 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   }
   steps.ThrowIfAborted();
   // The memory check of meshes and clouds, with the normals that will vote.
-  std::unique_ptr<VoteMemoryCheck> memory;
-  double                           maskBytes = 0.0;
+  std::optional<VoteMemoryCheck> memory;
+  double                         maskBytes = 0.0;
   if (kind != PipelineInputKind::Volume)
   {
-    memory = std::make_unique<VoteMemoryCheck>(CheckPointsMemory(points, rmax, h, dilationDistance, p.extraPeakBytes, budget));
+    memory = CheckPointsMemory(points, rmax, h, dilationDistance, p.extraPeakBytes, budget);
   }
   if (kind == PipelineInputKind::Mesh && p.cleanup)
   {
@@ -558,8 +558,7 @@ RunPipeline(const PipelineInput & input, const PipelineParameters & p, PipelineM
   accumulation->SetMaximumNumberOfBytes(MaximumMapBytes); // the budget: the checks above and below
   if (kind == PipelineInputKind::Volume)
   {
-    memory = std::make_unique<VoteMemoryCheck>(
-      SetVolumeGrid(accumulation, volume.grid, points, rmax, h, dilationDistance, p.extraPeakBytes, budget));
+    memory = SetVolumeGrid(accumulation, volume.grid, points, rmax, h, dilationDistance, p.extraPeakBytes, budget);
   }
   else
   {
